@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.22)
+project(lwr_collision VERSION 0.1.0 LANGUAGES CXX)
+
+# Reproduction of De Luca & Ferrajoli, "Exploiting Robot Redundancy in Collision
+# Detection and Reaction" (IROS 2008). See README.md and ../shared/design.md.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Simbody 3.7 REQUIRED CONFIG)
+find_package(yaml-cpp REQUIRED CONFIG)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(GTest REQUIRED)
+
+# Warnings for the project's own code only (third-party headers are -isystem).
+add_library(lwr_warnings INTERFACE)
+target_compile_options(lwr_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+# Build-notes item 1: Debian's libSimTK* are built without NDEBUG and their
+# class layout depends on it. Every translation unit that includes Simbody
+# links this target and so is compiled with -UNDEBUG. Nothing else gets it, so
+# the Eigen kernels keep the normal Release flags.
+add_library(lwr_simbody INTERFACE)
+target_link_libraries(lwr_simbody INTERFACE ${Simbody_LIBRARIES})
+target_compile_options(lwr_simbody INTERFACE -UNDEBUG)
+
+# Version and git commit, regenerated on every build (written only on change).
+add_custom_target(lwr_version_header
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/lwr_version.h
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/lwr_version.h)
+add_library(lwr_version INTERFACE)
+target_include_directories(lwr_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(lwr_version lwr_version_header)
+
+set(LWR_DEFAULT_MODEL_FILE ${CMAKE_SOURCE_DIR}/model/lwr4_params.yaml)
+
+add_subdirectory(model)
+add_subdirectory(apps)
+
+enable_testing()
+add_subdirectory(tests)

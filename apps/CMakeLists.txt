@@ -1,0 +1,3 @@
+# Thin command-line programs (Boost.Program_options) over the libraries.
+add_executable(lwr-dynamics lwr_dynamics.cpp)
+target_link_libraries(lwr-dynamics PRIVATE lwr_model lwr_version Boost::program_options lwr_warnings)

@@ -1,0 +1,13 @@
+# Controller-side rigid-body algorithms (Eigen only): normal Release flags,
+# never Simbody. One algorithm per source file.
+add_library(lwr_model
+  lwr_parameters.cpp rigid_body_model.cpp kinematics.cpp jacobian.cpp
+  rnea.cpp crba.cpp gravity.cpp coriolis.cpp task_pose.cpp all_terms.cpp)
+target_include_directories(lwr_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lwr_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp lwr_warnings)
+target_compile_definitions(lwr_model PRIVATE LWR_DEFAULT_MODEL_FILE="${LWR_DEFAULT_MODEL_FILE}")
+set_target_properties(lwr_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The Simbody plant (compiled with -UNDEBUG through lwr_simbody).
+add_library(lwr_plant simbody_plant.cpp)
+target_link_libraries(lwr_plant PUBLIC lwr_model lwr_simbody PRIVATE lwr_warnings)

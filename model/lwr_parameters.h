@@ -1,0 +1,83 @@
+#pragma once
+// The arm's parameters as read from a YAML file (model/lwr4_params.yaml, copied
+// from ../shared/lwr4 with its sources in model/lwr4_params_sources.md).
+//
+// Conventions (those of the file): standard DH, A_i = Rz(q_i + theta_i) Tz(d_i)
+// Tx(a_i) Rx(alpha_i); frame i sits on the axis of joint i+1; the dynamic
+// parameters of link i are given in DH frame i (with d7 = 0, frame 7 at the
+// wrist centre), inertia about the COM with tensor elements (Ixy = -int xy dm).
+#include <array>
+#include <stdexcept>
+#include <string>
+
+#include "model/types.h"
+
+namespace lwr {
+
+struct DhRow {
+  double a_m = 0.0;
+  double alpha_rad = 0.0;
+  double d_m = 0.0;
+  double theta_offset_rad = 0.0;
+};
+
+struct LinkInertial {
+  double mass_kg = 0.0;
+  Vec3 com_m = Vec3::Zero();                    // in DH frame i
+  Mat3 inertia_com_kg_m2 = Mat3::Zero();        // about the COM, DH frame i axes
+};
+
+// A capsule is the set of points within radius_m of the segment p0_m-p1_m
+// (DH frame of its link). A sphere is a capsule with p0 = p1; the flange
+// cylinder of the source file is approximated by the capsule on its axis.
+struct CollisionCapsule {
+  std::string source_type;  // "capsule", "sphere" or "cylinder" in the file
+  double radius_m = 0.0;
+  Vec3 p0_m = Vec3::Zero();
+  Vec3 p1_m = Vec3::Zero();
+};
+
+struct LwrParameters {
+  std::string source_file;
+  std::string robot;
+  std::string dynamics_set;  // which set under `dynamics:` was read
+  Vec3 gravity_m_per_s2 = Vec3(0.0, 0.0, -9.80665);
+  std::array<DhRow, kNumJoints> dh{};
+  double flange_offset_m = 0.0;  // flange (task point) along z7 beyond frame 7
+  std::array<LinkInertial, kNumJoints> links{};
+  Vec7 rotor_inertia_kg_m2 = Vec7::Zero();  // reflected, link side (eq. 1's M includes it)
+  Vec7 q_min_rad = Vec7::Zero();
+  Vec7 q_max_rad = Vec7::Zero();
+  Vec7 qd_max_rad_per_s = Vec7::Zero();
+  Vec7 tau_max_Nm = Vec7::Zero();
+  std::array<CollisionCapsule, kNumJoints> capsules{};  // links 1..7
+};
+
+// Raised for a missing, malformed or physically impossible parameter file. The
+// message names the file and the field (YAML path), and the allowed range.
+class ParameterError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct LoadOptions {
+  // Which set below `dynamics:` to read: "recommended" (physically consistent)
+  // or "gaz2016_verbatim" (published, not physically consistent).
+  std::string dynamics_set = "recommended";
+  // Skip the mass/inertia physicality checks. For controller-side models only
+  // (model-error studies); a plant must never be built from such a set.
+  bool allow_physically_inconsistent = false;
+};
+
+LwrParameters loadLwrParameters(const std::string& path, const LoadOptions& options = {});
+LwrParameters parseLwrParameters(const std::string& yaml_text, const std::string& source_name,
+                                 const LoadOptions& options = {});
+
+// The file shipped with the project (absolute path fixed at configure time).
+std::string defaultModelFile();
+
+// True when every link has positive mass and an inertia whose principal
+// moments are positive and satisfy the triangle inequality.
+bool isPhysicallyConsistent(const LwrParameters& params);
+
+}  // namespace lwr

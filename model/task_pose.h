@@ -1,0 +1,29 @@
+#pragma once
+// The paper's task coordinates (sec. V, m = 6): flange position and Euler
+// angles. Orientation is φ = ZYX angles of R R_0ᵀ, R_0 the desired (constant)
+// orientation: R R_0ᵀ = Rz(φ1) Ry(φ2) Rx(φ3), so φ = 0 on the nominal path and
+// the representation singularity (φ2 = ±90°) is far from it (design.md sec. 5).
+// Analytical Jacobian J_A = [J_v; T(φ)⁻¹ J_ω] with ω = T(φ) φ̇ (Siciliano et
+// al. 2009, eq. (3.64)), and J̇_A q̇ including the Euler-rate term.
+#include "model/rigid_body_model.h"
+
+namespace lwr {
+
+// ZYX Euler angles (rad) of a rotation: R = Rz(φ1) Ry(φ2) Rx(φ3), φ1, φ3 in
+// (-π, π], φ2 in [-π/2, π/2].
+Vec3 eulerZYX(const Mat3& R);
+
+// T(φ) with ω = T(φ) φ̇ for ZYX angles.
+Mat3 eulerZYXRateMatrix(const Vec3& phi);
+
+// Task coordinates x = (p, φ) of the flange relative to R_0.
+Vec6 taskPose(const Model& model, Data& data, const Vec7& q, const Mat3& R0);
+
+// Analytical Jacobian of x; singular where cos φ2 = 0.
+Mat6x7 analyticalJacobian(const Model& model, Data& data, const Vec7& q, const Mat3& R0);
+
+// J̇_A(q, q̇) q̇ = ẍ at q̈ = 0.
+Vec6 analyticalJacobianDotTimesVelocity(const Model& model, Data& data, const Vec7& q, const Vec7& qd,
+                                        const Mat3& R0);
+
+}  // namespace lwr

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs every Debian package the project needs (idempotent), then configures
+# and builds into build/ (programs in build/bin/).
+#   scripts/setup.sh            install + configure + build (Release)
+#   SETUP_SKIP_BUILD=1 ...      install only
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PKGS=(
+  cmake g++ make
+  libsimbody-dev libsundials-dev libeigen3-dev libhdf5-dev libboost-program-options-dev
+  libyaml-cpp-dev liborocos-kdl-dev libgtest-dev libbenchmark-dev
+  python3-numpy python3-h5py python3-matplotlib python3-yaml
+)
+
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+else
+  echo "setup: all Debian packages present" >&2
+fi
+
+[ "${SETUP_SKIP_BUILD:-0}" = 1 ] && exit 0
+
+JOBS=${JOBS:-$(nproc)}
+cmake -S . -B build -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-Release} >/dev/null
+cmake --build build -j "$JOBS"

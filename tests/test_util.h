@@ -1,0 +1,56 @@
+#pragma once
+// Shared helpers for the tests: seeded random states within the joint
+// limits, and the norm-wise comparison of design.md sec. 9.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <string>
+
+#include "model/lwr_parameters.h"
+#include "model/types.h"
+
+namespace lwr::test {
+
+inline const LwrParameters& defaultParams() {
+  static const LwrParameters p = loadLwrParameters(defaultModelFile());
+  return p;
+}
+
+struct RandomState {
+  Vec7 q, qd, x;
+};
+
+// Uniform q inside the position limits, q̇ inside ± the velocity limits, and a
+// second random vector x of the same scale. Fixed seed: failures reproduce.
+class StateSampler {
+ public:
+  explicit StateSampler(const LwrParameters& p, unsigned seed = 20081013u) : p_(p), rng_(seed) {}
+  RandomState next() {
+    RandomState s;
+    for (int i = 0; i < kNumJoints; ++i) {
+      s.q[i] = uniform(p_.q_min_rad[i], p_.q_max_rad[i]);
+      s.qd[i] = uniform(-p_.qd_max_rad_per_s[i], p_.qd_max_rad_per_s[i]);
+      s.x[i] = uniform(-p_.qd_max_rad_per_s[i], p_.qd_max_rad_per_s[i]);
+    }
+    return s;
+  }
+  double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
+
+ private:
+  const LwrParameters& p_;
+  std::mt19937_64 rng_;
+};
+
+constexpr int kNumRandomStates = 200;
+
+// ‖a − b‖∞ ≤ tol · max(1, ‖b‖∞).
+template <class A, class B>
+::testing::AssertionResult nearNormwise(const A& a, const B& b, double tol) {
+  const double err = (a - b).cwiseAbs().maxCoeff();
+  const double scale = std::max(1.0, b.cwiseAbs().maxCoeff());
+  if (err <= tol * scale) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "‖a − b‖∞ = " << err << " > " << tol << " · " << scale << "\n a = "
+                                       << a.transpose() << "\n b = " << b.transpose();
+}
+
+}  // namespace lwr::test
