@@ -34,20 +34,24 @@ const Vec7& coriolisTimesVector(const Model& model, Data& data, const Vec7& q, c
 }
 
 const Vec7& coriolisTransposeTimesVelocity(const Model& model, Data& data, const Vec7& q, const Vec7& qd) {
-  updateJointTransforms(model, data, q);
-  spatial::Motion v_parent;
-  for (int k = 0; k < kNumJoints; ++k) {
+  // The base is fixed, so ṡ_1 = v_base × s_1 = 0 and (Cᵀq̇)_1 = 0 for any
+  // state: T does not depend on q1. Link 1 therefore needs neither its
+  // momentum nor the last backward transform, and R_1 is not needed at all.
+  updateJointTransforms(model, data, q, 1);
+  data.vel[0].w = Vec3(0.0, 0.0, qd[0]);
+  data.vel[0].v.setZero();
+  for (int k = 1; k < kNumJoints; ++k) {
     spatial::Motion& v = data.vel[k];
-    v = spatial::toChild(data.R[k], model.p_tree[k], v_parent);
+    v = spatial::toChild(data.R[k], model.p_tree[k], data.vel[k - 1]);
     v.w.z() += qd[k];
     data.force[k] = model.inertia[k] * v;  // momentum of link k
-    v_parent = v;
   }
-  for (int k = kNumJoints - 1; k >= 0; --k) {
+  data.CTqd[0] = 0.0;
+  for (int k = kNumJoints - 1; k >= 1; --k) {
     // ṡ_k · (momentum of the subtree), with ṡ_k = v_k × s_k.
     const spatial::Motion sdot = spatial::crossAxisZ(data.vel[k]);
     data.CTqd[k] = sdot.w.dot(data.force[k].n) + sdot.v.dot(data.force[k].f);
-    if (k > 0) spatial::addToParent(data.force[k - 1], data.R[k], model.p_tree[k], data.force[k]);
+    if (k > 1) spatial::addToParent(data.force[k - 1], data.R[k], model.p_tree[k], data.force[k]);
   }
   return data.CTqd;
 }

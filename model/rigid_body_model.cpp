@@ -46,8 +46,8 @@ Model buildModel(const LwrParameters& params) {
   return model;
 }
 
-void updateJointTransforms(const Model& model, Data& data, const Vec7& q) {
-  for (int k = 0; k < kNumJoints; ++k) {
+void updateJointTransforms(const Model& model, Data& data, const Vec7& q, int first) {
+  for (int k = first; k < kNumJoints; ++k) {
     const double th = q[k] + model.theta_offset_rad[k];
     const double c = std::cos(th), s = std::sin(th);
     const Mat3& T = model.R_tree[k];

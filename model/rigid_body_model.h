@@ -57,7 +57,7 @@ struct Data {
   Vec6 Jdot_qd = Vec6::Zero(); // J̇ q̇ of the flange, set by computeAllTerms
 };
 
-// R[k] = R_tree[k] * Rz(q_k + theta_k) for every joint.
-void updateJointTransforms(const Model& model, Data& data, const Vec7& q);
+// R[k] = R_tree[k] * Rz(q_k + theta_k) for joints first..7 (0-based first).
+void updateJointTransforms(const Model& model, Data& data, const Vec7& q, int first = 0);
 
 }  // namespace lwr

@@ -20,3 +20,13 @@ add_test(NAME layering.strategies_do_not_include_simbody_or_contact
 # The command-line program lwr-dynamics.
 add_test(NAME apps.lwr_dynamics
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/test_lwr_dynamics.py $<TARGET_FILE:lwr-dynamics>)
+
+# Benchmarks (Google Benchmark): not tests, run by scripts/bench.sh.
+find_package(benchmark REQUIRED)
+find_package(orocos_kdl REQUIRED)
+add_executable(lwr-bench-dynamics bench/bench_dynamics.cpp bench/kdl_chain.cpp)
+target_link_libraries(lwr-bench-dynamics PRIVATE lwr_model benchmark::benchmark ${orocos_kdl_LIBRARIES} lwr_warnings)
+target_include_directories(lwr-bench-dynamics PRIVATE ${PROJECT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
+add_executable(lwr-bench-simbody bench/bench_simbody.cpp)
+target_link_libraries(lwr-bench-simbody PRIVATE lwr_plant benchmark::benchmark lwr_warnings)
+target_include_directories(lwr-bench-simbody PRIVATE ${PROJECT_SOURCE_DIR})

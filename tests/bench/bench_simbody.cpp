@@ -1,0 +1,199 @@
+// lwr-bench-simbody: what Simbody offers a user for the same terms (its own
+// binary: Simbody code needs -UNDEBUG, and the Eigen benchmarks must not be
+// timed with assertions on), against the Eigen O(n) Cᵀq̇ in the same run; and
+// the plant's simulation speed with and without the rotor constraint.
+#include "model/simbody_plant.h"
+// Eigen side after Simbody (build-notes item 3).
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "model/coriolis.h"
+#include "model/crba.h"
+#include "model/gravity.h"
+#include "tests/bench/ratio_reporter.h"
+
+namespace lwr::bench {
+namespace {
+
+const LwrParameters& params() {
+  static const LwrParameters p = loadLwrParameters(defaultModelFile());
+  return p;
+}
+
+struct States {
+  static constexpr int kCount = 64;
+  std::array<Vec7, kCount> q, qd;
+  States() {
+    std::mt19937_64 rng(7);
+    for (int n = 0; n < kCount; ++n)
+      for (int i = 0; i < kNumJoints; ++i) {
+        q[n][i] = std::uniform_real_distribution<double>(params().q_min_rad[i], params().q_max_rad[i])(rng);
+        qd[n][i] = std::uniform_real_distribution<double>(-params().qd_max_rad_per_s[i], params().qd_max_rad_per_s[i])(rng);
+      }
+  }
+};
+const States& states() {
+  static const States s;
+  return s;
+}
+
+struct Plant {
+  SimbodyPlant plant{params()};
+  SimTK::State state;
+  Plant() { state = plant.initialize(); }
+};
+Plant& plant() {
+  static Plant p;
+  return p;
+}
+
+void BM_Simbody_RealizePosition_CalcM(benchmark::State& st) {
+  Plant& p = plant();
+  SimTK::Matrix M;
+  int n = 0;
+  for (auto _ : st) {
+    const int i = n++ & (States::kCount - 1);
+    p.plant.setJointState(p.state, states().q[i], states().qd[i]);
+    p.plant.system().realize(p.state, SimTK::Stage::Position);
+    p.plant.matter().calcM(p.state, M);
+    benchmark::DoNotOptimize(&M(0, 0));
+  }
+}
+void BM_Simbody_RealizeVelocity_Cqd(benchmark::State& st) {
+  Plant& p = plant();
+  SimTK::Vector residual;
+  int n = 0;
+  for (auto _ : st) {
+    const int i = n++ & (States::kCount - 1);
+    p.plant.setJointState(p.state, states().q[i], states().qd[i]);
+    p.plant.system().realize(p.state, SimTK::Stage::Velocity);
+    p.plant.matter().calcResidualForceIgnoringConstraints(p.state, SimTK::Vector(), SimTK::Vector_<SimTK::SpatialVec>(),
+                                                          SimTK::Vector(), residual);
+    benchmark::DoNotOptimize(&residual[0]);
+  }
+}
+void BM_Simbody_RealizeAcceleration(benchmark::State& st) {
+  Plant& p = plant();
+  int n = 0;
+  for (auto _ : st) {
+    const int i = n++ & (States::kCount - 1);
+    p.plant.setJointState(p.state, states().q[i], states().qd[i]);
+    p.plant.system().realize(p.state, SimTK::Stage::Acceleration);
+    benchmark::DoNotOptimize(&p.state.getUDot()[0]);
+  }
+}
+// Baseline (c): Cᵀq̇ = ∂T/∂q by central differences of calcKineticEnergy.
+void BM_Simbody_CTqd_FiniteDiffT(benchmark::State& st) {
+  Plant& p = plant();
+  const double h = 1e-6;
+  int n = 0;
+  for (auto _ : st) {
+    const int i = n++ & (States::kCount - 1);
+    Vec7 r;
+    for (int j = 0; j < kNumJoints; ++j) {
+      Vec7 q = states().q[i];
+      q[j] += h;
+      p.plant.setJointState(p.state, q, states().qd[i]);
+      p.plant.system().realize(p.state, SimTK::Stage::Velocity);
+      const double tp = p.plant.matter().calcKineticEnergy(p.state);
+      q[j] -= 2 * h;
+      p.plant.setJointState(p.state, q, states().qd[i]);
+      p.plant.system().realize(p.state, SimTK::Stage::Velocity);
+      r[j] = (tp - p.plant.matter().calcKineticEnergy(p.state)) / (2 * h);
+    }
+    benchmark::DoNotOptimize(r.data());
+  }
+}
+void BM_Eigen_CTqd_ON(benchmark::State& st) {
+  static const Model model = buildModel(params());
+  Data d;
+  int n = 0;
+  for (auto _ : st) {
+    const int i = n++ & (States::kCount - 1);
+    benchmark::DoNotOptimize(coriolisTransposeTimesVelocity(model, d, states().q[i], states().qd[i]).data());
+  }
+}
+
+// A 1 kHz zero-order-hold computed-torque controller around a joint sinusoid
+// (the plant's own Eigen model), so the arm moves about as fast as in the
+// paper and both plants below follow the same motion.
+class JointPd : public SimTK::PeriodicEventHandler {
+ public:
+  JointPd(const SimbodyPlant& plant, SimTK::Force::DiscreteForces& out, const Model& model)
+      : PeriodicEventHandler(1e-3), plant_(plant), out_(out), model_(model) {}
+  void handleEvent(SimTK::State& s, SimTK::Real, bool&) const override {
+    const Vec7 q = plant_.jointQ(s), qd = plant_.jointU(s);
+    Vec7 q_ref;
+    for (int i = 0; i < kNumJoints; ++i) q_ref[i] = 0.4 + 0.8 * std::sin(2 * M_PI * 0.9 * s.getTime() + i);
+    Data d;
+    const Vec7 tau = crba(model_, d, q) * (400.0 * (q_ref - q) - 40.0 * qd) +
+                     coriolisTimesVector(model_, d, q, qd, qd) + computeGravity(model_, d, q);
+    SimTK::Vector f(plant_.matter().getNumMobilities(), 0.0);
+    for (int k = 0; k < kNumJoints; ++k) f[k] = tau[k];  // joints' u come first
+    out_.setAllMobilityForces(s, f);
+  }
+
+ private:
+  const SimbodyPlant& plant_;
+  SimTK::Force::DiscreteForces& out_;
+  const Model& model_;
+};
+
+// Simulated 1.1 s (the paper's run length) with RK-Merson, accuracy 1e-6,
+// step at most 1 ms. Reports the real-time factor (simulated s per wall s).
+void simulate(benchmark::State& st, const LwrParameters& p) {
+  const Model model = buildModel(p);
+  for (auto _ : st) {
+    SimbodyPlant plant(p);
+    SimTK::Force::DiscreteForces tau(plant.forces(), plant.matter());
+    plant.system().addEventHandler(new JointPd(plant, tau, model));
+    SimTK::State s = plant.initialize();
+    Vec7 q0;
+    q0 << 0.0, 0.5, 0.0, -1.2, 0.0, 0.8, 0.0;
+    plant.setJointState(s, q0, Vec7::Zero());
+    SimTK::RungeKuttaMersonIntegrator integ(plant.system());
+    integ.setAccuracy(1e-6);
+    integ.setMaximumStepSize(1e-3);
+    SimTK::TimeStepper ts(plant.system(), integ);
+    ts.initialize(s);
+    ts.stepTo(1.1);
+    benchmark::DoNotOptimize(ts.getState().getQ()[0]);
+    st.counters["steps"] = integ.getNumStepsTaken();
+  }
+  st.counters["realtime_factor"] = benchmark::Counter(1.1 * st.iterations(), benchmark::Counter::kIsRate);
+}
+void BM_Simbody_Plant_RotorConstraint(benchmark::State& st) { simulate(st, params()); }
+void BM_Simbody_Plant_LinkOnly(benchmark::State& st) {
+  LwrParameters p = params();
+  p.rotor_inertia_kg_m2.setZero();  // a different (lighter) arm: for the cost of the constraint only
+  simulate(st, p);
+}
+
+BENCHMARK(BM_Eigen_CTqd_ON)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_Simbody_RealizePosition_CalcM)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_Simbody_RealizeVelocity_Cqd)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_Simbody_RealizeAcceleration)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_Simbody_CTqd_FiniteDiffT)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_Simbody_Plant_RotorConstraint)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Simbody_Plant_LinkOnly)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+}  // namespace lwr::bench
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  lwr::bench::RatioReporter rep;
+  benchmark::RunSpecifiedBenchmarks(&rep);
+  std::printf("\nRatios (same run; > 1 means the left one is slower):\n");
+  rep.ratio("BM_Simbody_CTqd_FiniteDiffT", "BM_Eigen_CTqd_ON", "(target >= 100)");
+  rep.ratio("BM_Simbody_RealizeVelocity_Cqd", "BM_Eigen_CTqd_ON", "");
+  rep.ratio("BM_Simbody_RealizePosition_CalcM", "BM_Eigen_CTqd_ON", "");
+  rep.ratio("BM_Simbody_Plant_RotorConstraint", "BM_Simbody_Plant_LinkOnly", "(cost of exact rotors)");
+  benchmark::Shutdown();
+  return 0;
+}
