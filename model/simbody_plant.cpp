@@ -1,5 +1,7 @@
 #include "model/simbody_plant.h"
 
+#include <Eigen/Cholesky>
+#include <stdexcept>
 #include <vector>
 
 namespace lwr {
@@ -57,10 +59,74 @@ class RotorSpeedConstraint : public SimTK::Constraint::Custom::Implementation {
   std::vector<SimTK::ConstrainedMobilizerIndex> joint_, rotor_;
 };
 
+// Every body-force source of the plant, plus (ImplicitArmature) the rotor
+// inertias as the implicit generalized force F_B = -B (M_link + B)⁻¹ Q.
+class PlantForces : public SimTK::Force::Custom::Implementation {
+ public:
+  PlantForces(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::Force::Gravity& gravity,
+              const SimTK::Force::DiscreteForces& actuation, const std::vector<const BodyForceSource*>& sources,
+              const Vec7& rotor_inertia, bool implicit_armature)
+      : matter_(matter), gravity_(gravity), actuation_(actuation), sources_(sources), B_(rotor_inertia),
+        implicit_(implicit_armature) {}
+
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector_<SimTK::Vec3>&,
+                 SimTK::Vector& mobilityForces) const override {
+    if (!implicit_) {
+      for (const BodyForceSource* src : sources_) src->addBodyForces(s, bodyForces);
+      return;
+    }
+    // Q = τ + Jᵀ(F_gravity + F_actuation + F_sources) - C q̇.
+    SimTK::Vector_<SimTK::SpatialVec> F = gravity_.getBodyForces(s);
+    const SimTK::Vector_<SimTK::SpatialVec>& Fa = actuation_.getAllBodyForces(s);
+    if (Fa.size() == F.size()) F += Fa;
+    SimTK::Vector_<SimTK::SpatialVec> Fs(F.size(), SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
+    for (const BodyForceSource* src : sources_) src->addBodyForces(s, Fs);
+    bodyForces += Fs;
+    F += Fs;
+    SimTK::Vector Q, bias;
+    matter_.multiplyBySystemJacobianTranspose(s, F, Q);
+    const SimTK::Vector& tau = actuation_.getAllMobilityForces(s);
+    if (tau.size() == Q.size()) Q += tau;
+    matter_.calcResidualForceIgnoringConstraints(s, SimTK::Vector(), SimTK::Vector_<SimTK::SpatialVec>(),
+                                                 SimTK::Vector(), bias);
+    Q -= bias;
+    SimTK::Matrix Ms;
+    matter_.calcM(s, Ms);
+    Mat7 A;
+    Vec7 q;
+    for (int i = 0; i < kNumJoints; ++i) {
+      q[i] = Q[i];
+      for (int j = 0; j < kNumJoints; ++j) A(i, j) = Ms(i, j);
+    }
+    A.diagonal() += B_;
+    const Vec7 qdd = A.llt().solve(q);
+    for (int i = 0; i < kNumJoints; ++i) mobilityForces[i] -= B_[i] * qdd[i];
+  }
+
+  SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
+    double V = 0.0;
+    for (const BodyForceSource* src : sources_) V += src->potentialEnergy(s);
+    return V;
+  }
+
+ private:
+  const SimTK::SimbodyMatterSubsystem& matter_;
+  const SimTK::Force::Gravity& gravity_;
+  const SimTK::Force::DiscreteForces& actuation_;
+  const std::vector<const BodyForceSource*>& sources_;
+  Vec7 B_;
+  bool implicit_;
+};
+
 }  // namespace
 
-SimbodyPlant::SimbodyPlant(const LwrParameters& params)
-    : matter_(system_), forces_(system_), gravity_(forces_, matter_, toSimTK(params.gravity_m_per_s2)) {
+SimbodyPlant::SimbodyPlant(const LwrParameters& params, RotorModel rotors)
+    : matter_(system_),
+      forces_(system_),
+      gravity_(forces_, matter_, toSimTK(params.gravity_m_per_s2)),
+      actuation_(forces_, matter_),
+      rotor_model_(rotors),
+      rotor_inertia_(params.rotor_inertia_kg_m2) {
   using namespace SimTK;
   // Build-notes item 4: many plants run in parallel, one per thread.
   forces_.setNumberOfThreads(1);
@@ -80,7 +146,9 @@ SimbodyPlant::SimbodyPlant(const LwrParameters& params)
     link_index_[k] = pin.getMobilizedBodyIndex();
     parent = pin;
   }
-  std::vector<MobilizedBody> joints, rotors;
+  flange_in_link7_ = SimTK::Vec3(0, 0, params.flange_offset_m);
+  if (rotor_model_ == RotorModel::ImplicitArmature) return;
+  std::vector<MobilizedBody> joints, rotor_bodies;
   for (int k = 0; k < kNumJoints; ++k) {
     const double B = params.rotor_inertia_kg_m2[k];
     if (B <= 0.0) continue;
@@ -90,14 +158,27 @@ SimbodyPlant::SimbodyPlant(const LwrParameters& params)
     MobilizedBody::Pin rotor(matter_.Ground(), Transform(), disk, Transform());
     rotor_index_[k] = rotor.getMobilizedBodyIndex();
     joints.push_back(matter_.getMobilizedBody(link_index_[k]));
-    rotors.push_back(rotor);
+    rotor_bodies.push_back(rotor);
   }
-  if (!joints.empty()) Constraint::Custom(new RotorSpeedConstraint(matter_, joints, rotors));
-  flange_in_link7_ = SimTK::Vec3(0, 0, params.flange_offset_m);
+  if (!joints.empty()) Constraint::Custom(new RotorSpeedConstraint(matter_, joints, rotor_bodies));
+}
+
+void SimbodyPlant::addBodyForceSource(const BodyForceSource* source) {
+  if (initialized_) throw std::logic_error("SimbodyPlant::addBodyForceSource after initialize()");
+  sources_.push_back(source);
 }
 
 const SimTK::State& SimbodyPlant::initialize() {
-  initialized_ = true;
+  if (!initialized_) {
+    SimTK::Force::Custom(forces_, new PlantForces(matter_, gravity_, actuation_, sources_, rotor_inertia_,
+                                                  rotor_model_ == RotorModel::ImplicitArmature));
+    // The implicit armature must see every applied force: gravity, actuation and itself.
+    if (rotor_model_ == RotorModel::ImplicitArmature && forces_.getNumForces() != 3)
+      throw std::logic_error(
+          "SimbodyPlant: with RotorModel::ImplicitArmature every force must go through the plant "
+          "(actuation() or addBodyForceSource()); found a foreign Force element");
+    initialized_ = true;
+  }
   return system_.realizeTopology();
 }
 
@@ -110,6 +191,23 @@ void SimbodyPlant::setJointState(SimTK::State& state, const Vec7& q, const Vec7&
       rotor(k).setOneU(state, 0, qd[k]);
     }
   }
+}
+
+void SimbodyPlant::setJointTorques(SimTK::State& state, const Vec7& tau) const {
+  for (int k = 0; k < kNumJoints; ++k) actuation_.setOneMobilityForce(state, link(k), SimTK::MobilizerUIndex(0), tau[k]);
+}
+
+double SimbodyPlant::kineticEnergy(const SimTK::State& state) const {
+  double T = matter_.calcKineticEnergy(state);
+  if (rotor_model_ == RotorModel::ImplicitArmature) {
+    const Vec7 u = jointU(state);
+    T += 0.5 * u.dot(rotor_inertia_.cwiseProduct(u));
+  }
+  return T;
+}
+
+double SimbodyPlant::potentialEnergy(const SimTK::State& state) const {
+  return system_.calcPotentialEnergy(state);
 }
 
 Vec7 SimbodyPlant::jointQ(const SimTK::State& state) const {

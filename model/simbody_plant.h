@@ -1,30 +1,54 @@
 #pragma once
 // The arm as a Simbody MultibodySystem: 7 MobilizedBody::Pin links whose body
-// frames are the DH frames of the parameter file, gravity, and one rotor body
-// per joint carrying the reflected rotor inertia B_i.
+// frames are the DH frames of the parameter file, gravity, the joint torques
+// (a Force::DiscreteForces the controller writes, held between ticks), any
+// further body-force sources (the contact model), and the reflected rotor
+// inertias B, so that the plant moves as (M_link(q) + B) q̈ = Q, the paper's
+// eq. (1). Simbody has no joint armature; two exact ways are offered:
 //
-// Rotors (Simbody has no joint armature): rotor i is a thin disk,
+// RotorModel::ImplicitArmature (default). One Force::Custom applies every
+// force of the plant except gravity and the DiscreteForces, and adds the
+// generalized force F_B = -B q̈ with q̈ = (M_link + B)⁻¹ Q, where Q is the sum
+// of all applied generalized forces minus the bias C q̇ (all from Simbody's
+// own operators: calcM, calcResidualForceIgnoringConstraints,
+// multiplyBySystemJacobianTranspose). Simbody then solves
+// M_link q̈' = Q + F_B, whose solution is q̈' = q̈ exactly. It needs every
+// applied force to pass through this plant (initialize() refuses foreign
+// Force elements). Its energy is Simbody's plus ½ q̇ᵀ B q̇.
+//
+// RotorModel::ConstrainedBodies (reference). Rotor i is a thin disk,
 // Inertia(B_i/2, B_i/2, B_i), on a ground-fixed Pin, tied to joint i by the
-// velocity constraint u_rotor,i - u_i = 0 (one Constraint::Custom for all
-// joints). Its kinetic energy is then exactly ½ B_i q̇_i², so the plant's
-// joint-space inertia is M_link(q) + B, the paper's eq. (1). The rotor's
-// angle is irrelevant (nothing depends on it), so the constraint is on speeds
-// only and needs no position projection.
+// velocity constraint u_rotor,i - u_i = 0 (one Constraint::Custom), so its
+// kinetic energy is ½ B_i q̇_i². Exact too, but Simbody's constraint solve makes
+// every realize(Acceleration) about 4× dearer (README, Performance).
 //
 // Include only from targets that link lwr_simbody (-UNDEBUG, build-notes item 1).
 #include <Simbody.h>
 
 #include <array>
 #include <memory>
+#include <vector>
 
 #include "model/lwr_parameters.h"
 #include "model/types.h"
 
 namespace lwr {
 
+enum class RotorModel { ImplicitArmature, ConstrainedBodies };
+
+// A source of body forces (e.g. the contact model), evaluated by the plant's
+// force element at every dynamics realization.
+class BodyForceSource {
+ public:
+  virtual ~BodyForceSource() = default;
+  // Adds spatial forces (torque, force about each body origin, in Ground).
+  virtual void addBodyForces(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces) const = 0;
+  virtual double potentialEnergy(const SimTK::State& state) const = 0;
+};
+
 class SimbodyPlant {
  public:
-  explicit SimbodyPlant(const LwrParameters& params);
+  explicit SimbodyPlant(const LwrParameters& params, RotorModel rotors = RotorModel::ImplicitArmature);
   SimbodyPlant(const SimbodyPlant&) = delete;
   SimbodyPlant& operator=(const SimbodyPlant&) = delete;
 
@@ -34,6 +58,11 @@ class SimbodyPlant {
   const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
   SimTK::GeneralForceSubsystem& forces() { return forces_; }
   const SimTK::Force::Gravity& gravity() const { return gravity_; }
+  // Joint torques and external test forces, held until changed.
+  const SimTK::Force::DiscreteForces& actuation() const { return actuation_; }
+  RotorModel rotorModel() const { return rotor_model_; }
+  // Before initialize(): adds a body-force source (not owned; must outlive the plant).
+  void addBodyForceSource(const BodyForceSource* source);
 
   // Link k (0-based) of the arm; its body frame is DH frame k+1.
   const SimTK::MobilizedBody& link(int k) const { return matter_.getMobilizedBody(link_index_[k]); }
@@ -55,12 +84,22 @@ class SimbodyPlant {
   Vec7 jointEntries(const SimTK::Vector& mobility) const;
   // Rotor entries (zero where a joint has no rotor).
   Vec7 rotorEntries(const SimTK::Vector& mobility) const;
+  // Sets the joint torques (N·m) held by the actuation element.
+  void setJointTorques(SimTK::State& state, const Vec7& tau) const;
+  // Kinetic energy including the rotors, ½ q̇ᵀ (M_link + B) q̇ (J); needs Velocity stage.
+  double kineticEnergy(const SimTK::State& state) const;
+  // Gravity potential plus that of every body-force source (J); needs Position stage.
+  double potentialEnergy(const SimTK::State& state) const;
 
  private:
   SimTK::MultibodySystem system_;
   SimTK::SimbodyMatterSubsystem matter_;
   SimTK::GeneralForceSubsystem forces_;
   SimTK::Force::Gravity gravity_;
+  SimTK::Force::DiscreteForces actuation_;
+  RotorModel rotor_model_;
+  Vec7 rotor_inertia_;
+  std::vector<const BodyForceSource*> sources_;
   std::array<SimTK::MobilizedBodyIndex, kNumJoints> link_index_{};
   std::array<SimTK::MobilizedBodyIndex, kNumJoints> rotor_index_{};
   SimTK::Vec3 flange_in_link7_;

@@ -123,8 +123,7 @@ void BM_Eigen_CTqd_ON(benchmark::State& st) {
 // paper and both plants below follow the same motion.
 class JointPd : public SimTK::PeriodicEventHandler {
  public:
-  JointPd(const SimbodyPlant& plant, SimTK::Force::DiscreteForces& out, const Model& model)
-      : PeriodicEventHandler(1e-3), plant_(plant), out_(out), model_(model) {}
+  JointPd(const SimbodyPlant& plant, const Model& model) : PeriodicEventHandler(1e-3), plant_(plant), model_(model) {}
   void handleEvent(SimTK::State& s, SimTK::Real, bool&) const override {
     const Vec7 q = plant_.jointQ(s), qd = plant_.jointU(s);
     Vec7 q_ref;
@@ -132,25 +131,21 @@ class JointPd : public SimTK::PeriodicEventHandler {
     Data d;
     const Vec7 tau = crba(model_, d, q) * (400.0 * (q_ref - q) - 40.0 * qd) +
                      coriolisTimesVector(model_, d, q, qd, qd) + computeGravity(model_, d, q);
-    SimTK::Vector f(plant_.matter().getNumMobilities(), 0.0);
-    for (int k = 0; k < kNumJoints; ++k) f[k] = tau[k];  // joints' u come first
-    out_.setAllMobilityForces(s, f);
+    plant_.setJointTorques(s, tau);
   }
 
  private:
   const SimbodyPlant& plant_;
-  SimTK::Force::DiscreteForces& out_;
   const Model& model_;
 };
 
 // Simulated 1.1 s (the paper's run length) with RK-Merson, accuracy 1e-6,
 // step at most 1 ms. Reports the real-time factor (simulated s per wall s).
-void simulate(benchmark::State& st, const LwrParameters& p) {
+void simulate(benchmark::State& st, const LwrParameters& p, RotorModel rotors) {
   const Model model = buildModel(p);
   for (auto _ : st) {
-    SimbodyPlant plant(p);
-    SimTK::Force::DiscreteForces tau(plant.forces(), plant.matter());
-    plant.system().addEventHandler(new JointPd(plant, tau, model));
+    SimbodyPlant plant(p, rotors);
+    plant.system().addEventHandler(new JointPd(plant, model));
     SimTK::State s = plant.initialize();
     Vec7 q0;
     q0 << 0.0, 0.5, 0.0, -1.2, 0.0, 0.8, 0.0;
@@ -166,11 +161,12 @@ void simulate(benchmark::State& st, const LwrParameters& p) {
   }
   st.counters["realtime_factor"] = benchmark::Counter(1.1 * st.iterations(), benchmark::Counter::kIsRate);
 }
-void BM_Simbody_Plant_RotorConstraint(benchmark::State& st) { simulate(st, params()); }
+void BM_Simbody_Plant_ImplicitArmature(benchmark::State& st) { simulate(st, params(), RotorModel::ImplicitArmature); }
+void BM_Simbody_Plant_RotorConstraint(benchmark::State& st) { simulate(st, params(), RotorModel::ConstrainedBodies); }
 void BM_Simbody_Plant_LinkOnly(benchmark::State& st) {
   LwrParameters p = params();
-  p.rotor_inertia_kg_m2.setZero();  // a different (lighter) arm: for the cost of the constraint only
-  simulate(st, p);
+  p.rotor_inertia_kg_m2.setZero();  // a different (lighter) arm: for the cost of the rotors only
+  simulate(st, p, RotorModel::ConstrainedBodies);  // B = 0: no rotor bodies, no constraint
 }
 
 BENCHMARK(BM_Eigen_CTqd_ON)->Unit(benchmark::kNanosecond);
@@ -178,6 +174,7 @@ BENCHMARK(BM_Simbody_RealizePosition_CalcM)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_Simbody_RealizeVelocity_Cqd)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_Simbody_RealizeAcceleration)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_Simbody_CTqd_FiniteDiffT)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_Simbody_Plant_ImplicitArmature)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Simbody_Plant_RotorConstraint)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Simbody_Plant_LinkOnly)->Unit(benchmark::kMillisecond)->Iterations(3);
 
@@ -193,7 +190,9 @@ int main(int argc, char** argv) {
   rep.ratio("BM_Simbody_CTqd_FiniteDiffT", "BM_Eigen_CTqd_ON", "(target >= 100)");
   rep.ratio("BM_Simbody_RealizeVelocity_Cqd", "BM_Eigen_CTqd_ON", "");
   rep.ratio("BM_Simbody_RealizePosition_CalcM", "BM_Eigen_CTqd_ON", "");
-  rep.ratio("BM_Simbody_Plant_RotorConstraint", "BM_Simbody_Plant_LinkOnly", "(cost of exact rotors)");
+  rep.ratio("BM_Simbody_Plant_RotorConstraint", "BM_Simbody_Plant_LinkOnly", "(cost of constrained rotors)");
+  rep.ratio("BM_Simbody_Plant_ImplicitArmature", "BM_Simbody_Plant_LinkOnly", "(cost of implicit rotors)");
+  rep.ratio("BM_Simbody_Plant_RotorConstraint", "BM_Simbody_Plant_ImplicitArmature", "");
   benchmark::Shutdown();
   return 0;
 }
