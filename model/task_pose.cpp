@@ -45,12 +45,22 @@ Vec6 taskPose(const Model& model, Data& data, const Vec7& q, const Mat3& R0) {
   return x;
 }
 
+void geometricToAnalytical(const Vec3& phi, const Mat6x7& J, const Vec6& Jdot_qd, const Vec7& qd, Mat6x7& JA,
+                           Vec6& JAdot_qd) {
+  const Mat3 Tinv = eulerZYXRateMatrix(phi).inverse();
+  JA.topRows<3>() = J.topRows<3>();
+  JA.bottomRows<3>() = Tinv * J.bottomRows<3>();
+  const Vec3 phid = JA.bottomRows<3>() * qd;
+  JAdot_qd.head<3>() = Jdot_qd.head<3>();
+  JAdot_qd.tail<3>() = Tinv * (Jdot_qd.tail<3>() - eulerZYXRateMatrixDot(phi, phid) * phid);
+}
+
 Mat6x7 analyticalJacobian(const Model& model, Data& data, const Vec7& q, const Mat3& R0) {
-  const Mat6x7& J = flangeJacobian(model, data, q);
+  const Mat6x7 J = flangeJacobian(model, data, q);
   const Vec3 phi = eulerZYX(flangePose(model, data).R * R0.transpose());
   Mat6x7 JA;
-  JA.topRows<3>() = J.topRows<3>();
-  JA.bottomRows<3>() = eulerZYXRateMatrix(phi).inverse() * J.bottomRows<3>();
+  Vec6 unused;
+  geometricToAnalytical(phi, J, Vec6::Zero(), Vec7::Zero(), JA, unused);
   return JA;
 }
 
@@ -58,13 +68,10 @@ Vec6 analyticalJacobianDotTimesVelocity(const Model& model, Data& data, const Ve
                                         const Mat3& R0) {
   const Vec6 bias = flangeJacobianDotTimesVelocity(model, data, q, qd);  // runs forwardKinematics
   const Vec3 phi = eulerZYX(flangePose(model, data).R * R0.transpose());
-  // ω of the flange from the last link's local velocity (computed by the bias pass).
-  const Vec3 omega = data.oMj[kNumJoints - 1].R * data.vel[kNumJoints - 1].w;
-  const Mat3 Tinv = eulerZYXRateMatrix(phi).inverse();
-  const Vec3 phid = Tinv * omega;
-  // φ̈ = T⁻¹ (ω̇ - Ṫ φ̇), with ω̇ = J̇_ω q̇ at q̈ = 0.
+  const Mat6x7 J = flangeJacobianGivenKinematics(model, data);
+  Mat6x7 JA;
   Vec6 out;
-  out << bias.head<3>(), Tinv * (bias.tail<3>() - eulerZYXRateMatrixDot(phi, phid) * phid);
+  geometricToAnalytical(phi, J, bias, qd, JA, out);
   return out;
 }
 

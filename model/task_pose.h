@@ -16,6 +16,12 @@ Vec3 eulerZYX(const Mat3& R);
 // T(φ) with ω = T(φ) φ̇ for ZYX angles.
 Mat3 eulerZYXRateMatrix(const Vec3& phi);
 
+// From the geometric Jacobian J = [J_v; J_ω] and bias J̇q̇ to the analytical
+// ones at Euler angles φ: J_A = [J_v; T⁻¹ J_ω] and
+// J̇_A q̇ = [J̇_v q̇; T⁻¹ (J̇_ω q̇ − Ṫ(φ, φ̇) φ̇)], φ̇ = T⁻¹ J_ω q̇.
+void geometricToAnalytical(const Vec3& phi, const Mat6x7& J, const Vec6& Jdot_qd, const Vec7& qd, Mat6x7& JA,
+                           Vec6& JAdot_qd);
+
 // Task coordinates x = (p, φ) of the flange relative to R_0.
 Vec6 taskPose(const Model& model, Data& data, const Vec7& q, const Mat3& R0);
 

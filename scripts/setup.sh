@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 PKGS=(
   cmake g++ make
   libsimbody-dev libsundials-dev libeigen3-dev libhdf5-dev libboost-program-options-dev
-  libyaml-cpp-dev liborocos-kdl-dev libgtest-dev libbenchmark-dev
+  libyaml-cpp-dev liborocos-kdl-dev libgtest-dev libbenchmark-dev pkg-config
   python3-numpy python3-h5py python3-matplotlib python3-yaml
 )
 

@@ -1,0 +1,38 @@
+#pragma once
+// Contact between the fixed obstacle sphere and one link capsule (Eigen
+// only): geometry and the Hunt-Crossley force law,
+//   F = k δⁿ (1 + 3/2 c δ̇),  clamped at F >= 0,
+// Hunt & Crossley, "Coefficient of restitution interpreted as damping in
+// vibroimpact", J. Appl. Mech. 42 (1975); the paper's obstacle is the linear,
+// undamped case n = 1, c = 0 ("radially elastic sphere", 1e4 N/m, sec. VI).
+#include "model/types.h"
+
+namespace lwr {
+
+struct SphereObstacle {
+  Vec3 center_m = Vec3::Zero();
+  double radius_m = 0.04;
+  double stiffness_N_per_mn = 1e4;  // k, N/mⁿ
+  double exponent = 1.0;            // n >= 1
+  double damping_s_per_m = 0.0;     // c
+};
+
+struct CapsuleGeometry {
+  double gap_m = 0.0;          // signed distance between the surfaces (< 0: penetration δ = -gap)
+  Vec3 normal = Vec3::UnitZ();  // unit, from the sphere centre towards the capsule axis
+  Vec3 axis_point_m = Vec3::Zero();  // closest point on the capsule's segment
+  Vec3 point_m = Vec3::Zero();       // contact point: middle of the overlap along the normal
+};
+
+// The capsule is the set of points within `radius_m` of the segment a-b
+// (world coordinates). If the sphere centre lies on the axis (normal
+// undefined), the normal falls back to the world z axis.
+CapsuleGeometry sphereCapsuleGeometry(const SphereObstacle& sphere, const Vec3& a_m, const Vec3& b_m, double radius_m);
+
+// Normal force magnitude (N) for penetration δ (m) and its rate δ̇ (m/s).
+double huntCrossleyForce(const SphereObstacle& sphere, double penetration_m, double penetration_rate_m_per_s);
+
+// Elastic potential of the undamped spring, k δⁿ⁺¹/(n+1) (J).
+double huntCrossleyPotential(const SphereObstacle& sphere, double penetration_m);
+
+}  // namespace lwr

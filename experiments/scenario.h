@@ -1,0 +1,59 @@
+#pragma once
+// One simulated case: every parameter of a run, SI units, with the paper's
+// defaults written next to each field (De Luca & Ferrajoli 2008, sec. VI;
+// design.md sec. 6). The command-line/INI option of each field is named in
+// docs/options.md, the single table that drives the parser, the INI files and
+// the HDF5 attribute names.
+#include <string>
+
+#include "model/types.h"
+
+namespace lwr {
+
+struct Scenario {
+  std::string name = "run";  // HDF5 group /runs/<name>
+
+  // --- model -----------------------------------------------------------
+  std::string model_file;              // empty: the shipped model/lwr4_params.yaml
+  double rotor_inertia_scale = 1.0;    // multiplies drives.reflected_rotor_inertia
+  std::string rotor_model = "implicit";  // implicit | constrained (see model/simbody_plant.h)
+
+  // --- trajectory: straight line, trapezoidal acceleration, constant orientation
+  Vec7 q_initial_rad = (Vec7() << 0.0, 0.6, 0.0, -1.5, 0.0, 1.0, 0.0).finished();
+  Vec3 line_direction = Vec3(0.0, 1.0, 0.0);  // unit vector (normalised on load), world frame
+  double line_length_m = 0.89;
+  double motion_time_s = 0.9;
+  double rest_before_s = 0.1;
+  double rest_after_s = 0.1;
+  // Fraction of each acceleration (and deceleration) phase over which the
+  // acceleration ramps up, and again down; the middle is constant. 1/3 with no
+  // cruise gives a_max ≈ 6.6 m/s², v_max ≈ 1.98 m/s for the paper's line.
+  double ramp_fraction = 1.0 / 3.0;
+  double cruise_fraction = 0.0;  // fraction of motion_time_s at constant speed
+
+  // --- obstacle: fixed sphere, Hunt-Crossley F = k δⁿ (1 + 3/2 c δ̇), F >= 0
+  bool obstacle_enabled = true;
+  Vec3 obstacle_center_m = Vec3(0.45, 0.0, 0.75);
+  double obstacle_radius_m = 0.04;           // 8 cm diameter
+  double obstacle_stiffness_N_per_mn = 1e4;  // k, N/mⁿ
+  double obstacle_exponent = 1.0;            // n
+  double obstacle_damping_s_per_m = 0.0;     // c
+
+  // --- digital controller: Cartesian inverse dynamics, eqs. (20)-(22)
+  double control_rate_Hz = 1000.0;
+  double Kp_per_s2 = 170.0;  // all six task axes
+  double Kd_per_s = 20.0;
+  Vec7 K_V0_Nms_per_rad = (Vec7() << 25.0, 20.0, 15.0, 10.0, 7.5, 6.5, 5.0).finished();
+  bool saturation = true;  // clip τ at the model's limits (ticks counted)
+
+  // --- integration -------------------------------------------------------
+  std::string integrator = "rk-merson";  // rk-merson | rk3 | verlet | cpodes
+  double accuracy = 1e-5;                // integrator relative accuracy
+  double max_step_s = 0.0;               // 0: one control period
+  double event_localization_s = 1e-5;    // contact onset/loss located to this window
+
+  double controlPeriod() const { return 1.0 / control_rate_Hz; }
+  double duration() const { return rest_before_s + motion_time_s + rest_after_s; }
+};
+
+}  // namespace lwr

@@ -1,0 +1,237 @@
+#include "experiments/simulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include "contact/obstacle_contact.h"
+#include "experiments/trajectory.h"
+#include "model/kinematics.h"
+#include "model/simbody_plant.h"
+#include "strategies/cartesian_controller.h"
+
+namespace lwr {
+namespace {
+
+constexpr double kRunawaySpeed_rad_per_s = 100.0;  // far above any LWR joint (max 3.6 rad/s)
+
+// Everything one run shares between the controller tick and the event handlers.
+struct RunContext {
+  const Scenario& sc;
+  SimbodyPlant& plant;
+  const ObstacleContact* contact;
+  const LineTrajectory& trajectory;
+  CartesianInverseDynamics& controller;
+  Vec7 tau_max;
+  RunResult& out;
+  long last_tick = -1;
+  std::string failure;
+};
+
+// The digital controller: samples the true q, q̇ at t_k, computes τ, saturates,
+// holds it (DiscreteForces), and records row k.
+void controllerTick(RunContext& c, SimTK::State& s) {
+  const double dt = c.sc.controlPeriod();
+  const long k = std::lround(s.getTime() / dt);
+  if (k <= c.last_tick) return;  // a tick already taken (t = 0 is taken by hand)
+  c.last_tick = k;
+  c.plant.system().realize(s, SimTK::Stage::Velocity);
+  const Vec7 q = c.plant.jointQ(s), qd = c.plant.jointU(s);
+  if (!q.allFinite() || !qd.allFinite()) {
+    c.failure = "non-finite joint state at t = " + std::to_string(s.getTime()) + " s";
+    return;
+  }
+  if (qd.cwiseAbs().maxCoeff() > kRunawaySpeed_rad_per_s) {
+    c.failure = "runaway joint speed at t = " + std::to_string(s.getTime()) + " s";
+    return;
+  }
+  const CartesianReference ref = c.trajectory.at(s.getTime());
+  const TaskReference task{ref.p_m, ref.pd_m_per_s, ref.pdd_m_per_s2};
+  const Vec7 tau0 = -c.sc.K_V0_Nms_per_rad.cwiseProduct(qd);  // eq. (24), no collision reaction yet
+  const Vec7 tau_cmd = c.controller.torque(q, qd, task, tau0);
+  const Vec7 tau = c.sc.saturation ? Vec7(tau_cmd.cwiseMax(-c.tau_max).cwiseMin(c.tau_max)) : tau_cmd;
+
+  ContactSnapshot snap;
+  Vec7 tau_ext = Vec7::Zero();
+  if (c.contact) {
+    snap = c.contact->evaluate(s);
+    tau_ext = c.contact->jointTorques(s, snap);
+  }
+  c.plant.setJointTorques(s, tau);  // after reading the state: invalidates Dynamics only
+
+  RunResult& o = c.out;
+  o.t.push_back(k * dt);
+  o.q.push_back(q);
+  o.qd.push_back(qd);
+  o.tau.push_back(tau);
+  o.tau_cmd.push_back(tau_cmd);
+  o.tau_ext.push_back(tau_ext);
+  o.r.push_back(Vec7::Zero());
+  o.CD.push_back(0.0);
+  o.r_CD.push_back(0.0);
+  o.x.push_back(c.controller.x());
+  o.x_d.push_back(c.controller.xDesired());
+  o.e_pos.push_back(c.controller.error().head<3>());
+  o.e_ori.push_back(c.controller.error().tail<3>());
+  std::array<Vec3, kNumJoints> force{}, point{};
+  Vec7 pen = Vec7::Zero(), pen_rate = Vec7::Zero(), speed = Vec7::Zero();
+  for (int j = 0; j < kNumJoints; ++j) {
+    const LinkContact& lc = snap.links[j];
+    force[j] = lc.force_N;
+    point[j] = lc.point_m;
+    pen[j] = lc.penetration_m;
+    pen_rate[j] = lc.penetration_rate_m_per_s;
+    speed[j] = lc.active ? lc.point_velocity_m_per_s.norm() : 0.0;
+  }
+  o.contact_force.push_back(force);
+  o.contact_point.push_back(point);
+  o.penetration.push_back(pen);
+  o.penetration_rate.push_back(pen_rate);
+  o.contact_point_speed.push_back(speed);
+  o.contact_force_total.push_back(snap.total_force_N);
+  o.contact_link.push_back(snap.strongest_link + 1);
+  o.mode.push_back(0);
+}
+
+class ControllerHandler : public SimTK::PeriodicEventHandler {
+ public:
+  explicit ControllerHandler(RunContext& c) : PeriodicEventHandler(c.sc.controlPeriod()), c_(c) {}
+  void handleEvent(SimTK::State& s, SimTK::Real, bool& terminate) const override {
+    controllerTick(c_, s);
+    if (!c_.failure.empty()) terminate = true;
+  }
+
+ private:
+  RunContext& c_;
+};
+
+// Contact onset/loss of one link: the witness is its capsule's signed gap. The
+// handler only records (it changes nothing in the State), so the integrator
+// is not restarted.
+class ContactHandler : public SimTK::TriggeredEventHandler {
+ public:
+  ContactHandler(const ObstacleContact& contact, int link, std::vector<RunEvent>& log, long& count, bool touching,
+                 double window_fraction)
+      : TriggeredEventHandler(SimTK::Stage::Position),
+        contact_(contact),
+        link_(link),
+        log_(log),
+        count_(count),
+        touching_(touching) {
+    getTriggerInfo().setTriggerOnRisingSignTransition(true);
+    getTriggerInfo().setTriggerOnFallingSignTransition(true);
+    getTriggerInfo().setRequiredLocalizationTimeWindow(window_fraction);
+  }
+  SimTK::Real getValue(const SimTK::State& s) const override { return contact_.gap(s, link_); }
+  void handleEvent(SimTK::State& s, SimTK::Real, bool&) const override {
+    touching_ = !touching_;  // the witness is ~0 here; its sign is not reliable, the toggle is
+    log_.push_back({s.getTime(), touching_ ? "contact_onset" : "contact_loss", link_ + 1, 0.0});
+    ++count_;
+  }
+
+ private:
+  const ObstacleContact& contact_;
+  int link_;
+  std::vector<RunEvent>& log_;
+  long& count_;
+  mutable bool touching_;
+};
+
+std::unique_ptr<SimTK::Integrator> makeIntegrator(const Scenario& sc, const SimTK::MultibodySystem& system) {
+  std::unique_ptr<SimTK::Integrator> integ;
+  if (sc.integrator == "rk-merson") {
+    integ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
+  } else if (sc.integrator == "rk3") {
+    integ = std::make_unique<SimTK::RungeKutta3Integrator>(system);
+  } else if (sc.integrator == "verlet") {
+    integ = std::make_unique<SimTK::VerletIntegrator>(system);
+  } else if (sc.integrator == "cpodes") {
+    integ = std::make_unique<SimTK::CPodesIntegrator>(system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
+  } else {
+    throw std::invalid_argument("integrator: unknown method '" + sc.integrator +
+                                "'; allowed: rk-merson, rk3, verlet, cpodes");
+  }
+  integ->setAccuracy(sc.accuracy);
+  // Build-notes item 6: events are seen as sign changes between steps, so the
+  // step is bounded by the control period (or less).
+  integ->setMaximumStepSize(sc.max_step_s > 0.0 ? std::min(sc.max_step_s, sc.controlPeriod()) : sc.controlPeriod());
+  return integ;
+}
+
+}  // namespace
+
+LwrParameters scaledParameters(const LwrParameters& params, const Scenario& scenario) {
+  LwrParameters p = params;
+  p.rotor_inertia_kg_m2 *= scenario.rotor_inertia_scale;
+  return p;
+}
+
+RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, const LwrParameters& controller_params,
+                      SimulationStats* stats) {
+  RunResult out;
+  out.name = sc.name;
+  const LwrParameters pp = scaledParameters(plant_params, sc);
+  const LwrParameters cp = scaledParameters(controller_params, sc);
+
+  SimbodyPlant plant(pp, sc.rotor_model == "constrained" ? RotorModel::ConstrainedBodies : RotorModel::ImplicitArmature);
+  std::unique_ptr<ObstacleContact> contact;
+  if (sc.obstacle_enabled) {
+    const SphereObstacle sphere{sc.obstacle_center_m, sc.obstacle_radius_m, sc.obstacle_stiffness_N_per_mn,
+                                sc.obstacle_exponent, sc.obstacle_damping_s_per_m};
+    contact = std::make_unique<ObstacleContact>(plant, pp, sphere);
+    plant.addBodyForceSource(contact.get());
+  }
+
+  // The reference starts at the flange pose of the initial configuration
+  // (controller's model) and keeps its orientation R_0.
+  const Model cmodel = buildModel(cp);
+  Data d;
+  forwardKinematics(cmodel, d, sc.q_initial_rad);
+  const Pose start = flangePose(cmodel, d);
+  const LineTrajectory trajectory(start.p, sc.line_direction, makeProfile(sc), sc.rest_before_s);
+  CartesianInverseDynamics controller(cmodel, start.R, sc.Kp_per_s2, sc.Kd_per_s);
+
+  RunContext ctx{sc, plant, contact.get(), trajectory, controller, pp.tau_max_Nm, out, -1, ""};
+  plant.system().addEventHandler(new ControllerHandler(ctx));
+  long contact_events = 0;
+  // Localisation window = accuracy × time scale × fraction (build-notes item 6).
+  const double window_fraction =
+      std::min(1.0, sc.event_localization_s / (sc.accuracy * plant.system().getDefaultTimeScale()));
+
+  SimTK::State s = plant.initialize();
+  plant.setJointState(s, sc.q_initial_rad, Vec7::Zero());
+  plant.system().realize(s, SimTK::Stage::Position);
+  if (contact) {
+    for (int k = 0; k < kNumJoints; ++k)
+      plant.system().addEventHandler(
+          new ContactHandler(*contact, k, out.events, contact_events, contact->gap(s, k) < 0.0, window_fraction));
+    // Adding handlers changes the topology: realize it again and restore the state.
+    SimTK::State s2 = plant.system().realizeTopology();
+    plant.setJointState(s2, sc.q_initial_rad, Vec7::Zero());
+    s = s2;
+  }
+  controllerTick(ctx, s);  // tick 0
+
+  std::unique_ptr<SimTK::Integrator> integ = makeIntegrator(sc, plant.system());
+  SimTK::TimeStepper ts(plant.system(), *integ);
+  ts.setReportAllSignificantStates(false);
+  try {
+    ts.initialize(s);
+    ts.stepTo(sc.duration() + 0.5 * sc.controlPeriod());
+  } catch (const std::exception& e) {
+    ctx.failure = std::string("integrator: ") + e.what();
+  }
+  if (ctx.failure.empty() && integ->isSimulationOver() &&
+      integ->getTerminationReason() == SimTK::Integrator::AnUnrecoverableErrorOccurred)
+    ctx.failure = "integrator: unrecoverable error";
+  if (!ctx.failure.empty()) out.status = "failed: " + ctx.failure;
+  if (stats) {
+    stats->steps = integ->getNumStepsTaken();
+    stats->realizations = integ->getNumRealizations();
+    stats->contact_events = contact_events;
+  }
+  return out;
+}
+
+}  // namespace lwr
