@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(lwr_collision VERSION 0.1.0 LANGUAGES CXX)
+project(lwr_collision VERSION 0.1.0 LANGUAGES C CXX)
 
 # Reproduction of De Luca & Ferrajoli, "Exploiting Robot Redundancy in Collision
 # Detection and Reaction" (IROS 2008). See README.md and ../shared/design.md.
@@ -44,6 +44,10 @@ add_dependencies(lwr_version lwr_version_header)
 set(LWR_DEFAULT_MODEL_FILE ${CMAKE_SOURCE_DIR}/model/lwr4_params.yaml)
 
 add_subdirectory(model)
+add_subdirectory(contact)
+add_subdirectory(strategies)
+add_subdirectory(analysis)
+add_subdirectory(experiments)
 add_subdirectory(apps)
 
 enable_testing()

@@ -21,6 +21,9 @@ struct Scenario {
   // --- trajectory: straight line, trapezoidal acceleration, constant orientation
   Vec7 q_initial_rad = (Vec7() << 0.0, 0.6, 0.0, -1.5, 0.0, 1.0, 0.0).finished();
   Vec3 line_direction = Vec3(0.0, 1.0, 0.0);  // unit vector (normalised on load), world frame
+  // The line starts at the flange position of q_initial plus this offset, so
+  // a non-zero offset is an initial task error e(0) (m, world frame).
+  Vec3 start_offset_m = Vec3::Zero();
   double line_length_m = 0.89;
   double motion_time_s = 0.9;
   double rest_before_s = 0.1;

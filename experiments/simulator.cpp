@@ -189,7 +189,7 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
   Data d;
   forwardKinematics(cmodel, d, sc.q_initial_rad);
   const Pose start = flangePose(cmodel, d);
-  const LineTrajectory trajectory(start.p, sc.line_direction, makeProfile(sc), sc.rest_before_s);
+  const LineTrajectory trajectory(start.p + sc.start_offset_m, sc.line_direction, makeProfile(sc), sc.rest_before_s);
   CartesianInverseDynamics controller(cmodel, start.R, sc.Kp_per_s2, sc.Kd_per_s);
 
   RunContext ctx{sc, plant, contact.get(), trajectory, controller, pp.tau_max_Nm, out, -1, ""};

@@ -19,6 +19,12 @@ const Mat6x7& flangeJacobianGivenKinematics(const Model& model, Data& data) {
   return data.J;
 }
 
+Mat3x7 linkPointJacobian(const Data& data, int k, const Vec3& p_world) {
+  Mat3x7 J = Mat3x7::Zero();
+  for (int i = 0; i <= k; ++i) J.col(i) = data.oMj[i].R.col(2).cross(p_world - data.oMj[i].p);
+  return J;
+}
+
 Vec6 flangeJacobianDotTimesVelocity(const Model& model, Data& data, const Vec7& q, const Vec7& qd) {
   forwardKinematics(model, data, q);
   spatial::Motion v_parent, a_parent;  // the base is at rest

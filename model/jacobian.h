@@ -14,6 +14,11 @@ const Mat6x7& flangeJacobian(const Model& model, Data& data, const Vec7& q);
 // angular acceleration of the flange when q̈ = 0. Also runs forwardKinematics.
 Vec6 flangeJacobianDotTimesVelocity(const Model& model, Data& data, const Vec7& q, const Vec7& qd);
 
+// Linear Jacobian of a point p (world) fixed on link k (0-based): column i is
+// z_i × (p − o_i) for joints i <= k, zero beyond. Needs forwardKinematics.
+// J_pᵀ F is the joint torque of a force F applied at p (eq. (4)).
+Mat3x7 linkPointJacobian(const Data& data, int k, const Vec3& p_world);
+
 // Building blocks for computeAllTerms: the Jacobian from data.oMj, and J̇q̇
 // from data.oMj, data.vel and data.acc of a forward pass with q̈ = 0 and no
 // gravity.

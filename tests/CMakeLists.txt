@@ -30,3 +30,39 @@ target_include_directories(lwr-bench-dynamics PRIVATE ${PROJECT_SOURCE_DIR} ${or
 add_executable(lwr-bench-simbody bench/bench_simbody.cpp)
 target_link_libraries(lwr-bench-simbody PRIVATE lwr_plant benchmark::benchmark lwr_warnings)
 target_include_directories(lwr-bench-simbody PRIVATE ${PROJECT_SOURCE_DIR})
+
+# experiments/
+add_executable(test_trajectory experiments/test_trajectory.cpp)
+target_link_libraries(test_trajectory PRIVATE lwr_trajectory GTest::gtest_main lwr_warnings)
+target_include_directories(test_trajectory PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(test_trajectory DISCOVERY_TIMEOUT 60)
+
+add_executable(test_hdf5_writer experiments/test_hdf5_writer.cpp)
+target_link_libraries(test_hdf5_writer PRIVATE lwr_hdf5 GTest::gtest_main lwr_warnings)
+target_include_directories(test_hdf5_writer PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(test_hdf5_writer DISCOVERY_TIMEOUT 60)
+
+add_executable(test_options experiments/test_options.cpp)
+target_link_libraries(test_options PRIVATE lwr_options GTest::gtest_main lwr_warnings)
+target_include_directories(test_options PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(test_options DISCOVERY_TIMEOUT 60)
+
+# analysis/
+add_executable(test_metrics analysis/test_metrics.cpp)
+target_link_libraries(test_metrics PRIVATE lwr_metrics GTest::gtest_main lwr_warnings)
+target_include_directories(test_metrics PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(test_metrics DISCOVERY_TIMEOUT 60)
+add_executable(sim_smoke experiments/sim_smoke.cpp)
+target_link_libraries(sim_smoke PRIVATE lwr_simulator)
+target_include_directories(sim_smoke PRIVATE ${PROJECT_SOURCE_DIR})
+
+# contact/
+add_executable(test_contact contact/test_sphere_capsule.cpp)
+target_link_libraries(test_contact PRIVATE lwr_contact GTest::gtest_main lwr_warnings)
+target_include_directories(test_contact PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(test_contact DISCOVERY_TIMEOUT 60)
+
+add_executable(test_simulator experiments/test_simulator.cpp)
+target_link_libraries(test_simulator PRIVATE lwr_simulator GTest::gtest_main lwr_warnings)
+target_include_directories(test_simulator PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(test_simulator DISCOVERY_TIMEOUT 120)

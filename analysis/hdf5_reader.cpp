@@ -1,0 +1,376 @@
+#include "analysis/hdf5_reader.h"
+
+// The HDF5 C API, as in experiments/hdf5_writer.cpp (the small Handle and
+// ErrorCapture helpers are repeated there; both are private to their file).
+#include <hdf5.h>
+
+#include <algorithm>
+#include <optional>
+#include <stdexcept>
+#include <utility>
+
+namespace lwr {
+namespace {
+
+// Owns one HDF5 identifier and closes it with the matching H5?close.
+class Handle {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  Handle(hid_t id, Closer closer, const std::string& what) : id_(id), closer_(closer) {
+    if (id_ < 0) throw std::runtime_error(what);
+  }
+  ~Handle() {
+    if (id_ >= 0) closer_(id_);
+  }
+  Handle(Handle&& other) noexcept : id_(std::exchange(other.id_, -1)), closer_(other.closer_) {}
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle& operator=(Handle&&) = delete;
+  hid_t id() const { return id_; }
+
+ private:
+  hid_t id_;
+  Closer closer_;
+};
+
+template <class T>
+T check(T status, const std::string& what) {
+  if (status < 0) throw std::runtime_error(what);
+  return status;
+}
+
+// While alive, HDF5 errors on this thread are recorded, not printed; the
+// most specific message of the first one goes into the exception.
+class ErrorCapture {
+ public:
+  ErrorCapture() {
+    H5Eget_auto2(H5E_DEFAULT, &old_func_, &old_data_);
+    H5Eset_auto2(H5E_DEFAULT, &ErrorCapture::record, this);
+  }
+  ~ErrorCapture() { H5Eset_auto2(H5E_DEFAULT, old_func_, old_data_); }
+  ErrorCapture(const ErrorCapture&) = delete;
+  ErrorCapture& operator=(const ErrorCapture&) = delete;
+  const std::string& firstError() const { return first_; }
+
+ private:
+  static herr_t record(hid_t stack, void* self) noexcept {
+    auto* capture = static_cast<ErrorCapture*>(self);
+    if (capture->first_.empty()) H5Ewalk2(stack, H5E_WALK_UPWARD, &ErrorCapture::innermost, &capture->first_);
+    return 0;
+  }
+  static herr_t innermost(unsigned n, const H5E_error2_t* err, void* out) noexcept {
+    if (n != 0 || err == nullptr) return 0;
+    try {
+      *static_cast<std::string*>(out) = std::string(err->func_name ? err->func_name : "?") + "(): " +
+                                        (err->desc ? err->desc : "unknown error");
+    } catch (...) {  // no exception may cross the C library
+    }
+    return 0;
+  }
+
+  H5E_auto2_t old_func_ = nullptr;
+  void* old_data_ = nullptr;
+  std::string first_;
+};
+
+// Opens `path` read-only, runs `body(file)` and turns any failure into one
+// std::runtime_error naming the file and `what`.
+template <class Body>
+auto withFile(const std::string& path, const std::string& what, Body body) {
+  const ErrorCapture capture;
+  try {
+    const Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "cannot open file");
+    return body(file.id());
+  } catch (const std::exception& e) {
+    std::string message = "cannot read " + what + " from '" + path + "': " + e.what();
+    if (!capture.firstError().empty()) message += " [HDF5: " + capture.firstError() + "]";
+    throw std::runtime_error(message);
+  }
+}
+
+// Names are collected first and processed outside the iteration callback:
+// no exception may cross the C library.
+herr_t collectName(const char* name, void* out) noexcept {
+  try {
+    static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+    return 0;
+  } catch (...) {
+    return -1;
+  }
+}
+
+std::vector<std::string> attributeNames(hid_t loc) {
+  std::vector<std::string> names;
+  auto op = [](hid_t, const char* name, const H5A_info_t*, void* out) noexcept { return collectName(name, out); };
+  check(H5Aiterate2(loc, H5_INDEX_NAME, H5_ITER_INC, nullptr, op, &names), "cannot list attributes");
+  return names;
+}
+
+// In creation order when the group tracks it (the writer's groups do).
+std::vector<std::string> linkNames(hid_t group) {
+  const Handle gcpl(H5Gget_create_plist(group), H5Pclose, "H5Gget_create_plist failed");
+  unsigned flags = 0;
+  check(H5Pget_link_creation_order(gcpl.id(), &flags), "H5Pget_link_creation_order failed");
+  const H5_index_t index = (flags & H5P_CRT_ORDER_INDEXED) ? H5_INDEX_CRT_ORDER : H5_INDEX_NAME;
+  std::vector<std::string> names;
+  auto op = [](hid_t, const char* name, const H5L_info_t*, void* out) noexcept { return collectName(name, out); };
+  check(H5Literate(group, index, H5_ITER_INC, nullptr, op, &names), "cannot list group members");
+  return names;
+}
+
+// A scalar string of either kind; fixed-length ones end at the first NUL
+// (NULLTERM, NULLPAD) or lose trailing blanks (SPACEPAD).
+std::string readStringAttribute(hid_t attr, hid_t file_type) {
+  if (check(H5Tis_variable_str(file_type), "H5Tis_variable_str failed") > 0) {
+    const Handle memory_type(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy failed");
+    check(H5Tset_size(memory_type.id(), H5T_VARIABLE), "H5Tset_size failed");
+    check(H5Tset_cset(memory_type.id(), H5Tget_cset(file_type)), "H5Tset_cset failed");
+    char* text = nullptr;
+    check(H5Aread(attr, memory_type.id(), &text), "cannot read string attribute");
+    std::string value = text ? text : "";
+    H5free_memory(text);
+    return value;
+  }
+  const std::size_t size = H5Tget_size(file_type);
+  std::string buffer(size, '\0');
+  check(H5Aread(attr, file_type, buffer.data()), "cannot read string attribute");
+  if (H5Tget_strpad(file_type) == H5T_STR_SPACEPAD) {
+    buffer.erase(buffer.find_last_not_of(' ') + 1);
+  } else {
+    buffer.erase(std::find(buffer.begin(), buffer.end(), '\0'), buffer.end());
+  }
+  return buffer;
+}
+
+// nullopt for kinds the writer never produces (compound, array-of-strings, ...).
+std::optional<AttributeValue> readAttribute(hid_t loc, const std::string& name) {
+  const Handle attr(H5Aopen(loc, name.c_str(), H5P_DEFAULT), H5Aclose, "cannot open attribute '" + name + "'");
+  const Handle type(H5Aget_type(attr.id()), H5Tclose, "H5Aget_type failed");
+  const Handle space(H5Aget_space(attr.id()), H5Sclose, "H5Aget_space failed");
+  const H5S_class_t shape_class = H5Sget_simple_extent_type(space.id());
+  switch (H5Tget_class(type.id())) {
+    case H5T_STRING:
+      if (shape_class != H5S_SCALAR) return std::nullopt;
+      return readStringAttribute(attr.id(), type.id());
+    case H5T_FLOAT:
+    case H5T_INTEGER: {
+      const hssize_t n = check(H5Sget_simple_extent_npoints(space.id()), "H5Sget_simple_extent_npoints failed");
+      std::vector<double> values(static_cast<std::size_t>(n));
+      if (n > 0) check(H5Aread(attr.id(), H5T_NATIVE_DOUBLE, values.data()), "cannot read attribute '" + name + "'");
+      if (shape_class == H5S_SCALAR) return values.at(0);
+      return values;
+    }
+    default:
+      return std::nullopt;
+  }
+}
+
+std::map<std::string, AttributeValue> readAttributes(hid_t loc) {
+  std::map<std::string, AttributeValue> out;
+  for (const std::string& name : attributeNames(loc)) {
+    if (auto value = readAttribute(loc, name)) out.emplace(name, std::move(*value));
+  }
+  return out;
+}
+
+H5Array readNumericDataset(hid_t ds) {
+  const Handle space(H5Dget_space(ds), H5Sclose, "H5Dget_space failed");
+  const int rank = check(H5Sget_simple_extent_ndims(space.id()), "H5Sget_simple_extent_ndims failed");
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  check(H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr), "H5Sget_simple_extent_dims failed");
+  const hssize_t n = check(H5Sget_simple_extent_npoints(space.id()), "H5Sget_simple_extent_npoints failed");
+  H5Array array;
+  array.shape.assign(dims.begin(), dims.end());
+  array.values.resize(static_cast<std::size_t>(n));
+  if (n > 0) check(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, array.values.data()), "H5Dread failed");
+  return array;
+}
+
+// One field of a compound table: numbers (converted to double) or strings.
+struct TableColumn {
+  std::string name;
+  bool is_string = false;
+  std::size_t width = 0;  // bytes in the memory row
+  std::vector<double> numbers;
+  std::vector<std::string> strings;
+};
+
+// Reads every numeric and fixed-length string field of a 1-D compound
+// dataset (other fields are skipped: HDF5 matches fields by name).
+std::vector<TableColumn> readTable(hid_t ds) {
+  const Handle file_type(H5Dget_type(ds), H5Tclose, "H5Dget_type failed");
+  if (H5Tget_class(file_type.id()) != H5T_COMPOUND) throw std::runtime_error("not a compound dataset");
+  const int members = check(H5Tget_nmembers(file_type.id()), "H5Tget_nmembers failed");
+
+  std::vector<TableColumn> columns;
+  std::vector<Handle> member_types;  // memory types, aligned with columns
+  for (int i = 0; i < members; ++i) {
+    const auto index = static_cast<unsigned>(i);
+    char* raw_name = H5Tget_member_name(file_type.id(), index);
+    if (raw_name == nullptr) throw std::runtime_error("H5Tget_member_name failed");
+    TableColumn column;
+    column.name = raw_name;
+    H5free_memory(raw_name);
+    Handle type(H5Tget_member_type(file_type.id(), index), H5Tclose, "H5Tget_member_type failed");
+    const H5T_class_t type_class = H5Tget_class(type.id());
+    if (type_class == H5T_STRING) {
+      if (check(H5Tis_variable_str(type.id()), "H5Tis_variable_str failed") > 0) {
+        throw std::runtime_error("variable-length string field '" + column.name + "' is not supported");
+      }
+      column.is_string = true;
+      column.width = H5Tget_size(type.id());
+      member_types.push_back(std::move(type));
+    } else if (type_class == H5T_FLOAT || type_class == H5T_INTEGER) {
+      column.width = sizeof(double);
+      member_types.emplace_back(H5Tcopy(H5T_NATIVE_DOUBLE), H5Tclose, "H5Tcopy failed");
+    } else {
+      continue;
+    }
+    columns.push_back(std::move(column));
+  }
+
+  std::size_t row_size = 0;
+  for (const TableColumn& c : columns) row_size += c.width;
+  const Handle memory_type(H5Tcreate(H5T_COMPOUND, std::max<std::size_t>(row_size, 1)), H5Tclose, "H5Tcreate failed");
+  std::size_t offset = 0;
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    check(H5Tinsert(memory_type.id(), columns[c].name.c_str(), offset, member_types[c].id()), "H5Tinsert failed");
+    offset += columns[c].width;
+  }
+
+  const Handle space(H5Dget_space(ds), H5Sclose, "H5Dget_space failed");
+  const auto rows = static_cast<std::size_t>(check(H5Sget_simple_extent_npoints(space.id()), "npoints failed"));
+  std::vector<char> buffer(rows * row_size);
+  if (rows > 0 && row_size > 0) {
+    check(H5Dread(ds, memory_type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()), "cannot read table");
+  }
+
+  offset = 0;
+  for (TableColumn& c : columns) {
+    for (std::size_t r = 0; r < rows; ++r) {
+      const char* field = buffer.data() + r * row_size + offset;
+      if (c.is_string) {
+        c.strings.emplace_back(field, std::find(field, field + c.width, '\0'));
+      } else {
+        double value = 0.0;
+        std::copy(field, field + sizeof(double), reinterpret_cast<char*>(&value));
+        c.numbers.push_back(value);
+      }
+    }
+    offset += c.width;
+  }
+  return columns;
+}
+
+const TableColumn& findColumn(const std::vector<TableColumn>& columns, const std::string& name, bool is_string) {
+  for (const TableColumn& c : columns) {
+    if (c.name == name && c.is_string == is_string) return c;
+  }
+  throw std::runtime_error("table has no " + std::string(is_string ? "string" : "numeric") + " field '" + name + "'");
+}
+
+std::vector<RunEvent> readEvents(hid_t ds) {
+  const std::vector<TableColumn> columns = readTable(ds);
+  const TableColumn& t = findColumn(columns, "t", false);
+  const TableColumn& kind = findColumn(columns, "kind", true);
+  const TableColumn& index = findColumn(columns, "index", false);
+  const TableColumn& value = findColumn(columns, "value", false);
+  std::vector<RunEvent> events(t.numbers.size());
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    events[i] = {t.numbers[i], kind.strings[i], static_cast<int>(index.numbers[i]), value.numbers[i]};
+  }
+  return events;
+}
+
+std::string unitOf(hid_t ds) {
+  if (check(H5Aexists(ds, "unit"), "H5Aexists failed") <= 0) return {};
+  const std::optional<AttributeValue> unit = readAttribute(ds, "unit");
+  const auto* text = unit ? std::get_if<std::string>(&*unit) : nullptr;
+  return text ? *text : std::string();
+}
+
+void readGroupMember(hid_t group, const std::string& name, H5RunData& run) {
+  const Handle object(H5Oopen(group, name.c_str(), H5P_DEFAULT), H5Oclose, "cannot open '" + name + "'");
+  if (H5Iget_type(object.id()) != H5I_DATASET) return;
+  const Handle type(H5Dget_type(object.id()), H5Tclose, "H5Dget_type failed");
+  const H5T_class_t type_class = H5Tget_class(type.id());
+  if (name == "events" && type_class == H5T_COMPOUND) {
+    run.events = readEvents(object.id());
+  } else if (type_class == H5T_FLOAT || type_class == H5T_INTEGER) {
+    run.datasets[name] = readNumericDataset(object.id());
+    run.units[name] = unitOf(object.id());
+  }
+}
+
+}  // namespace
+
+std::vector<double> H5Summary::column(const std::string& field) const {
+  auto pick = [&](const std::vector<std::string>& names, bool metrics) -> std::optional<std::vector<double>> {
+    const auto it = std::find(names.begin(), names.end(), field);
+    if (it == names.end()) return std::nullopt;
+    const auto i = static_cast<std::size_t>(it - names.begin());
+    std::vector<double> values;
+    for (const H5SummaryRow& row : rows) values.push_back(metrics ? row.metrics.at(i) : row.parameters.at(i));
+    return values;
+  };
+  if (auto values = pick(parameter_names, false)) return *values;
+  if (auto values = pick(metric_names, true)) return *values;
+  throw std::out_of_range("/summary has no field '" + field + "'");
+}
+
+std::map<std::string, std::string> readRootAttributes(const std::string& path) {
+  return withFile(path, "root attributes", [](hid_t file) {
+    std::map<std::string, std::string> out;
+    for (auto& [name, value] : readAttributes(file)) {
+      if (auto* text = std::get_if<std::string>(&value)) out.emplace(name, std::move(*text));
+    }
+    return out;
+  });
+}
+
+std::vector<std::string> listRuns(const std::string& path) {
+  return withFile(path, "the run list", [](hid_t file) {
+    const Handle runs(H5Gopen2(file, "runs", H5P_DEFAULT), H5Gclose, "no group /runs");
+    return linkNames(runs.id());
+  });
+}
+
+H5RunData readRun(const std::string& path, const std::string& run_name) {
+  return withFile(path, "run '" + run_name + "'", [&](hid_t file) {
+    const std::string group_path = "/runs/" + run_name;
+    const Handle group(H5Gopen2(file, group_path.c_str(), H5P_DEFAULT), H5Gclose, "no group " + group_path);
+    H5RunData run;
+    run.attributes = readAttributes(group.id());
+    for (const std::string& name : linkNames(group.id())) readGroupMember(group.id(), name, run);
+    return run;
+  });
+}
+
+H5Summary readSummary(const std::string& path) {
+  return withFile(path, "/summary", [](hid_t file) {
+    const Handle ds(H5Dopen2(file, "summary", H5P_DEFAULT), H5Dclose, "no dataset /summary");
+    const std::vector<TableColumn> columns = readTable(ds.id());
+    const TableColumn& name = findColumn(columns, "name", true);
+    const TableColumn& status = findColumn(columns, "status", true);
+
+    H5Summary summary;
+    summary.rows.resize(name.strings.size());
+    for (std::size_t r = 0; r < summary.rows.size(); ++r) {
+      summary.rows[r].name = name.strings[r];
+      summary.rows[r].status = status.strings[r];
+    }
+    bool after_status = false;
+    for (const TableColumn& c : columns) {
+      if (&c == &status) after_status = true;
+      if (c.is_string) continue;
+      (after_status ? summary.metric_names : summary.parameter_names).push_back(c.name);
+      for (std::size_t r = 0; r < summary.rows.size(); ++r) {
+        auto& values = after_status ? summary.rows[r].metrics : summary.rows[r].parameters;
+        values.push_back(c.numbers[r]);
+      }
+    }
+    return summary;
+  });
+}
+
+}  // namespace lwr

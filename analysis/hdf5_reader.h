@@ -1,0 +1,61 @@
+#pragma once
+// Reads back the HDF5 files of experiments/hdf5_writer.h (design.md sec. 7):
+// root attributes, one run's attributes, datasets and events, and /summary.
+// Every function opens the file read-only, reads and closes it again; errors
+// throw std::runtime_error naming the file (and the run, when there is one).
+#include <cstddef>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "analysis/run_result.h"
+
+namespace lwr {
+
+// A numeric dataset, row-major. Integer datasets (contact_link, mode) are
+// converted to double, which is exact for int32.
+struct H5Array {
+  std::vector<std::size_t> shape;  // e.g. {N, 7}; {} for a scalar dataset
+  std::vector<double> values;      // product(shape) elements
+};
+
+struct H5RunData {
+  // Parameters, `status` and metrics: float64 scalars -> double, 1-D float64
+  // -> vector<double>, strings -> string. Integer attributes become double.
+  std::map<std::string, AttributeValue> attributes;
+  std::map<std::string, H5Array> datasets;       // every numeric dataset of the run group
+  std::map<std::string, std::string> units;      // dataset name -> its `unit` attribute
+  std::vector<RunEvent> events;                  // the `events` table, in file order
+};
+
+struct H5SummaryRow {
+  std::string name;
+  std::vector<double> parameters;  // aligned with H5Summary::parameter_names
+  std::string status;
+  std::vector<double> metrics;     // aligned with H5Summary::metric_names
+};
+
+// /summary: the float64 fields before `status` are the parameters, those
+// after it the metrics (the writer's field order).
+struct H5Summary {
+  std::vector<std::string> parameter_names;
+  std::vector<std::string> metric_names;
+  std::vector<H5SummaryRow> rows;  // one per run, file order
+
+  // The values of one parameter or metric over all rows; throws
+  // std::out_of_range for an unknown name.
+  std::vector<double> column(const std::string& field) const;
+};
+
+// The string attributes of the root group (software_version, git_commit,
+// created_utc, command_line, schema_version). Non-string ones are skipped.
+std::map<std::string, std::string> readRootAttributes(const std::string& path);
+
+// The run names under /runs, in the order they were written.
+std::vector<std::string> listRuns(const std::string& path);
+
+H5RunData readRun(const std::string& path, const std::string& run_name);
+
+H5Summary readSummary(const std::string& path);
+
+}  // namespace lwr

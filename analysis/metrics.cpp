@@ -1,0 +1,372 @@
+#include "analysis/metrics.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace lwr {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTaskPositionTolerance_m = 1e-3;             // design.md sec. 7
+constexpr double kTaskOrientationTolerance_rad = kPi / 180.0;  // 1°
+constexpr int kModeRelaxed = 2;
+constexpr int kModeAborted = 3;
+
+template <class T>
+bool hasRows(const std::vector<T>& series, std::size_t n) {
+  return series.size() == n;
+}
+
+bool allFinite(const Vec7& v) { return v.allFinite(); }
+
+// ‖v‖∞, NaN if any entry is NaN (Eigen's default maxCoeff may skip NaNs).
+double maxAbsCoeff(const Vec7& v) { return v.cwiseAbs().maxCoeff<Eigen::PropagateNaN>(); }
+
+// Max of f(k) over k < n. NaN for n = 0, and NaN as soon as one value is NaN:
+// a diverged run must not report a plausible maximum of its finite part.
+template <class F>
+double maxOverTicks(std::size_t n, F f) {
+  double m = kNaN;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double v = f(k);
+    if (std::isnan(v)) return kNaN;
+    if (k == 0 || v > m) m = v;
+  }
+  return m;
+}
+
+// t of the first tick k < n with pred(k); NaN if none.
+template <class P>
+double firstTime(const RunResult& run, std::size_t n, P pred) {
+  for (std::size_t k = 0; k < n; ++k)
+    if (pred(k)) return run.t[k];
+  return kNaN;
+}
+
+bool inContact(const Vec7& penetration) { return (penetration.array() > 0.0).any(); }
+
+unsigned penetratingMask(const Vec7& penetration) {
+  unsigned mask = 0;
+  for (int j = 0; j < kNumJoints; ++j)
+    if (penetration[j] > 0.0) mask |= 1u << j;
+  return mask;
+}
+
+// The largest |force| on a single link at one tick, and that link (0-based).
+double largestLinkForce(const std::array<Vec3, kNumJoints>& forces, int& link) {
+  double f_max = 0.0;
+  link = -1;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const double f = forces[static_cast<std::size_t>(j)].norm();
+    if (f > f_max || std::isnan(f)) {
+      f_max = f;
+      link = j;
+      if (std::isnan(f)) break;
+    }
+  }
+  return f_max;
+}
+
+// [onset, loss) tick intervals in contact, before merging.
+std::vector<ContactEpisode> rawEpisodes(const RunResult& run) {
+  std::vector<ContactEpisode> episodes;
+  const std::size_t n = run.numTicks();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!inContact(run.penetration[k])) continue;
+    ContactEpisode e;
+    e.onset_tick = k;
+    while (k < n && inContact(run.penetration[k])) ++k;
+    e.loss_tick = k;
+    episodes.push_back(e);
+  }
+  return episodes;
+}
+
+std::vector<ContactEpisode> mergeEpisodes(const RunResult& run, const std::vector<ContactEpisode>& raw,
+                                          double merge_gap_s) {
+  std::vector<ContactEpisode> merged;
+  for (const ContactEpisode& e : raw) {
+    // A raw episode that is not the last one ends before N, so t[loss] exists.
+    if (!merged.empty() && run.t[e.onset_tick] - run.t[merged.back().loss_tick] < merge_gap_s)
+      merged.back().loss_tick = e.loss_tick;
+    else
+      merged.push_back(e);
+  }
+  return merged;
+}
+
+// Peak force, its link and that link's first penetrating tick, and the links
+// involved, over the episode's ticks.
+void describeEpisode(const RunResult& run, ContactEpisode& e) {
+  const bool have_forces = hasRows(run.contact_force, run.numTicks());
+  e.peak_tick = e.onset_tick;
+  e.peak_force_N = have_forces ? 0.0 : kNaN;
+  e.links_mask = 0;
+  for (std::size_t k = e.onset_tick; k < e.loss_tick; ++k) {
+    e.links_mask |= penetratingMask(run.penetration[k]);
+    if (!have_forces) continue;
+    int link = -1;
+    const double f = largestLinkForce(run.contact_force[k], link);
+    if (link >= 0 && (f > e.peak_force_N || std::isnan(f))) {
+      e.peak_force_N = f;
+      e.peak_tick = k;
+      e.peak_link = link + 1;
+    }
+  }
+  e.peak_link_onset_tick = e.onset_tick;
+  if (e.peak_link == 0) return;
+  for (std::size_t k = e.onset_tick; k < e.loss_tick; ++k) {
+    if (run.penetration[k][e.peak_link - 1] > 0.0) {
+      e.peak_link_onset_tick = k;
+      break;
+    }
+  }
+}
+
+// The global force peak over all ticks and links.
+struct ForcePeak {
+  double force_N = kNaN;  // NaN if contact_force is missing or the run empty
+  std::size_t tick = 0;
+  int link = 0;  // 1..7, 0 when every force is 0
+};
+
+ForcePeak forcePeak(const RunResult& run) {
+  ForcePeak p;
+  const std::size_t n = run.numTicks();
+  if (n == 0 || !hasRows(run.contact_force, n)) return p;
+  p.force_N = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    int link = -1;
+    const double f = largestLinkForce(run.contact_force[k], link);
+    if (std::isnan(f)) return ForcePeak{};
+    if (f > p.force_N) {
+      p.force_N = f;
+      p.tick = k;
+      p.link = link + 1;
+    }
+  }
+  return p;
+}
+
+// The episode holding the global peak, or nullptr (no contact, or a force
+// recorded at a tick without penetration).
+const ContactEpisode* peakEpisode(const std::vector<ContactEpisode>& episodes, const ForcePeak& peak) {
+  if (peak.link == 0) return nullptr;
+  for (const ContactEpisode& e : episodes)
+    if (e.onset_tick <= peak.tick && peak.tick < e.loss_tick) return &e;
+  return nullptr;
+}
+
+double impactSpeed(const RunResult& run, const MetricsContext& ctx, const ContactEpisode* e) {
+  const auto* speed = ctx.contact_point_speed_m_per_s;
+  if (e == nullptr || e->peak_link == 0 || speed == nullptr || !hasRows(*speed, run.numTicks())) return kNaN;
+  return (*speed)[e->peak_link_onset_tick][e->peak_link - 1];
+}
+
+double impactSpeedNormal(const RunResult& run, const ContactEpisode* e) {
+  if (e == nullptr || e->peak_link == 0 || !hasRows(run.penetration_rate, run.numTicks())) return kNaN;
+  return run.penetration_rate[e->peak_link_onset_tick][e->peak_link - 1];
+}
+
+double firstContact(const RunResult& run) {
+  const std::size_t n = run.numTicks();
+  if (!hasRows(run.penetration, n)) return kNaN;
+  return firstTime(run, n, [&](std::size_t k) { return inContact(run.penetration[k]); });
+}
+
+double detectionTime(const RunResult& run, const MetricsContext& ctx) {
+  const std::size_t n = run.numTicks();
+  if (!hasRows(run.r, n) || !allFinite(ctx.r_low_Nm)) return kNaN;
+  return firstTime(run, n, [&](std::size_t k) { return (run.r[k].cwiseAbs().array() > ctx.r_low_Nm.array()).any(); });
+}
+
+double firstModeTime(const RunResult& run, int mode) {
+  const std::size_t n = run.numTicks();
+  if (!hasRows(run.mode, n)) return kNaN;
+  return firstTime(run, n, [&](std::size_t k) { return run.mode[k] == mode; });
+}
+
+double restTime(const RunResult& run, double rest_speed) {
+  const std::size_t n = run.numTicks();
+  if (n == 0 || !hasRows(run.qd, n)) return kNaN;
+  auto at_rest = [&](std::size_t k) { return maxAbsCoeff(run.qd[k]) < rest_speed; };
+  std::size_t k = n;
+  while (k > 0 && at_rest(k - 1)) --k;  // k: first tick of the final resting stretch
+  return k == n ? kNaN : run.t[k];
+}
+
+// Geodesic orientation error at every tick (see the header for the source).
+std::vector<double> orientationErrors(const RunResult& run) {
+  const std::size_t n = run.numTicks();
+  std::vector<double> angle;
+  if (hasRows(run.x, n) && hasRows(run.x_d, n)) {
+    for (std::size_t k = 0; k < n; ++k)
+      angle.push_back(geodesicAngleBetweenZYX(run.x_d[k].tail<3>(), run.x[k].tail<3>()));
+  } else if (hasRows(run.e_ori, n)) {
+    for (std::size_t k = 0; k < n; ++k) angle.push_back(geodesicAngleFromZYX(-run.e_ori[k]));
+  }
+  return angle;
+}
+
+double maxOf(const std::vector<double>& v) {
+  return maxOverTicks(v.size(), [&](std::size_t k) { return v[k]; });
+}
+double lastOf(const std::vector<double>& v) { return v.empty() ? kNaN : v.back(); }
+
+std::vector<double> positionErrors(const RunResult& run) {
+  std::vector<double> err;
+  if (!hasRows(run.e_pos, run.numTicks())) return err;
+  for (const Vec3& e : run.e_pos) err.push_back(e.norm());
+  return err;
+}
+
+double maxAbs(const RunResult& run, const std::vector<Vec7>& series) {
+  if (!hasRows(series, run.numTicks())) return kNaN;
+  return maxOverTicks(series.size(), [&](std::size_t k) { return maxAbsCoeff(series[k]); });
+}
+
+double saturatedTicks(const RunResult& run, const MetricsContext& ctx) {
+  if (!hasRows(run.tau_cmd, run.numTicks()) || !allFinite(ctx.tau_max_Nm)) return kNaN;
+  const auto count = std::count_if(run.tau_cmd.begin(), run.tau_cmd.end(), [&](const Vec7& tau) {
+    return (tau.cwiseAbs().array() > ctx.tau_max_Nm.array()).any();
+  });
+  return static_cast<double>(count);
+}
+
+double maxJointSpeedRatio(const RunResult& run, const MetricsContext& ctx) {
+  const Vec7& lim = ctx.qd_max_rad_per_s;
+  if (!hasRows(run.qd, run.numTicks()) || !allFinite(lim) || (lim.array() <= 0.0).any()) return kNaN;
+  return maxOverTicks(run.qd.size(), [&](std::size_t k) {
+    return (run.qd[k].cwiseAbs().array() / lim.array()).maxCoeff<Eigen::PropagateNaN>();
+  });
+}
+
+// q_j / q_max_j on the positive side, q_j / q_min_j on the negative side.
+double positionRatio(const Vec7& q, const MetricsContext& ctx) {
+  double m = 0.0;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const double ratio = q[j] >= 0.0 ? q[j] / ctx.q_max_rad[j] : q[j] / ctx.q_min_rad[j];
+    if (std::isnan(ratio)) return kNaN;
+    m = std::max(m, ratio);
+  }
+  return m;
+}
+
+double maxJointPositionRatio(const RunResult& run, const MetricsContext& ctx) {
+  const bool limits_ok = allFinite(ctx.q_min_rad) && allFinite(ctx.q_max_rad) &&
+                         (ctx.q_min_rad.array() < 0.0).all() && (ctx.q_max_rad.array() > 0.0).all();
+  if (!hasRows(run.q, run.numTicks()) || !limits_ok) return kNaN;
+  return maxOverTicks(run.q.size(), [&](std::size_t k) { return positionRatio(run.q[k], ctx); });
+}
+
+double taskCompleted(const RunResult& run, double final_pos_err, double final_ori_err) {
+  if (std::isnan(final_pos_err) || std::isnan(final_ori_err) || !hasRows(run.mode, run.numTicks())) return kNaN;
+  const bool aborted = std::find(run.mode.begin(), run.mode.end(), kModeAborted) != run.mode.end();
+  const bool done = final_pos_err < kTaskPositionTolerance_m && final_ori_err < kTaskOrientationTolerance_rad &&
+                    !aborted && run.status == "ok";
+  return done ? 1.0 : 0.0;
+}
+
+Eigen::Quaterniond quaternionFromZYX(const Vec3& phi) {
+  return Eigen::AngleAxisd(phi[0], Vec3::UnitZ()) * Eigen::AngleAxisd(phi[1], Vec3::UnitY()) *
+         Eigen::AngleAxisd(phi[2], Vec3::UnitX());
+}
+
+// |w| folds q and -q (the same rotation) onto the angle in [0, π].
+double quaternionAngle(const Eigen::Quaterniond& q) { return 2.0 * std::atan2(q.vec().norm(), std::abs(q.w())); }
+
+}  // namespace
+
+MetricsContext makeMetricsContext(const Vec7& qd_max_rad_per_s, const Vec7& q_min_rad, const Vec7& q_max_rad,
+                                  const Vec7& tau_max_Nm) {
+  MetricsContext ctx;
+  ctx.qd_max_rad_per_s = qd_max_rad_per_s;
+  ctx.q_min_rad = q_min_rad;
+  ctx.q_max_rad = q_max_rad;
+  ctx.tau_max_Nm = tau_max_Nm;
+  ctx.r_low_Nm = 0.01 * tau_max_Nm;
+  return ctx;
+}
+
+std::vector<ContactEpisode> contactEpisodes(const RunResult& run, double merge_gap_s) {
+  if (!hasRows(run.penetration, run.numTicks())) return {};
+  std::vector<ContactEpisode> episodes = mergeEpisodes(run, rawEpisodes(run), merge_gap_s);
+  for (ContactEpisode& e : episodes) describeEpisode(run, e);
+  return episodes;
+}
+
+unsigned linksHitMask(const RunResult& run) {
+  if (!hasRows(run.penetration, run.numTicks())) return 0;
+  unsigned mask = 0;
+  for (const Vec7& p : run.penetration) mask |= penetratingMask(p);
+  return mask;
+}
+
+std::string linksHitString(const RunResult& run) {
+  const unsigned mask = linksHitMask(run);
+  std::string s;
+  for (int j = 0; j < kNumJoints; ++j) {
+    if ((mask & (1u << j)) == 0) continue;
+    if (!s.empty()) s += ',';
+    s += std::to_string(j + 1);
+  }
+  return s;
+}
+
+double geodesicAngleFromZYX(const Vec3& phi) { return quaternionAngle(quaternionFromZYX(phi)); }
+
+double geodesicAngleBetweenZYX(const Vec3& phi_a, const Vec3& phi_b) {
+  return quaternionAngle(quaternionFromZYX(phi_a).conjugate() * quaternionFromZYX(phi_b));
+}
+
+MetricList computeMetrics(const RunResult& run, const MetricsContext& ctx) {
+  const std::size_t n = run.numTicks();
+  const std::vector<ContactEpisode> episodes = contactEpisodes(run, ctx.episode_merge_gap_s);
+  const ForcePeak peak = forcePeak(run);
+  const ContactEpisode* impact = peakEpisode(episodes, peak);
+  const bool have_penetration = hasRows(run.penetration, n);
+  const double first_contact = firstContact(run);
+  const double detection = detectionTime(run, ctx);
+  const std::vector<double> pos_err = positionErrors(run);
+  const std::vector<double> ori_err = orientationErrors(run);
+  const bool peak_found = peak.link != 0;
+
+  return {
+      {"peak_contact_force_N", peak.force_N},
+      {"impact_speed_m_per_s", impactSpeed(run, ctx, impact)},
+      {"impact_speed_normal_m_per_s", impactSpeedNormal(run, impact)},
+      {"first_contact_s", first_contact},
+      {"num_impacts", have_penetration ? static_cast<double>(episodes.size()) : kNaN},
+      {"links_hit_mask", have_penetration ? static_cast<double>(linksHitMask(run)) : kNaN},
+      {"detection_delay_s", detection - first_contact},
+      {"relax_time_s", firstModeTime(run, kModeRelaxed)},
+      {"abort_time_s", firstModeTime(run, kModeAborted)},
+      {"rest_time_s", restTime(run, ctx.rest_speed_rad_per_s)},
+      {"max_position_error_m", maxOf(pos_err)},
+      {"final_position_error_m", lastOf(pos_err)},
+      {"max_orientation_error_rad", maxOf(ori_err)},
+      {"final_orientation_error_rad", lastOf(ori_err)},
+      {"max_abs_residual_Nm", maxAbs(run, run.r)},
+      {"max_abs_torque_Nm", maxAbs(run, run.tau)},
+      {"saturated_ticks", saturatedTicks(run, ctx)},
+      {"max_joint_speed_ratio", maxJointSpeedRatio(run, ctx)},
+      {"max_joint_position_ratio", maxJointPositionRatio(run, ctx)},
+      {"task_completed", taskCompleted(run, lastOf(pos_err), lastOf(ori_err))},
+      // Extras (not in sec. 7).
+      {"detection_time_s", detection},
+      {"peak_contact_link", peak_found ? static_cast<double>(peak.link) : kNaN},
+      {"peak_contact_time_s", peak_found ? run.t[peak.tick] : kNaN},
+  };
+}
+
+double metricValue(const MetricList& metrics, const std::string& name) {
+  for (const auto& [key, value] : metrics)
+    if (key == name) return value;
+  return kNaN;
+}
+
+}  // namespace lwr

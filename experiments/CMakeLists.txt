@@ -1,0 +1,33 @@
+# Scenario, trajectory, options (docs/options.md), simulator, HDF5 writer.
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+
+# Reference trajectory (Eigen only).
+add_library(lwr_trajectory trajectory.cpp)
+target_include_directories(lwr_trajectory PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lwr_trajectory PUBLIC Eigen3::Eigen PRIVATE lwr_warnings)
+
+# HDF5 output of run results (design.md sec. 7).
+add_library(lwr_hdf5 hdf5_writer.cpp ${PROJECT_SOURCE_DIR}/analysis/hdf5_reader.cpp)
+target_include_directories(lwr_hdf5 PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lwr_hdf5 PUBLIC Eigen3::Eigen hdf5::hdf5 hdf5::hdf5_cpp lwr_version PRIVATE lwr_warnings)
+
+# Scenario options: docs/options.md is the single table (name, unit, default,
+# range) that drives the CLI, the INI files and the HDF5 attribute names.
+set(LWR_OPTIONS_TABLE ${CMAKE_CURRENT_BINARY_DIR}/generated/options_table.inc)
+add_custom_command(
+  OUTPUT ${LWR_OPTIONS_TABLE}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/cmake/gen_options.py
+          ${PROJECT_SOURCE_DIR}/docs/options.md ${LWR_OPTIONS_TABLE}
+  DEPENDS ${PROJECT_SOURCE_DIR}/docs/options.md ${PROJECT_SOURCE_DIR}/cmake/gen_options.py
+  COMMENT "Generating the option table from docs/options.md"
+  VERBATIM)
+add_library(lwr_options options.cpp ${LWR_OPTIONS_TABLE})
+target_include_directories(lwr_options PUBLIC ${PROJECT_SOURCE_DIR}
+                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(lwr_options PUBLIC Eigen3::Eigen Boost::program_options PRIVATE lwr_warnings)
+
+# One run: Simbody plant + contact + events + digital controller.
+add_library(lwr_simulator simulator.cpp inverse_kinematics.cpp)
+target_include_directories(lwr_simulator PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lwr_simulator PUBLIC lwr_contact lwr_strategies lwr_trajectory PRIVATE lwr_warnings)

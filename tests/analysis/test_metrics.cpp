@@ -1,0 +1,426 @@
+// The run metrics of design.md sec. 7 on hand-built RunResults: every series
+// starts at zero and each test writes in the few samples that define its
+// answer, so every expected number below follows from the construction.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "analysis/metrics.h"
+
+namespace lwr {
+namespace {
+
+constexpr double kDt = 1e-3;  // 1 kHz ticks, as in the paper
+constexpr double kPi = 3.14159265358979323846;
+
+// A quiet run of n ticks: at rest at q = 0, no contact, no error, tracking.
+RunResult quietRun(std::size_t n) {
+  RunResult run;
+  run.name = "synthetic";
+  for (std::size_t k = 0; k < n; ++k) run.t.push_back(static_cast<double>(k) * kDt);
+  const Vec7 z7 = Vec7::Zero();
+  run.q = run.qd = run.tau = run.tau_cmd = run.tau_ext = run.r = std::vector<Vec7>(n, z7);
+  run.CD = run.r_CD = std::vector<double>(n, 0.0);
+  run.x = run.x_d = std::vector<Vec6>(n, Vec6::Zero());
+  run.e_pos = run.e_ori = std::vector<Vec3>(n, Vec3::Zero());
+  std::array<Vec3, kNumJoints> z3;
+  z3.fill(Vec3::Zero());
+  run.contact_force = run.contact_point = std::vector<std::array<Vec3, kNumJoints>>(n, z3);
+  run.penetration = run.penetration_rate = std::vector<Vec7>(n, z7);
+  run.contact_force_total = std::vector<Vec3>(n, Vec3::Zero());
+  run.contact_link = std::vector<int>(n, 0);
+  run.mode = std::vector<int>(n, 0);
+  return run;
+}
+
+// The LWR's torque limits (design.md sec. 5), speed limits of 2 rad/s except
+// 1 rad/s on joint 4, and position limits of -2 / +2.5 rad.
+MetricsContext testContext() {
+  Vec7 tau_max;
+  tau_max << 200, 200, 100, 100, 100, 40, 40;
+  Vec7 qd_max = Vec7::Constant(2.0);
+  qd_max[3] = 1.0;
+  return makeMetricsContext(qd_max, Vec7::Constant(-2.0), Vec7::Constant(2.5), tau_max);
+}
+
+// Link j (1-based) penetrates at tick k with a normal force of f newtons.
+void touch(RunResult& run, std::size_t k, int link, double f, double depth = 1e-3) {
+  const std::size_t j = static_cast<std::size_t>(link - 1);
+  run.penetration[k][link - 1] = depth;
+  run.contact_force[k][j] = Vec3(0.6 * f, 0.0, -0.8 * f);  // |.| = f, off-axis on purpose
+}
+
+double metric(const MetricList& m, const std::string& name) {
+  const auto it = std::find_if(m.begin(), m.end(), [&](const auto& p) { return p.first == name; });
+  EXPECT_NE(it, m.end()) << "missing metric " << name;
+  return it == m.end() ? std::nan("") : it->second;
+}
+
+// --- Contact episodes -------------------------------------------------------
+
+// Pulse A: ticks 100..109, link 5 grazes from tick 100 (2 N), link 4 enters at
+// tick 101 and peaks at 30 N at tick 105. Ticks 110..112 free (3 ms).
+// Pulse B: ticks 113..119 on link 4, at most 12 N. Ticks 120..139 free (20 ms).
+// Pulse C: ticks 140..149 on link 5, at most 8 N.
+RunResult threePulseRun() {
+  RunResult run = quietRun(300);
+  for (std::size_t k = 100; k <= 109; ++k) touch(run, k, 5, 2.0);
+  for (std::size_t k = 101; k <= 109; ++k) touch(run, k, 4, 10.0);
+  touch(run, 105, 4, 30.0);
+  for (std::size_t k = 113; k <= 119; ++k) touch(run, k, 4, 12.0);
+  for (std::size_t k = 140; k <= 149; ++k) touch(run, k, 5, 8.0);
+  // Speeds at link 4's first penetrating tick (101), decoys one tick earlier.
+  run.penetration_rate[101][3] = 1.1;
+  run.penetration_rate[100][3] = 9.0;
+  return run;
+}
+
+TEST(ContactEpisodes, MergesGapsShorterThanTheMergeGap) {
+  const RunResult run = threePulseRun();
+  const std::vector<ContactEpisode> e = contactEpisodes(run, 0.005);
+  ASSERT_EQ(e.size(), 2u);  // A and B (3 ms apart) merged; C 20 ms later
+
+  EXPECT_EQ(e[0].onset_tick, 100u);
+  EXPECT_EQ(e[0].loss_tick, 120u);
+  EXPECT_EQ(e[0].peak_tick, 105u);
+  EXPECT_EQ(e[0].peak_link, 4);
+  EXPECT_NEAR(e[0].peak_force_N, 30.0, 1e-12);
+  EXPECT_EQ(e[0].peak_link_onset_tick, 101u);
+  EXPECT_EQ(e[0].links_mask, (1u << 3) | (1u << 4));
+
+  EXPECT_EQ(e[1].onset_tick, 140u);
+  EXPECT_EQ(e[1].loss_tick, 150u);
+  EXPECT_EQ(e[1].peak_link, 5);
+  EXPECT_NEAR(e[1].peak_force_N, 8.0, 1e-12);
+  EXPECT_EQ(e[1].links_mask, 1u << 4);
+}
+
+TEST(ContactEpisodes, NoMergingKeepsEveryPulse) {
+  const std::vector<ContactEpisode> e = contactEpisodes(threePulseRun(), 0.0);
+  ASSERT_EQ(e.size(), 3u);
+  EXPECT_EQ(e[0].loss_tick, 110u);
+  EXPECT_EQ(e[1].onset_tick, 113u);
+  EXPECT_EQ(e[1].peak_link, 4);
+  EXPECT_NEAR(e[1].peak_force_N, 12.0, 1e-12);
+}
+
+TEST(ContactEpisodes, ARunEndingInContactEndsItsEpisodeAtN) {
+  RunResult run = quietRun(50);
+  for (std::size_t k = 45; k < 50; ++k) touch(run, k, 7, 1.0);
+  const std::vector<ContactEpisode> e = contactEpisodes(run, 0.005);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].onset_tick, 45u);
+  EXPECT_EQ(e[0].loss_tick, 50u);
+  EXPECT_EQ(e[0].peak_link, 7);
+}
+
+TEST(LinksHit, StringAndMask) {
+  const RunResult run = threePulseRun();
+  EXPECT_EQ(linksHitString(run), "4,5");
+  EXPECT_EQ(linksHitMask(run), 24u);  // bits 3 and 4
+  EXPECT_EQ(linksHitString(quietRun(10)), "");
+  EXPECT_EQ(linksHitMask(quietRun(10)), 0u);
+}
+
+TEST(Metrics, ContactMetricsOfThreePulses) {
+  const RunResult run = threePulseRun();
+  std::vector<Vec7> speed(run.numTicks(), Vec7::Zero());
+  speed[101][3] = 2.3;
+  speed[100][3] = 9.0;  // decoy: link 4 is not yet in contact
+  speed[105][3] = 9.0;  // decoy: the peak tick is not the onset
+  MetricsContext ctx = testContext();
+  ctx.contact_point_speed_m_per_s = &speed;
+  const MetricList m = computeMetrics(run, ctx);
+
+  EXPECT_NEAR(metric(m, "peak_contact_force_N"), 30.0, 1e-12);
+  EXPECT_DOUBLE_EQ(metric(m, "impact_speed_m_per_s"), 2.3);
+  EXPECT_DOUBLE_EQ(metric(m, "impact_speed_normal_m_per_s"), 1.1);
+  EXPECT_DOUBLE_EQ(metric(m, "first_contact_s"), run.t[100]);
+  EXPECT_EQ(metric(m, "num_impacts"), 2.0);
+  EXPECT_EQ(metric(m, "links_hit_mask"), 24.0);
+  EXPECT_EQ(metric(m, "peak_contact_link"), 4.0);
+  EXPECT_DOUBLE_EQ(metric(m, "peak_contact_time_s"), run.t[105]);
+}
+
+TEST(Metrics, ImpactSpeedIsNaNWithoutThePointSpeedSeries) {
+  const MetricList m = computeMetrics(threePulseRun(), testContext());
+  EXPECT_TRUE(std::isnan(metric(m, "impact_speed_m_per_s")));
+  EXPECT_DOUBLE_EQ(metric(m, "impact_speed_normal_m_per_s"), 1.1);
+}
+
+TEST(Metrics, NoContact) {
+  const MetricList m = computeMetrics(quietRun(100), testContext());
+  EXPECT_EQ(metric(m, "peak_contact_force_N"), 0.0);
+  EXPECT_TRUE(std::isnan(metric(m, "impact_speed_normal_m_per_s")));
+  EXPECT_TRUE(std::isnan(metric(m, "first_contact_s")));
+  EXPECT_EQ(metric(m, "num_impacts"), 0.0);
+  EXPECT_EQ(metric(m, "links_hit_mask"), 0.0);
+  EXPECT_TRUE(std::isnan(metric(m, "detection_delay_s")));
+  EXPECT_TRUE(std::isnan(metric(m, "peak_contact_link")));
+}
+
+// --- Detection, modes, rest ---------------------------------------------------
+
+TEST(Metrics, DetectionDelayIsFirstThresholdCrossingMinusFirstContact) {
+  RunResult run = quietRun(300);
+  touch(run, 200, 4, 5.0);
+  // r_low = 1 % of τ_max: 1 N·m on joint 3. 0.9 is below, 1.5 above.
+  run.r[203][2] = 0.9;
+  run.r[205][2] = -1.5;
+  run.r[250][0] = 7.5;  // far above r_low,1 = 2, and the largest |r|
+  const MetricList m = computeMetrics(run, testContext());
+  EXPECT_DOUBLE_EQ(metric(m, "detection_time_s"), run.t[205]);
+  EXPECT_DOUBLE_EQ(metric(m, "detection_delay_s"), run.t[205] - run.t[200]);
+  EXPECT_EQ(metric(m, "max_abs_residual_Nm"), 7.5);
+}
+
+TEST(Metrics, FalseAlarmGivesANegativeDelay) {
+  RunResult run = quietRun(300);
+  run.r[50][6] = 0.5;  // r_low,7 = 0.4
+  touch(run, 200, 4, 5.0);
+  const MetricList m = computeMetrics(run, testContext());
+  EXPECT_DOUBLE_EQ(metric(m, "detection_delay_s"), run.t[50] - run.t[200]);
+}
+
+TEST(Metrics, RelaxAndAbortTimesAreFirstTicksInThoseModes) {
+  RunResult run = quietRun(100);
+  run.mode[30] = 1;
+  run.mode[40] = run.mode[41] = 2;
+  run.mode[42] = 1;
+  run.mode[43] = 2;
+  std::fill(run.mode.begin() + 60, run.mode.end(), 3);
+  const MetricList m = computeMetrics(run, testContext());
+  EXPECT_DOUBLE_EQ(metric(m, "relax_time_s"), run.t[40]);
+  EXPECT_DOUBLE_EQ(metric(m, "abort_time_s"), run.t[60]);
+}
+
+TEST(Metrics, NoRelaxNoAbort) {
+  const MetricList m = computeMetrics(quietRun(100), testContext());
+  EXPECT_TRUE(std::isnan(metric(m, "relax_time_s")));
+  EXPECT_TRUE(std::isnan(metric(m, "abort_time_s")));
+}
+
+TEST(Metrics, RestTimeStartsTheFinalStretchBelowTheRestSpeed) {
+  RunResult run = quietRun(100);
+  for (std::size_t k = 0; k < 80; ++k) run.qd[k][1] = 0.5;
+  for (std::size_t k = 80; k < 100; ++k) run.qd[k][1] = -0.005;
+  EXPECT_DOUBLE_EQ(metric(computeMetrics(run, testContext()), "rest_time_s"), run.t[80]);
+
+  run.qd[90][5] = 0.01;  // exactly the rest speed: not "below"
+  EXPECT_DOUBLE_EQ(metric(computeMetrics(run, testContext()), "rest_time_s"), run.t[91]);
+
+  run.qd[99][0] = -0.02;  // moving at the end: never at rest
+  EXPECT_TRUE(std::isnan(metric(computeMetrics(run, testContext()), "rest_time_s")));
+}
+
+TEST(Metrics, RestTimeOfARunThatNeverMovesIsItsStart) {
+  const RunResult run = quietRun(10);
+  EXPECT_DOUBLE_EQ(metric(computeMetrics(run, testContext()), "rest_time_s"), run.t[0]);
+}
+
+// --- Torques and limits -------------------------------------------------------
+
+TEST(Metrics, SaturatedTicksCountCommandsAboveTheLimit) {
+  RunResult run = quietRun(100);
+  run.tau_cmd[10][5] = 45.0;  // τ_max,6 = 40
+  run.tau_cmd[11][5] = -41.0;
+  run.tau_cmd[20][0] = -250.0;  // τ_max,1 = 200 ...
+  run.tau_cmd[20][6] = 50.0;    // ... two joints, one tick
+  run.tau_cmd[30][2] = 100.0;   // exactly at τ_max,3: not saturated
+  run.tau[20][0] = -200.0;
+  run.tau[25][3] = 150.0;  // the applied torque is not checked against limits
+  const MetricList m = computeMetrics(run, testContext());
+  EXPECT_EQ(metric(m, "saturated_ticks"), 3.0);
+  EXPECT_EQ(metric(m, "max_abs_torque_Nm"), 200.0);
+}
+
+TEST(Metrics, JointSpeedAndPositionRatios) {
+  RunResult run = quietRun(100);
+  run.qd[30][3] = -1.5;  // q̇_max,4 = 1: ratio 1.5
+  run.qd[40][0] = 2.0;   // q̇_max,1 = 2: ratio 1
+  run.q[10][1] = -1.8;   // q_min = -2: ratio 0.9
+  run.q[11][1] = 2.0;    // q_max = 2.5: ratio 0.8
+  const MetricList m = computeMetrics(run, testContext());
+  EXPECT_DOUBLE_EQ(metric(m, "max_joint_speed_ratio"), 1.5);
+  EXPECT_DOUBLE_EQ(metric(m, "max_joint_position_ratio"), 0.9);
+}
+
+TEST(Metrics, LimitsLeftUnsetGiveNaN) {
+  RunResult run = quietRun(10);
+  const MetricList m = computeMetrics(run, MetricsContext{});
+  EXPECT_TRUE(std::isnan(metric(m, "saturated_ticks")));
+  EXPECT_TRUE(std::isnan(metric(m, "max_joint_speed_ratio")));
+  EXPECT_TRUE(std::isnan(metric(m, "max_joint_position_ratio")));
+  EXPECT_TRUE(std::isnan(metric(m, "detection_time_s")));
+}
+
+// --- Orientation: geodesic angle ---------------------------------------------
+
+TEST(GeodesicAngle, SingleAxisRotations) {
+  EXPECT_DOUBLE_EQ(geodesicAngleFromZYX(Vec3(0.4, 0.0, 0.0)), 0.4);
+  EXPECT_NEAR(geodesicAngleFromZYX(Vec3(0.0, -0.7, 0.0)), 0.7, 1e-15);
+  EXPECT_NEAR(geodesicAngleFromZYX(Vec3(0.0, 0.0, -2.5)), 2.5, 1e-15);
+  EXPECT_NEAR(geodesicAngleFromZYX(Vec3(2.0 * kPi - 0.1, 0.0, 0.0)), 0.1, 1e-14);  // wraps
+  EXPECT_EQ(geodesicAngleFromZYX(Vec3::Zero()), 0.0);
+}
+
+// Rotations of known angle θ about known axes, handed over as ZYX angles
+// (Eigen's eulerAngles(2, 1, 0): R = Rz Ry Rx), must come back as θ, also
+// tiny ones (where acos of the trace would lose half the digits) and ones
+// near π.
+TEST(GeodesicAngle, KnownAngleAxisRotations) {
+  const std::vector<Vec3> axes = {Vec3(1, 2, 3).normalized(), Vec3(-0.3, 0.1, 0.9).normalized(),
+                                  Vec3(0, 1, 1).normalized()};
+  const std::vector<double> angles = {1e-7, 1e-3, 0.3, 1.2, 2.9, kPi - 1e-5};
+  for (const Vec3& axis : axes) {
+    for (double theta : angles) {
+      const Mat3 R = Eigen::AngleAxisd(theta, axis).toRotationMatrix();
+      const Vec3 phi = R.eulerAngles(2, 1, 0);
+      EXPECT_NEAR(geodesicAngleFromZYX(phi), theta, 1e-9 * theta + 1e-13)
+          << "theta " << theta;
+    }
+  }
+}
+
+TEST(GeodesicAngle, BetweenTwoZYXOrientations) {
+  EXPECT_NEAR(geodesicAngleBetweenZYX(Vec3(0.3, 0, 0), Vec3(0.1, 0, 0)), 0.2, 1e-15);
+  // Across the ±π wrap of φ1: 0.1 apart, not 2π - 0.1.
+  EXPECT_NEAR(geodesicAngleBetweenZYX(Vec3(kPi - 0.05, 0, 0), Vec3(-kPi + 0.05, 0, 0)), 0.1, 1e-14);
+  // R(φ_a)ᵀ R(φ_b) for a general pair: the relative rotation is 0.5 rad
+  // about a fixed axis, built on an arbitrary start.
+  const Mat3 Ra = Eigen::AngleAxisd(0.8, Vec3(1, -1, 2).normalized()).toRotationMatrix();
+  const Mat3 Rb = Ra * Eigen::AngleAxisd(0.5, Vec3(0.2, 0.9, -0.1).normalized()).toRotationMatrix();
+  EXPECT_NEAR(geodesicAngleBetweenZYX(Ra.eulerAngles(2, 1, 0), Rb.eulerAngles(2, 1, 0)), 0.5, 1e-12);
+}
+
+// x_d at φ_d = 0: a 0.2 rad tilt about y at tick 30, 0.001 rad about z at the end.
+RunResult orientationRun() {
+  RunResult run = quietRun(100);
+  run.x[30].tail<3>() = Vec3(0.0, 0.2, 0.0);
+  run.x[99].tail<3>() = Vec3(0.001, 0.0, 0.0);
+  for (std::size_t k = 0; k < run.numTicks(); ++k) run.e_ori[k] = run.x_d[k].tail<3>() - run.x[k].tail<3>();
+  return run;
+}
+
+TEST(Metrics, OrientationErrorsFromXAndXd) {
+  const MetricList m = computeMetrics(orientationRun(), testContext());
+  EXPECT_NEAR(metric(m, "max_orientation_error_rad"), 0.2, 1e-15);
+  EXPECT_NEAR(metric(m, "final_orientation_error_rad"), 0.001, 1e-15);
+}
+
+TEST(Metrics, OrientationErrorsFallBackToEOri) {
+  RunResult run = orientationRun();
+  run.x.clear();
+  run.x_d.clear();
+  const MetricList m = computeMetrics(run, testContext());
+  EXPECT_NEAR(metric(m, "max_orientation_error_rad"), 0.2, 1e-15);
+  EXPECT_NEAR(metric(m, "final_orientation_error_rad"), 0.001, 1e-15);
+}
+
+TEST(Metrics, OrientationErrorAgainstANonZeroDesiredOrientation) {
+  RunResult run = quietRun(10);
+  for (auto& xd : run.x_d) xd.tail<3>() = Vec3(kPi - 0.05, 0.0, 0.0);
+  for (auto& x : run.x) x.tail<3>() = Vec3(-kPi + 0.05, 0.0, 0.0);  // 0.1 rad away, across the wrap
+  const MetricList m = computeMetrics(run, testContext());
+  EXPECT_NEAR(metric(m, "max_orientation_error_rad"), 0.1, 1e-14);
+}
+
+TEST(Metrics, PositionErrors) {
+  RunResult run = quietRun(100);
+  run.e_pos[50] = Vec3(0.003, -0.004, 0.0);  // 5 mm
+  run.e_pos[99] = Vec3(0.0, 0.0, 2e-4);
+  const MetricList m = computeMetrics(run, testContext());
+  EXPECT_NEAR(metric(m, "max_position_error_m"), 0.005, 1e-15);
+  EXPECT_DOUBLE_EQ(metric(m, "final_position_error_m"), 2e-4);
+}
+
+// --- Task completion ------------------------------------------------------------
+
+// Ends 0.2 mm and 0.001 rad off, never aborted: completed.
+RunResult completedRun() {
+  RunResult run = orientationRun();
+  run.e_pos[99] = Vec3(0.0, 2e-4, 0.0);
+  return run;
+}
+
+TEST(Metrics, TaskCompleted) {
+  EXPECT_EQ(metric(computeMetrics(completedRun(), testContext()), "task_completed"), 1.0);
+}
+
+TEST(Metrics, TaskNotCompletedWhenFarFromTheGoal) {
+  RunResult run = completedRun();
+  run.e_pos[99] = Vec3(0.0, 2e-3, 0.0);  // 2 mm
+  EXPECT_EQ(metric(computeMetrics(run, testContext()), "task_completed"), 0.0);
+
+  run = completedRun();
+  run.x[99].tail<3>() = Vec3(0.0, 0.0, 0.02);  // 1.15°
+  EXPECT_EQ(metric(computeMetrics(run, testContext()), "task_completed"), 0.0);
+}
+
+TEST(Metrics, TaskNotCompletedWhenAbortedOrFailed) {
+  RunResult run = completedRun();
+  run.mode[50] = 3;
+  EXPECT_EQ(metric(computeMetrics(run, testContext()), "task_completed"), 0.0);
+
+  run = completedRun();
+  run.status = "failed: integrator";
+  EXPECT_EQ(metric(computeMetrics(run, testContext()), "task_completed"), 0.0);
+}
+
+// --- Edge cases and the contract -------------------------------------------------
+
+TEST(Metrics, EmptyRunIsNaNExceptCounts) {
+  const MetricList m = computeMetrics(RunResult{}, testContext());
+  for (const auto& [name, value] : m) {
+    if (name == "num_impacts" || name == "links_hit_mask" || name == "saturated_ticks")
+      EXPECT_EQ(value, 0.0) << name;
+    else
+      EXPECT_TRUE(std::isnan(value)) << name;
+  }
+  EXPECT_TRUE(contactEpisodes(RunResult{}, 0.005).empty());
+  EXPECT_EQ(linksHitString(RunResult{}), "");
+}
+
+TEST(Metrics, MissingSeriesGiveNaN) {
+  RunResult run = quietRun(10);
+  run.r.clear();
+  run.penetration.clear();
+  const MetricList m = computeMetrics(run, testContext());
+  EXPECT_TRUE(std::isnan(metric(m, "max_abs_residual_Nm")));
+  EXPECT_TRUE(std::isnan(metric(m, "detection_time_s")));
+  EXPECT_TRUE(std::isnan(metric(m, "num_impacts")));
+  EXPECT_TRUE(std::isnan(metric(m, "first_contact_s")));
+}
+
+TEST(Metrics, NaNInASeriesPropagatesToItsMaximum) {
+  RunResult run = quietRun(10);
+  run.tau[3][2] = std::nan("");
+  run.tau[4][2] = 50.0;
+  EXPECT_TRUE(std::isnan(metric(computeMetrics(run, testContext()), "max_abs_torque_Nm")));
+}
+
+// The names of design.md sec. 7 (a contract: the HDF5 summary and users'
+// scripts read them), all present, each once.
+TEST(Metrics, EverySection7NameIsPresentOnce) {
+  const std::vector<std::string> contract = {
+      "peak_contact_force_N",      "impact_speed_m_per_s",        "impact_speed_normal_m_per_s",
+      "first_contact_s",           "num_impacts",                 "links_hit_mask",
+      "detection_delay_s",         "relax_time_s",                "abort_time_s",
+      "rest_time_s",               "max_position_error_m",        "final_position_error_m",
+      "max_orientation_error_rad", "final_orientation_error_rad", "max_abs_residual_Nm",
+      "max_abs_torque_Nm",         "saturated_ticks",             "max_joint_speed_ratio",
+      "max_joint_position_ratio",  "task_completed"};
+  const MetricList m = computeMetrics(quietRun(5), testContext());
+  for (const std::string& name : contract) {
+    const auto count = std::count_if(m.begin(), m.end(), [&](const auto& p) { return p.first == name; });
+    EXPECT_EQ(count, 1) << name;
+  }
+  EXPECT_TRUE(std::isnan(metricValue(m, "no_such_metric")));
+  EXPECT_EQ(metricValue(m, "num_impacts"), 0.0);
+}
+
+}  // namespace
+}  // namespace lwr
