@@ -362,7 +362,12 @@ H5Summary readSummary(const std::string& path) {
     bool after_status = false;
     for (const TableColumn& c : columns) {
       if (&c == &status) after_status = true;
-      if (c.is_string) continue;
+      if (c.is_string) {
+        if (&c == &name || &c == &status) continue;
+        summary.text_metric_names.push_back(c.name);
+        for (std::size_t r = 0; r < summary.rows.size(); ++r) summary.rows[r].text_metrics.push_back(c.strings[r]);
+        continue;
+      }
       (after_status ? summary.metric_names : summary.parameter_names).push_back(c.name);
       for (std::size_t r = 0; r < summary.rows.size(); ++r) {
         auto& values = after_status ? summary.rows[r].metrics : summary.rows[r].parameters;

@@ -33,6 +33,7 @@ struct H5SummaryRow {
   std::vector<double> parameters;  // aligned with H5Summary::parameter_names
   std::string status;
   std::vector<double> metrics;     // aligned with H5Summary::metric_names
+  std::vector<std::string> text_metrics;  // aligned with H5Summary::text_metric_names
 };
 
 // /summary: the float64 fields before `status` are the parameters, those
@@ -40,6 +41,7 @@ struct H5SummaryRow {
 struct H5Summary {
   std::vector<std::string> parameter_names;
   std::vector<std::string> metric_names;
+  std::vector<std::string> text_metric_names;  // string columns after the metrics (e.g. links_hit)
   std::vector<H5SummaryRow> rows;  // one per run, file order
 
   // The values of one parameter or metric over all rows; throws

@@ -29,6 +29,7 @@ struct RunResult {
   std::string status = "ok";  // or "failed: <reason>"
   std::vector<std::pair<std::string, AttributeValue>> parameters;  // every scenario parameter, SI
   std::vector<std::pair<std::string, double>> metrics;             // NaN where not applicable
+  std::vector<std::pair<std::string, std::string>> text_metrics;   // e.g. links_hit = "4,5"
 
   // Per tick.
   std::vector<double> t;                          // s

@@ -1,3 +1,5 @@
 # Thin command-line programs (Boost.Program_options) over the libraries.
 add_executable(lwr-dynamics lwr_dynamics.cpp)
 target_link_libraries(lwr-dynamics PRIVATE lwr_model lwr_version Boost::program_options lwr_warnings)
+add_executable(lwr-sim lwr_sim.cpp)
+target_link_libraries(lwr-sim PRIVATE lwr_runner lwr_hdf5 lwr_version Boost::program_options lwr_warnings)

@@ -31,3 +31,8 @@ target_link_libraries(lwr_options PUBLIC Eigen3::Eigen Boost::program_options PR
 add_library(lwr_simulator simulator.cpp inverse_kinematics.cpp)
 target_include_directories(lwr_simulator PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_simulator PUBLIC lwr_contact lwr_strategies lwr_trajectory PRIVATE lwr_warnings)
+
+# A scenario end to end (simulate + attributes + metrics) and the paper's tests.
+add_library(lwr_runner runner.cpp)
+target_include_directories(lwr_runner PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lwr_runner PUBLIC lwr_simulator lwr_options lwr_metrics PRIVATE lwr_warnings)

@@ -319,6 +319,7 @@ void validateAttributeNames(const RunResult& run) {
   };
   for (const auto& p : run.parameters) add(p.first);
   for (const auto& m : run.metrics) add(m.first);
+  for (const auto& m : run.text_metrics) add(m.first);
 }
 
 void validateTickCounts(const RunResult& run) {
@@ -340,6 +341,7 @@ void validateTickCounts(const RunResult& run) {
       {"contact_point", run.contact_point.size()},
       {"penetration", run.penetration.size()},
       {"penetration_rate", run.penetration_rate.size()},
+      {"contact_point_speed", run.contact_point_speed.size()},
       {"contact_force_total", run.contact_force_total.size()},
       {"contact_link", run.contact_link.size()},
       {"mode", run.mode.size()},
@@ -435,6 +437,8 @@ void writeTickDatasets(hid_t g, const RunResult& run) {
                "contact point on each link (1..7), world frame");
   writeDataset(g, "penetration", {n, j}, flatten(run.penetration), "m", "penetration depth per link, 0 without contact");
   writeDataset(g, "penetration_rate", {n, j}, flatten(run.penetration_rate), "m/s", "penetration rate per link");
+  writeDataset(g, "contact_point_speed", {n, j}, flatten(run.contact_point_speed), "m/s",
+               "speed of the link's material point at its contact point (0 without contact)");
   writeDataset(g, "contact_force_total", {n, 3}, flatten(run.contact_force_total), "N",
                "sum of the contact forces on the robot, world frame");
   writeDataset(g, "contact_link", {n}, run.contact_link, "1", "link with the largest contact force, 1..7, 0 = none");
@@ -464,6 +468,7 @@ void writeRun(hid_t runs_group, const RunResult& run) {
   for (const auto& [name, value] : run.parameters) writeAttribute(g.id(), name, value);
   writeStringAttribute(g.id(), "status", run.status);
   for (const auto& [name, value] : run.metrics) writeDoubleAttribute(g.id(), name, {}, &value);
+  for (const auto& [name, value] : run.text_metrics) writeStringAttribute(g.id(), name, value);
   writeTickDatasets(g.id(), run);
   writeEvents(g.id(), run.events);
 }
@@ -503,6 +508,21 @@ void writeSummary(hid_t file, const std::vector<RunResult>& runs, const std::vec
   table.addString("status", std::move(statuses), kMinNameWidth);
   for (const std::string& m : metricUnion(runs)) {
     table.addDouble(m, column([&](const RunResult& run) { return metric(run, m); }));
+  }
+  // Text metrics (e.g. links_hit) as string columns, "" where a run lacks one.
+  std::vector<std::string> text_names;
+  for (const RunResult& run : runs)
+    for (const auto& [key, value] : run.text_metrics)
+      if (std::find(text_names.begin(), text_names.end(), key) == text_names.end()) text_names.push_back(key);
+  for (const std::string& m : text_names) {
+    std::vector<std::string> values;
+    for (const RunResult& run : runs) {
+      std::string v;
+      for (const auto& [key, value] : run.text_metrics)
+        if (key == m) v = value;
+      values.push_back(v);
+    }
+    table.addString(m, std::move(values), kMinNameWidth);
   }
   table.write(file, "summary", "one row per run: name, summary parameters, status, metrics (NaN where missing)");
 }

@@ -52,9 +52,6 @@ add_executable(test_metrics analysis/test_metrics.cpp)
 target_link_libraries(test_metrics PRIVATE lwr_metrics GTest::gtest_main lwr_warnings)
 target_include_directories(test_metrics PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(test_metrics DISCOVERY_TIMEOUT 60)
-add_executable(sim_smoke experiments/sim_smoke.cpp)
-target_link_libraries(sim_smoke PRIVATE lwr_simulator)
-target_include_directories(sim_smoke PRIVATE ${PROJECT_SOURCE_DIR})
 
 # contact/
 add_executable(test_contact contact/test_sphere_capsule.cpp)
@@ -66,3 +63,7 @@ add_executable(test_simulator experiments/test_simulator.cpp)
 target_link_libraries(test_simulator PRIVATE lwr_simulator GTest::gtest_main lwr_warnings)
 target_include_directories(test_simulator PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(test_simulator DISCOVERY_TIMEOUT 120)
+
+# lwr-sim: exit codes, no half-written file, the HDF5 file it writes.
+add_test(NAME apps.lwr_sim
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/test_lwr_sim.py $<TARGET_FILE:lwr-sim>)

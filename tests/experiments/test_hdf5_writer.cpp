@@ -84,6 +84,7 @@ void fillTicks(RunResult& run, std::size_t n, Filler& f) {
   }
   run.penetration = f.rows<Vec7>(n);
   run.penetration_rate = f.rows<Vec7>(n);
+  run.contact_point_speed = f.rows<Vec7>(n);
   run.contact_force_total = f.rows<Vec3>(n);
 }
 
@@ -109,6 +110,7 @@ RunResult makeFullRun() {
                     {"empty_list", std::vector<double>{}},
                     {"dt_s", 0.001}};
   run.metrics = {{"peak_contact_force_N", 41.5}, {"impact_speed_m_per_s", kNaN}, {"num_impacts", 2.0}};
+  run.text_metrics = {{"links_hit", "4,5"}};
   fillTicks(run, 5, f);
   plantSpecialValues(run);
   run.events = {{0.002, "contact_onset", 4, 1.25},
@@ -196,6 +198,7 @@ std::map<std::string, ExpectedDataset> expectedDatasets(const RunResult& run) {
       {"contact_point", {{n, 7, 3}, expectFlat(run.contact_point), "m"}},
       {"penetration", {{n, 7}, expectFlat(run.penetration), "m"}},
       {"penetration_rate", {{n, 7}, expectFlat(run.penetration_rate), "m/s"}},
+      {"contact_point_speed", {{n, 7}, expectFlat(run.contact_point_speed), "m/s"}},
       {"contact_force_total", {{n, 3}, expectFlat(run.contact_force_total), "N"}},
       {"contact_link", {{n}, expectFlat(run.contact_link), "1"}},
       {"mode", {{n}, expectFlat(run.mode), "1"}},
@@ -218,6 +221,7 @@ void expectRunRoundTrip(const H5RunData& data, const RunResult& run) {
   std::map<std::string, AttributeValue> expected_attributes(run.parameters.begin(), run.parameters.end());
   expected_attributes.emplace("status", run.status);
   for (const auto& [name, value] : run.metrics) expected_attributes.emplace(name, value);
+  for (const auto& [name, value] : run.text_metrics) expected_attributes.emplace(name, value);
   ASSERT_EQ(data.attributes.size(), expected_attributes.size());
   for (const auto& [name, value] : expected_attributes) {
     ASSERT_EQ(data.attributes.count(name), 1u) << name;
@@ -312,6 +316,9 @@ TEST_F(Hdf5Writer, SummaryRowsWithNaNWhereMissing) {
   EXPECT_TRUE(sameBits(s.rows[1].metrics, {0.0, kNaN, kNaN, 1.5}));
   EXPECT_TRUE(sameBits(s.column("rest_time_s"), {kNaN, 1.5}));
   EXPECT_THROW(s.column("nope"), std::out_of_range);
+  EXPECT_EQ(s.text_metric_names, std::vector<std::string>{"links_hit"});
+  EXPECT_EQ(s.rows[0].text_metrics, std::vector<std::string>{"4,5"});
+  EXPECT_EQ(s.rows[1].text_metrics, std::vector<std::string>{""});
 }
 
 TEST_F(Hdf5Writer, SummaryIsDeterministic) {

@@ -1,0 +1,135 @@
+// lwr-sim: the paper's three experiments (runs test1, test2, test3), one of
+// them (--test N), or one custom scenario (--scenario FILE), to one HDF5 file,
+// with a table of the metrics. Command line, INI config (--config) and
+// scenario options: design.md sec. 8 and docs/options.md.
+#include <boost/program_options.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "experiments/hdf5_writer.h"
+#include "experiments/options.h"
+#include "experiments/runner.h"
+#include "lwr_version.h"
+
+namespace po = boost::program_options;
+
+namespace {
+
+constexpr int kOk = 0, kRunFailed = 1, kBadInput = 2;
+
+double metric(const lwr::RunResult& r, const std::string& name) {
+  for (const auto& [k, v] : r.metrics)
+    if (k == name) return v;
+  return std::nan("");
+}
+
+std::string text(const lwr::RunResult& r, const std::string& name) {
+  for (const auto& [k, v] : r.text_metrics)
+    if (k == name) return v.empty() ? "-" : v;
+  return "-";
+}
+
+void printTable(const std::vector<lwr::RunResult>& runs) {
+  std::printf("\n%-8s %9s %9s %7s %7s %10s %10s %9s %9s %9s  %s\n", "run", "F_peak/N", "v_imp/m/s", "links",
+              "impacts", "e_pos/mm", "e_ori/deg", "relax/s", "abort/s", "rest/s", "status");
+  for (const lwr::RunResult& r : runs) {
+    std::printf("%-8s %9.1f %9.2f %7s %7.0f %10.2f %10.2f %9.3f %9.3f %9.3f  %s\n", r.name.c_str(),
+                metric(r, "peak_contact_force_N"), metric(r, "impact_speed_m_per_s"), text(r, "links_hit").c_str(),
+                metric(r, "num_impacts"), 1e3 * metric(r, "max_position_error_m"),
+                metric(r, "max_orientation_error_rad") * 180.0 / M_PI, metric(r, "relax_time_s"),
+                metric(r, "abort_time_s"), metric(r, "rest_time_s"), r.status.c_str());
+  }
+}
+
+std::string commandLine(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  po::options_description general("lwr-sim options");
+  std::string output = "results.h5", scenario_file, config_file;
+  int test = 0;
+  general.add_options()("help,h", "print this help (every scenario option with its unit, default and range)")(
+      "output,o", po::value<std::string>()->value_name("FILE.h5"),
+      "HDF5 file to write (default results.h5; written to FILE.tmp, then renamed)")(
+      "test", po::value<int>()->value_name("N"), "run only the paper's test N = 1, 2 or 3")(
+      "scenario", po::value<std::string>()->value_name("FILE"),
+      "run one custom scenario from an INI file instead of the paper's tests")(
+      "config", po::value<std::string>()->value_name("FILE"), "INI file of options (the command line wins)");
+  po::options_description all;
+  all.add(general).add(lwr::scenarioOptions());
+  try {
+    const po::variables_map vm = lwr::parseCommandLine(argc, argv, all);
+    if (vm.count("help")) {
+      std::cout << "lwr-sim " << LWR_SOFTWARE_VERSION
+                << ": De Luca & Ferrajoli (IROS 2008), collision detection and reaction of a 7R arm.\n"
+                   "Runs the paper's three tests (test1, test2, test3) unless --test or --scenario is given;\n"
+                   "every scenario option below overrides that parameter in each run. SI units; joints 1..7.\n"
+                   "Exit codes: 0 success, 1 a run failed, 2 bad input (no output file is written).\n\n"
+                << all << "\n";
+      return kOk;
+    }
+    po::variables_map merged = vm;
+    if (vm.count("config")) {
+      config_file = vm["config"].as<std::string>();
+      lwr::storeConfigFile(config_file, all, merged);
+    }
+    if (merged.count("output")) output = merged["output"].as<std::string>();
+    if (merged.count("scenario")) scenario_file = merged["scenario"].as<std::string>();
+    if (merged.count("test") && !scenario_file.empty())
+      throw lwr::OptionError("--test and --scenario exclude each other");
+    if (merged.count("test")) {
+      test = merged["test"].as<int>();
+      if (test < 1 || test > 3) throw lwr::OptionError("--test: " + std::to_string(test) + " is not allowed; allowed: 1, 2, 3");
+    }
+    std::vector<lwr::Scenario> scenarios;
+    if (!scenario_file.empty()) {
+      scenarios.push_back(lwr::loadScenarioFile(scenario_file));
+    } else {
+      scenarios = lwr::paperTests(lwr::Scenario{});
+      if (test > 0) scenarios = {scenarios[test - 1]};
+    }
+    for (lwr::Scenario& s : scenarios) {
+      const std::string name = s.name;
+      lwr::applyOptions(merged, s);
+      if (scenario_file.empty()) s.name = name;  // the paper's runs keep their names
+      lwr::validateScenario(s);
+    }
+    const std::filesystem::path out_dir = std::filesystem::absolute(output).parent_path();
+    if (!std::filesystem::is_directory(out_dir))
+      throw lwr::OptionError("--output: directory '" + out_dir.string() + "' does not exist");
+
+    std::vector<lwr::RunResult> runs;
+    for (const lwr::Scenario& s : scenarios) {
+      std::fprintf(stderr, "lwr-sim: running %s ...\n", s.name.c_str());
+      runs.push_back(lwr::runScenario(s));
+    }
+    lwr::writeRunsToHdf5(output, runs, {commandLine(argc, argv), ""}, {});
+    printTable(runs);
+    std::printf("\nwrote %s\n", output.c_str());
+    for (const lwr::RunResult& r : runs)
+      if (r.status != "ok") return kRunFailed;
+    return kOk;
+  } catch (const lwr::OptionError& e) {
+    std::cerr << "lwr-sim: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const lwr::ParameterError& e) {
+    std::cerr << "lwr-sim: --model.file: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const po::error& e) {
+    std::cerr << "lwr-sim: " << e.what() << " (see --help)\n";
+    return kBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "lwr-sim: " << e.what() << "\n";
+    return kBadInput;
+  }
+}

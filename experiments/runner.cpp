@@ -1,0 +1,34 @@
+#include "experiments/runner.h"
+
+#include "analysis/metrics.h"
+#include "experiments/options.h"
+#include "experiments/simulator.h"
+
+namespace lwr {
+
+LwrParameters loadScenarioModel(const Scenario& scenario) {
+  return loadLwrParameters(scenario.model_file.empty() ? defaultModelFile() : scenario.model_file);
+}
+
+RunResult runScenario(const Scenario& scenario) {
+  const LwrParameters params = loadScenarioModel(scenario);
+  SimulationStats stats;
+  RunResult run = simulateRun(scenario, params, params, &stats);
+  run.parameters = scenarioAttributes(scenario);
+  MetricsContext ctx = makeMetricsContext(params.qd_max_rad_per_s, params.q_min_rad, params.q_max_rad,
+                                          params.tau_max_Nm);
+  ctx.contact_point_speed_m_per_s = &run.contact_point_speed;
+  run.metrics = computeMetrics(run, ctx);
+  run.metrics.emplace_back("integrator_steps", static_cast<double>(stats.steps));
+  run.metrics.emplace_back("integrator_realizations", static_cast<double>(stats.realizations));
+  run.text_metrics.emplace_back("links_hit", linksHitString(run));
+  return run;
+}
+
+std::vector<Scenario> paperTests(const Scenario& base) {
+  std::vector<Scenario> tests(3, base);
+  for (int i = 0; i < 3; ++i) tests[i].name = "test" + std::to_string(i + 1);
+  return tests;
+}
+
+}  // namespace lwr

@@ -1,0 +1,23 @@
+#pragma once
+// A scenario run end to end: simulate, then attach the scenario's parameters
+// (HDF5 attribute names from docs/options.md) and the metrics (analysis/).
+// Also the paper's three tests (design.md sec. 6).
+#include <vector>
+
+#include "analysis/run_result.h"
+#include "experiments/scenario.h"
+#include "model/lwr_parameters.h"
+
+namespace lwr {
+
+// The plant's parameters for a scenario: model.file (or the shipped file).
+LwrParameters loadScenarioModel(const Scenario& scenario);
+
+// Simulates and fills parameters, metrics and text metrics.
+RunResult runScenario(const Scenario& scenario);
+
+// The paper's tests 1, 2, 3 (runs "test1".."test3") on top of `base`. Until
+// the collision strategies exist they differ only in their names.
+std::vector<Scenario> paperTests(const Scenario& base);
+
+}  // namespace lwr

@@ -1,0 +1,100 @@
+#!/usr/bin/python3
+"""lwr-sim: the contract of design.md sec. 8 (runs, exit codes, no half-written
+file) and the file layout of sec. 7, read with h5py (not the project's reader)."""
+import os
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+exe = sys.argv[1]
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+
+
+def run(*args, cwd):
+    return subprocess.run([exe, *args], capture_output=True, text=True, cwd=cwd)
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    out = os.path.join(tmp, "paper.h5")
+    r = run("--output", out, cwd=tmp)
+    check(r.returncode == 0, f"default run exits 0 (got {r.returncode}: {r.stderr})")
+    with h5py.File(out, "r") as f:
+        check(sorted(f["runs"].keys()) == ["test1", "test2", "test3"], f"runs: {list(f['runs'].keys())}")
+        for key in ("software_version", "git_commit", "created_utc", "command_line", "schema_version"):
+            check(key in f.attrs, f"root attribute {key}")
+        g = f["runs/test1"]
+        n = g["t"].shape[0]
+        check(n == 1101, f"1101 ticks over 1.1 s at 1 kHz (got {n})")
+        check(np.allclose(np.diff(g["t"][:]), 1e-3), "t is the tick grid")
+        for name, shape in [("q", (n, 7)), ("tau", (n, 7)), ("x", (n, 6)), ("e_pos", (n, 3)),
+                            ("contact_force", (n, 7, 3)), ("penetration", (n, 7)), ("mode", (n,)),
+                            ("contact_link", (n,))]:
+            check(g[name].shape == shape, f"{name} shape {g[name].shape} != {shape}")
+        check(g["q"].compression == "gzip" and g["q"].chunks is not None, "datasets chunked and compressed")
+        check(g.attrs["status"] == "ok", "status ok")
+        check(g.attrs["obstacle.stiffness"] == 1e4, "parameters stored as attributes, SI")
+        # Saturation: |tau| never above the paper's limits, and tau = tau_cmd where not saturated.
+        limits = np.array([200, 200, 100, 100, 100, 40, 40.0])
+        check(np.all(np.abs(g["tau"][:]) <= limits + 1e-12), "tau within the torque limits")
+        cl = g["contact_link"][:]
+        check(set(np.unique(cl)) <= set(range(0, 8)), "contact_link in 0..7")
+        check(f["summary"].shape == (3,), "summary: one row per run")
+        check("peak_contact_force_N" in f["summary"].dtype.names, "summary holds the metrics")
+        ev = g["events"][:]
+        check(len(ev) >= 2 and b"contact_onset" in set(ev["kind"]), "contact events recorded")
+    check(not os.path.exists(out + ".tmp"), "no temporary file left")
+
+    # One test, an option override.
+    out2 = os.path.join(tmp, "one.h5")
+    r = run("--test", "2", "--obstacle.enabled", "false", "-o", out2, cwd=tmp)
+    check(r.returncode == 0, f"--test 2 exits 0 ({r.stderr})")
+    with h5py.File(out2, "r") as f:
+        check(list(f["runs"].keys()) == ["test2"], "--test 2 runs test2 only")
+        check(f["runs/test2"].attrs["obstacle.enabled"] == 0.0, "override applied")
+        check(np.all(f["runs/test2/penetration"][:] == 0.0), "no obstacle, no contact")
+
+    # A custom scenario from an INI file; the command line wins over it.
+    ini = os.path.join(tmp, "scene.ini")
+    with open(ini, "w") as fh:
+        fh.write("name = mine\n[obstacle]\nradius = 0.05\nstiffness = 2e4\n")
+    out3 = os.path.join(tmp, "scene.h5")
+    r = run("--scenario", ini, "--obstacle.stiffness", "3e4", "-o", out3, cwd=tmp)
+    check(r.returncode == 0, f"--scenario exits 0 ({r.stderr})")
+    with h5py.File(out3, "r") as f:
+        a = f["runs/mine"].attrs
+        check(a["obstacle.radius"] == 0.05 and a["obstacle.stiffness"] == 3e4, "scenario file + command line")
+
+    # Bad input: exit 2, a message naming the option, no output file.
+    bad = os.path.join(tmp, "bad.h5")
+    for args, needle in [
+        (["--obstacle.stiffness", "-5"], "--obstacle.stiffness"),
+        (["--obstacle.stiffness", "nan"], "--obstacle.stiffness"),
+        (["--test", "4"], "--test"),
+        (["--frobnicate", "1"], "frobnicate"),
+        (["--obstacle.center", "1,2"], "--obstacle.center"),
+        (["--integrator", "euler"], "--integrator"),
+        (["--scenario", os.path.join(tmp, "missing.ini")], "missing.ini"),
+        (["--config", os.path.join(tmp, "missing.ini")], "missing.ini"),
+        (["--model.file", os.path.join(tmp, "none.yaml")], "none.yaml"),
+        (["--output", os.path.join(tmp, "no-such-dir", "x.h5")], "--output"),
+    ]:
+        r = run(*args, "-o", bad, cwd=tmp) if args[0] != "--output" else run(*args, cwd=tmp)
+        check(r.returncode == 2, f"{args}: exit 2 (got {r.returncode}; {r.stderr.strip()})")
+        check(needle in r.stderr, f"{args}: message names {needle!r} (got {r.stderr.strip()!r})")
+        check(not os.path.exists(bad) and not os.path.exists(bad + ".tmp"), f"{args}: no file left")
+
+    r = run("--help", cwd=tmp)
+    check(r.returncode == 0 and "obstacle.stiffness" in r.stdout and "N/m^n" in r.stdout, "--help lists options with units")
+
+if failures:
+    print("\n".join("FAIL: " + f for f in failures))
+    sys.exit(1)
+print("lwr-sim: all checks passed")
