@@ -71,7 +71,7 @@ class PlantForces : public SimTK::Force::Custom::Implementation {
 
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector_<SimTK::Vec3>&,
                  SimTK::Vector& mobilityForces) const override {
-    if (!implicit_) {
+    if (!implicit_ || B_.isZero()) {  // no armature to add: sources only
       for (const BodyForceSource* src : sources_) src->addBodyForces(s, bodyForces);
       return;
     }

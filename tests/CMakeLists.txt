@@ -28,7 +28,7 @@ add_executable(lwr-bench-dynamics bench/bench_dynamics.cpp bench/kdl_chain.cpp)
 target_link_libraries(lwr-bench-dynamics PRIVATE lwr_model benchmark::benchmark ${orocos_kdl_LIBRARIES} lwr_warnings)
 target_include_directories(lwr-bench-dynamics PRIVATE ${PROJECT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
 add_executable(lwr-bench-simbody bench/bench_simbody.cpp)
-target_link_libraries(lwr-bench-simbody PRIVATE lwr_plant benchmark::benchmark lwr_warnings)
+target_link_libraries(lwr-bench-simbody PRIVATE lwr_simulator benchmark::benchmark lwr_warnings)
 target_include_directories(lwr-bench-simbody PRIVATE ${PROJECT_SOURCE_DIR})
 
 # experiments/

@@ -14,6 +14,7 @@
 #include "model/coriolis.h"
 #include "model/crba.h"
 #include "model/gravity.h"
+#include "experiments/simulator.h"
 #include "tests/bench/ratio_reporter.h"
 
 namespace lwr::bench {
@@ -169,6 +170,38 @@ void BM_Simbody_Plant_LinkOnly(benchmark::State& st) {
   simulate(st, p, RotorModel::ConstrainedBodies);  // B = 0: no rotor bodies, no constraint
 }
 
+// The paper's scene (default scenario: line, sphere, Cartesian controller at
+// 1 kHz, events), one 1.1 s run per iteration.
+void scene(benchmark::State& st, const std::string& integrator, const std::string& rotors, double rotor_scale) {
+  Scenario sc;
+  sc.integrator = integrator;
+  sc.rotor_model = rotors;
+  sc.rotor_inertia_scale = rotor_scale;
+  SimulationStats stats;
+  std::string status;
+  for (auto _ : st) {
+    const RunResult r = simulateRun(sc, params(), params(), &stats);
+    status = r.status;
+    benchmark::DoNotOptimize(r.q.back().data());
+  }
+  st.counters["steps"] = static_cast<double>(stats.steps);
+  st.counters["realizations"] = static_cast<double>(stats.realizations);
+  st.counters["realtime_factor"] = benchmark::Counter(sc.duration() * st.iterations(), benchmark::Counter::kIsRate);
+  if (status != "ok") st.SetLabel(status);
+}
+void BM_Scene_RKMerson(benchmark::State& st) { scene(st, "rk-merson", "implicit", 1.0); }
+void BM_Scene_RK3(benchmark::State& st) { scene(st, "rk3", "implicit", 1.0); }
+void BM_Scene_Verlet(benchmark::State& st) { scene(st, "verlet", "implicit", 1.0); }
+void BM_Scene_CPodes(benchmark::State& st) { scene(st, "cpodes", "implicit", 1.0); }
+void BM_Scene_RKMerson_ConstrainedRotors(benchmark::State& st) { scene(st, "rk-merson", "constrained", 1.0); }
+void BM_Scene_RKMerson_LinkOnly(benchmark::State& st) { scene(st, "rk-merson", "implicit", 0.0); }
+BENCHMARK(BM_Scene_RKMerson)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Scene_RK3)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Scene_Verlet)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Scene_CPodes)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Scene_RKMerson_ConstrainedRotors)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Scene_RKMerson_LinkOnly)->Unit(benchmark::kMillisecond)->Iterations(3);
+
 BENCHMARK(BM_Eigen_CTqd_ON)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_Simbody_RealizePosition_CalcM)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_Simbody_RealizeVelocity_Cqd)->Unit(benchmark::kNanosecond);
@@ -193,6 +226,11 @@ int main(int argc, char** argv) {
   rep.ratio("BM_Simbody_Plant_RotorConstraint", "BM_Simbody_Plant_LinkOnly", "(cost of constrained rotors)");
   rep.ratio("BM_Simbody_Plant_ImplicitArmature", "BM_Simbody_Plant_LinkOnly", "(cost of implicit rotors)");
   rep.ratio("BM_Simbody_Plant_RotorConstraint", "BM_Simbody_Plant_ImplicitArmature", "");
+  rep.ratio("BM_Scene_RKMerson_ConstrainedRotors", "BM_Scene_RKMerson", "");
+  rep.ratio("BM_Scene_RKMerson", "BM_Scene_RKMerson_LinkOnly", "");
+  if (rep.has("BM_Scene_RKMerson"))
+    std::printf("  paper scene, RK-Merson, implicit rotors: %.2fx faster than real time (target >= 3)\n",
+                1100.0 / (rep.ns("BM_Scene_RKMerson") / 1e6));
   benchmark::Shutdown();
   return 0;
 }

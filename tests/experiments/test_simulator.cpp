@@ -7,6 +7,7 @@
 #include "experiments/simulator.h"
 // Eigen side.
 #include <cmath>
+#include <cstdio>
 
 #include "model/jacobian.h"
 #include "model/kinematics.h"
@@ -59,6 +60,7 @@ double decayDeviation(double rate_Hz) {
 TEST(Simulator, TaskErrorDecaysAsEq22Predicts) {
   const double dev1k = decayDeviation(1000.0);
   const double dev2k = decayDeviation(2000.0);
+  std::printf("deviation from eq. (22), relative to |e(0)|: 1 kHz %.3e, 2 kHz %.3e\n", dev1k, dev2k);
   EXPECT_LE(dev1k, 0.02);
   EXPECT_LE(dev2k, 0.5 * dev1k) << "1 kHz: " << dev1k << ", 2 kHz: " << dev2k;
 }
@@ -120,6 +122,43 @@ TEST_F(SceneWithContact, ContactTorqueEqualsJacobianTransposeForce) {
   EXPECT_GT(checked, 10);
 }
 
+double peakForce(const RunResult& r) {
+  double peak = 0.0;
+  for (const Vec3& f : r.contact_force_total) peak = std::max(peak, f.norm());
+  return peak;
+}
+
+// The default accuracy resolves the contact: forces agree with a run at 10×
+// tighter accuracy to 1 % of the peak, at every tick.
+TEST_F(SceneWithContact, ContactForcesConvergedAtDefaultAccuracy) {
+  Scenario tight = *scenario;
+  tight.accuracy = scenario->accuracy / 10;
+  const RunResult ref = simulateRun(tight, test::defaultParams(), test::defaultParams());
+  ASSERT_EQ(ref.numTicks(), run->numTicks());
+  const double peak = peakForce(ref);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < ref.numTicks(); ++k)
+    worst = std::max(worst, (run->contact_force_total[k] - ref.contact_force_total[k]).norm());
+  std::printf("peak %.2f N; largest force difference to the 10x tighter run %.3e N\n", peak, worst);
+  EXPECT_LE(worst, 0.01 * peak) << "peak " << peak << " N";
+  EXPECT_NEAR(peakForce(*run), peak, 0.01 * peak);
+}
+
+// Every selectable integrator runs the scene and agrees on the peak force.
+TEST_F(SceneWithContact, EveryIntegratorAgreesOnThePeakForce) {
+  const double peak = peakForce(*run);
+  for (const char* method : {"rk3", "verlet", "cpodes"}) {
+    Scenario sc = *scenario;
+    sc.integrator = method;
+    const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
+    ASSERT_EQ(r.status, "ok") << method;
+    EXPECT_NEAR(peakForce(r), peak, 0.02 * peak) << method;
+  }
+  Scenario sc = *scenario;
+  sc.integrator = "euler";
+  EXPECT_THROW(simulateRun(sc, test::defaultParams(), test::defaultParams()), std::invalid_argument);
+}
+
 // Re-integrates one control interval from the recorded row k (state and held
 // torque) with a tight integrator and bisects link j's gap on it.
 double bisectContactTime(const Scenario& sc, const RunResult& run, std::size_t k, int j) {
@@ -161,6 +200,7 @@ TEST_F(SceneWithContact, EventTimesMatchBisection) {
     const std::size_t k = static_cast<std::size_t>(std::floor(e.t_s / dt));
     ASSERT_LT(k + 1, run->numTicks());
     const double t_bisect = bisectContactTime(*scenario, *run, k, e.index - 1);
+    std::printf("%s of link %d: event %.7f s, bisection %.7f s\n", e.kind.c_str(), e.index, e.t_s, t_bisect);
     EXPECT_NEAR(e.t_s, t_bisect, 1e-5) << e.kind << " of link " << e.index;
   }
 }
@@ -216,8 +256,11 @@ double energyDrift(bool with_sphere, double* max_penetration) {
 
 TEST(PlantEnergy, ConservedWithoutAndWithAContactBounce) {
   double pen = 0.0;
-  EXPECT_LE(energyDrift(false, &pen), 1e-6);
-  EXPECT_LE(energyDrift(true, &pen), 1e-6);
+  const double free_fall = energyDrift(false, &pen), bounce = energyDrift(true, &pen);
+  std::printf("relative energy drift over 1 s: free %.2e, with bounce %.2e (max penetration %.2f mm)\n", free_fall,
+              bounce, 1e3 * pen);
+  EXPECT_LE(free_fall, 1e-6);
+  EXPECT_LE(bounce, 1e-6);
   EXPECT_GT(pen, 1e-3) << "the arm must actually hit the sphere";
 }
 
