@@ -129,7 +129,8 @@ TEST(OptionTable, AttributesAreSiAsStored) {
   EXPECT_EQ(std::get<double>(value("obstacle.stiffness")), 1e4);
   EXPECT_EQ(std::get<double>(value("obstacle.enabled")), 1.0);  // bool as 0/1
   EXPECT_EQ(std::get<std::string>(value("integrator")), "rk-merson");
-  EXPECT_EQ(std::get<std::vector<double>>(value("obstacle.center")), (std::vector<double>{0.45, 0.0, 0.75}));
+  const lwr::Vec3 c = lwr::Scenario{}.obstacle_center_m;
+  EXPECT_EQ(std::get<std::vector<double>>(value("obstacle.center")), (std::vector<double>{c.x(), c.y(), c.z()}));
   EXPECT_EQ(std::get<std::vector<double>>(value("control.K_V0")).size(), 7u);
 }
 
