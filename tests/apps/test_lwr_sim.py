@@ -72,6 +72,16 @@ with tempfile.TemporaryDirectory() as tmp:
         a = f["runs/mine"].attrs
         check(a["obstacle.radius"] == 0.05 and a["obstacle.stiffness"] == 3e4, "scenario file + command line")
 
+    # A diverging run (K_D Δt = 5 > 2: the discrete loop is unstable) stops,
+    # is marked failed in the file, and lwr-sim exits 1.
+    outd = os.path.join(tmp, "diverge.h5")
+    r = run("--test", "1", "--control.Kd", "5000", "--control.saturation", "false", "-o", outd, cwd=tmp)
+    check(r.returncode == 1, f"diverging run exits 1 (got {r.returncode})")
+    with h5py.File(outd, "r") as f:
+        st = f["runs/test1"].attrs["status"]
+        check(st.startswith("failed: "), f"status marks the failure (got {st!r})")
+        check(f["runs/test1/t"].shape[0] < 1101, "the run stopped early")
+
     # Bad input: exit 2, a message naming the option, no output file.
     bad = os.path.join(tmp, "bad.h5")
     for args, needle in [
