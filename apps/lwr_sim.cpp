@@ -91,6 +91,14 @@ int main(int argc, char** argv) {
       test = merged["test"].as<int>();
       if (test < 1 || test > 3) throw lwr::OptionError("--test: " + std::to_string(test) + " is not allowed; allowed: 1, 2, 3");
     }
+    // The thresholds are what distinguishes the paper's three tests: setting
+    // them for all three at once would make them the same experiment.
+    if (scenario_file.empty() && test == 0)
+      for (const char* name : {"monitor.r_relax", "monitor.r_abort", "strategy"})
+        if (merged.count(name))
+          throw lwr::OptionError(std::string("--") + name +
+                                 " would erase the difference between the paper's three tests; "
+                                 "use it with --test N or --scenario FILE");
     std::vector<lwr::Scenario> scenarios;
     if (!scenario_file.empty()) {
       scenarios.push_back(lwr::loadScenarioFile(scenario_file));

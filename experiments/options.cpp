@@ -129,6 +129,21 @@ const std::vector<Binding>& bindings() {
       bind("control.Kd", &Scenario::Kd_per_s),
       bind("control.K_V0", &Scenario::K_V0_Nms_per_rad),
       bind("control.saturation", &Scenario::saturation),
+      bind("strategy", &Scenario::strategy),
+      bind("observer.K_I", &Scenario::K_I_per_s),
+      bind("observer.quadrature", &Scenario::observer_quadrature),
+      bind("observer.filter", &Scenario::observer_filter),
+      bind("monitor.r_low", &Scenario::r_low_Nm),
+      bind("monitor.r_relax", &Scenario::r_relax_Nm),
+      bind("monitor.r_abort", &Scenario::r_abort_Nm),
+      bind("monitor.relax_hysteresis", &Scenario::relax_hysteresis_Nm),
+      bind("strategy.K_R0", &Scenario::K_R0),
+      bind("strategy.K_R", &Scenario::K_R),
+      bind("strategy.K_V", &Scenario::K_V_Nms_per_rad),
+      bind("strategy.K_V_reflex", &Scenario::K_V_reflex_Nms_per_rad),
+      bind("strategy.null_projector", &Scenario::null_projector),
+      bind("disturbance.torque", &Scenario::disturbance_torque_Nm),
+      bind("disturbance.start", &Scenario::disturbance_start_s),
       bind("integrator", &Scenario::integrator),
       bind("integrator.accuracy", &Scenario::accuracy),
       bind("integrator.max_step", &Scenario::max_step_s),
@@ -494,6 +509,19 @@ void validateScenario(Scenario& s) {
     throw OptionError("integrator.max_step: " + formatNumber(s.max_step_s) +
                       " s is longer than one control period (1/control.rate = " + formatNumber(period) +
                       " s); allowed: 0 (one period) or <= " + formatNumber(period) + " s");
+  // The paper's ordering of the thresholds (sec. V): r_relax > max r_low, r_abort > r_relax.
+  const double low = s.r_low_Nm.maxCoeff();
+  if (s.r_relax_Nm > 0.0 && !(s.r_relax_Nm > low))
+    throw OptionError("monitor.r_relax: " + formatNumber(s.r_relax_Nm) + " N*m; allowed: 0 (none) or > max monitor.r_low = " +
+                      formatNumber(low) + " N*m");
+  const double floor = s.r_relax_Nm > 0.0 ? s.r_relax_Nm : low;
+  if (s.r_abort_Nm > 0.0 && !(s.r_abort_Nm > floor))
+    throw OptionError("monitor.r_abort: " + formatNumber(s.r_abort_Nm) +
+                      " N*m is not above monitor.r_relax (or max monitor.r_low) = " + formatNumber(floor) +
+                      " N*m; allowed: 0 (none) or > " + formatNumber(floor) + " N*m");
+  if (s.observer_filter == "explicit" && s.K_I_per_s.maxCoeff() * period >= 2.0)
+    throw OptionError("observer.K_I: K_I/control.rate = " + formatNumber(s.K_I_per_s.maxCoeff() * period) +
+                      " makes the explicit filter unstable; allowed: < 2 (or observer.filter exact|implicit)");
 }
 
 std::vector<std::pair<std::string, AttributeValue>> scenarioAttributes(const Scenario& s) {

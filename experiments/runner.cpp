@@ -27,7 +27,16 @@ RunResult runScenario(const Scenario& scenario) {
 
 std::vector<Scenario> paperTests(const Scenario& base) {
   std::vector<Scenario> tests(3, base);
-  for (int i = 0; i < 3; ++i) tests[i].name = "test" + std::to_string(i + 1);
+  for (int i = 0; i < 3; ++i) {
+    tests[i].name = "test" + std::to_string(i + 1);
+    tests[i].strategy = "relax";  // eq. (26), sec. VI
+  }
+  tests[0].r_relax_Nm = 0.0;  // test 1: no r_relax, no r_abort
+  tests[0].r_abort_Nm = 0.0;
+  tests[1].r_relax_Nm = 3.0;  // test 2: r_relax = 3 N·m
+  tests[1].r_abort_Nm = 0.0;
+  tests[2].r_relax_Nm = 3.0;  // test 3: r_relax = 3, r_abort = 4 N·m
+  tests[2].r_abort_Nm = 4.0;
   return tests;
 }
 

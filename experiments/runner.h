@@ -16,8 +16,9 @@ LwrParameters loadScenarioModel(const Scenario& scenario);
 // Simulates and fills parameters, metrics and text metrics.
 RunResult runScenario(const Scenario& scenario);
 
-// The paper's tests 1, 2, 3 (runs "test1".."test3") on top of `base`. Until
-// the collision strategies exist they differ only in their names.
+// The paper's tests 1, 2, 3 (runs "test1".."test3", strategy relax) on top of
+// `base`: test 1 without thresholds, test 2 r_relax = 3 N·m, test 3 r_relax =
+// 3 N·m and r_abort = 4 N·m (sec. VI).
 std::vector<Scenario> paperTests(const Scenario& base);
 
 }  // namespace lwr

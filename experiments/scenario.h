@@ -52,6 +52,26 @@ struct Scenario {
   Vec7 K_V0_Nms_per_rad = (Vec7() << 25.0, 20.0, 15.0, 10.0, 7.5, 6.5, 5.0).finished();
   bool saturation = true;  // clip τ at the model's limits (ticks counted)
 
+  // --- collision detection (eqs. 7, 23, 25) and reaction (eqs. 9, 24, 26)
+  std::string strategy = "relax";  // none | reflex | nullspace | relax | stop
+  Vec7 K_I_per_s = Vec7::Constant(100.0);  // observer gain, eq. (7)
+  std::string observer_quadrature = "trapezoid";  // of β = Cᵀq̇ − g over a tick: rectangle | trapezoid
+  std::string observer_filter = "exact";          // explicit | implicit | exact
+  // Detection thresholds r_low: 1 % of the torque limits 200, 200, 100, 100, 100, 40, 40 N·m.
+  Vec7 r_low_Nm = (Vec7() << 2.0, 2.0, 1.0, 1.0, 1.0, 0.4, 0.4).finished();
+  double r_relax_Nm = 0.0;           // 0: no relaxation (paper test 1); test 2 and 3: 3 N·m
+  double r_abort_Nm = 0.0;           // 0: no abort; test 3: 4 N·m
+  double relax_hysteresis_Nm = 0.0;  // relaxed until r_CD < r_relax − band
+  Vec7 K_R0 = Vec7::Constant(50.0);  // null-space reflex gain, eq. (24)
+  Vec7 K_R = Vec7::Constant(150.0);  // abort / reflex gain, eqs. (26), (9)
+  Vec7 K_V_Nms_per_rad = (Vec7() << 50.0, 40.0, 30.0, 20.0, 15.0, 13.0, 10.0).finished();  // 2 K_V0, eq. (26)
+  Vec7 K_V_reflex_Nms_per_rad = (Vec7() << 50.0, 40.0, 30.0, 20.0, 15.0, 13.0, 10.0).finished();
+  std::string null_projector = "dynamic";  // dynamic (eq. 18) | pinv (I − J#J)
+
+  // --- an unmodelled joint torque on the plant (observer studies and tests)
+  Vec7 disturbance_torque_Nm = Vec7::Zero();
+  double disturbance_start_s = 0.0;
+
   // --- integration -------------------------------------------------------
   std::string integrator = "rk-merson";  // rk-merson | rk3 | verlet | cpodes
   double accuracy = 1e-5;                // integrator relative accuracy

@@ -9,12 +9,46 @@
 #include "experiments/trajectory.h"
 #include "model/kinematics.h"
 #include "model/simbody_plant.h"
+#include "model/all_terms.h"
 #include "strategies/cartesian_controller.h"
+#include "strategies/collision_monitor.h"
+#include "strategies/momentum_observer.h"
+#include "strategies/strategy.h"
 
 namespace lwr {
 namespace {
 
 constexpr double kRunawaySpeed_rad_per_s = 100.0;  // far above any LWR joint (max 3.6 rad/s)
+
+// An unmodelled constant joint torque from a start time on (observer studies).
+class DisturbanceTorque : public BodyForceSource {
+ public:
+  DisturbanceTorque(const SimbodyPlant& plant, const Vec7& tau, double start_s)
+      : plant_(plant), tau_(tau), start_s_(start_s) {}
+  void addBodyForces(const SimTK::State&, SimTK::Vector_<SimTK::SpatialVec>&) const override {}
+  void addMobilityForces(const SimTK::State& s, SimTK::Vector& f) const override {
+    if (s.getTime() < start_s_) return;
+    for (int k = 0; k < kNumJoints; ++k) f[plant_.link(k).getFirstUIndex(s)] += tau_[k];
+  }
+  double potentialEnergy(const SimTK::State&) const override { return 0.0; }
+
+ private:
+  const SimbodyPlant& plant_;
+  Vec7 tau_;
+  double start_s_;
+};
+
+// The controller side of one run: its model, the observer, the monitor and
+// the strategy, with its workspace (the controller sees nothing else).
+struct Controller {
+  const Model& model;
+  CartesianInverseDynamics task;
+  MomentumObserver observer;
+  CollisionMonitor monitor;
+  std::unique_ptr<Strategy> strategy;
+  Data terms;
+  Vec7 tau_applied_prev = Vec7::Zero();
+};
 
 // Everything one run shares between the controller tick and the event handlers.
 struct RunContext {
@@ -22,7 +56,7 @@ struct RunContext {
   SimbodyPlant& plant;
   const ObstacleContact* contact;
   const LineTrajectory& trajectory;
-  CartesianInverseDynamics& controller;
+  Controller& controller;
   Vec7 tau_max;
   RunResult& out;
   long last_tick = -1;
@@ -46,11 +80,18 @@ void controllerTick(RunContext& c, SimTK::State& s) {
     c.failure = "runaway joint speed at t = " + std::to_string(s.getTime()) + " s";
     return;
   }
-  const CartesianReference ref = c.trajectory.at(s.getTime());
-  const TaskReference task{ref.p_m, ref.pd_m_per_s, ref.pdd_m_per_s2};
-  const Vec7 tau0 = -c.sc.K_V0_Nms_per_rad.cwiseProduct(qd);  // eq. (24), no collision reaction yet
-  const Vec7 tau_cmd = c.controller.torque(q, qd, task, tau0);
+  const double t = k * dt;
+  const CartesianReference ref = c.trajectory.at(t);
+  Controller& ctl = c.controller;
+  computeAllTerms(ctl.model, ctl.terms, q, qd);  // one pass for observer, task and strategy
+  ctl.task.updateTask(ctl.terms, qd, {ref.p_m, ref.pd_m_per_s, ref.pdd_m_per_s2});
+  // The observer sees the torque applied over the previous tick (saturated, held), eq. (7).
+  const Vec7 r = ctl.observer.update(ctl.terms.M, ctl.terms.CTqd, ctl.terms.g, qd, ctl.tau_applied_prev);
+  ctl.monitor.update(t, r, &c.out.events);
+  const ControlInput in{t, q, qd, r, ctl.monitor, ctl.terms};
+  const Vec7 tau_cmd = ctl.strategy->torque(in);
   const Vec7 tau = c.sc.saturation ? Vec7(tau_cmd.cwiseMax(-c.tau_max).cwiseMin(c.tau_max)) : tau_cmd;
+  ctl.tau_applied_prev = tau;
 
   ContactSnapshot snap;
   Vec7 tau_ext = Vec7::Zero();
@@ -61,19 +102,19 @@ void controllerTick(RunContext& c, SimTK::State& s) {
   c.plant.setJointTorques(s, tau);  // after reading the state: invalidates Dynamics only
 
   RunResult& o = c.out;
-  o.t.push_back(k * dt);
+  o.t.push_back(t);
   o.q.push_back(q);
   o.qd.push_back(qd);
   o.tau.push_back(tau);
   o.tau_cmd.push_back(tau_cmd);
   o.tau_ext.push_back(tau_ext);
-  o.r.push_back(Vec7::Zero());
-  o.CD.push_back(0.0);
-  o.r_CD.push_back(0.0);
-  o.x.push_back(c.controller.x());
-  o.x_d.push_back(c.controller.xDesired());
-  o.e_pos.push_back(c.controller.error().head<3>());
-  o.e_ori.push_back(c.controller.error().tail<3>());
+  o.r.push_back(r);
+  o.CD.push_back(ctl.monitor.CD());
+  o.r_CD.push_back(ctl.monitor.rCD());
+  o.x.push_back(ctl.task.x());
+  o.x_d.push_back(ctl.task.xDesired());
+  o.e_pos.push_back(ctl.task.error().head<3>());
+  o.e_ori.push_back(ctl.task.error().tail<3>());
   std::array<Vec3, kNumJoints> force{}, point{};
   Vec7 pen = Vec7::Zero(), pen_rate = Vec7::Zero(), speed = Vec7::Zero();
   for (int j = 0; j < kNumJoints; ++j) {
@@ -91,7 +132,7 @@ void controllerTick(RunContext& c, SimTK::State& s) {
   o.contact_point_speed.push_back(speed);
   o.contact_force_total.push_back(snap.total_force_N);
   o.contact_link.push_back(snap.strongest_link + 1);
-  o.mode.push_back(0);
+  o.mode.push_back(static_cast<int>(ctl.strategy->mode(in)));
 }
 
 class ControllerHandler : public SimTK::PeriodicEventHandler {
@@ -182,6 +223,11 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
     contact = std::make_unique<ObstacleContact>(plant, pp, sphere);
     plant.addBodyForceSource(contact.get());
   }
+  std::unique_ptr<DisturbanceTorque> disturbance;
+  if (!sc.disturbance_torque_Nm.isZero()) {
+    disturbance = std::make_unique<DisturbanceTorque>(plant, sc.disturbance_torque_Nm, sc.disturbance_start_s);
+    plant.addBodyForceSource(disturbance.get());
+  }
 
   // The reference starts at the flange pose of the initial configuration
   // (controller's model) and keeps its orientation R_0.
@@ -190,7 +236,23 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
   forwardKinematics(cmodel, d, sc.q_initial_rad);
   const Pose start = flangePose(cmodel, d);
   const LineTrajectory trajectory(start.p + sc.start_offset_m, sc.line_direction, makeProfile(sc), sc.rest_before_s);
-  CartesianInverseDynamics controller(cmodel, start.R, sc.Kp_per_s2, sc.Kd_per_s);
+  StrategyGains gains;
+  gains.K_V0 = sc.K_V0_Nms_per_rad;
+  gains.K_R0 = sc.K_R0;
+  gains.K_R = sc.K_R;
+  gains.K_V = sc.K_V_Nms_per_rad;
+  gains.K_V_reflex = sc.K_V_reflex_Nms_per_rad;
+  gains.projector = parseNullProjector(sc.null_projector);
+  MonitorThresholds thresholds{sc.r_low_Nm, sc.r_relax_Nm, sc.r_abort_Nm, sc.relax_hysteresis_Nm};
+  Controller controller{cmodel,
+                        CartesianInverseDynamics(cmodel, start.R, sc.Kp_per_s2, sc.Kd_per_s),
+                        MomentumObserver(sc.K_I_per_s, sc.controlPeriod(), parseObserverQuadrature(sc.observer_quadrature),
+                                         parseObserverFilter(sc.observer_filter)),
+                        CollisionMonitor(thresholds),
+                        nullptr,
+                        Data(),
+                        Vec7::Zero()};
+  controller.strategy = makeStrategy(sc.strategy, controller.task, gains);
 
   RunContext ctx{sc, plant, contact.get(), trajectory, controller, pp.tau_max_Nm, out, -1, ""};
   plant.system().addEventHandler(new ControllerHandler(ctx));

@@ -72,7 +72,10 @@ class PlantForces : public SimTK::Force::Custom::Implementation {
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector_<SimTK::Vec3>&,
                  SimTK::Vector& mobilityForces) const override {
     if (!implicit_ || B_.isZero()) {  // no armature to add: sources only
-      for (const BodyForceSource* src : sources_) src->addBodyForces(s, bodyForces);
+      for (const BodyForceSource* src : sources_) {
+        src->addBodyForces(s, bodyForces);
+        src->addMobilityForces(s, mobilityForces);
+      }
       return;
     }
     // Q = τ + Jᵀ(F_gravity + F_actuation + F_sources) - C q̇.
@@ -87,6 +90,10 @@ class PlantForces : public SimTK::Force::Custom::Implementation {
     matter_.multiplyBySystemJacobianTranspose(s, F, Q);
     const SimTK::Vector& tau = actuation_.getAllMobilityForces(s);
     if (tau.size() == Q.size()) Q += tau;
+    SimTK::Vector fs(Q.size(), 0.0);
+    for (const BodyForceSource* src : sources_) src->addMobilityForces(s, fs);
+    mobilityForces += fs;
+    Q += fs;
     matter_.calcResidualForceIgnoringConstraints(s, SimTK::Vector(), SimTK::Vector_<SimTK::SpatialVec>(),
                                                  SimTK::Vector(), bias);
     Q -= bias;

@@ -36,13 +36,15 @@ namespace lwr {
 
 enum class RotorModel { ImplicitArmature, ConstrainedBodies };
 
-// A source of body forces (e.g. the contact model), evaluated by the plant's
-// force element at every dynamics realization.
+// A source of applied forces (the contact model, a disturbance), evaluated by
+// the plant's force element at every dynamics realization.
 class BodyForceSource {
  public:
   virtual ~BodyForceSource() = default;
   // Adds spatial forces (torque, force about each body origin, in Ground).
   virtual void addBodyForces(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces) const = 0;
+  // Adds generalized forces (N·m, indexed like the system's mobilities).
+  virtual void addMobilityForces(const SimTK::State&, SimTK::Vector&) const {}
   virtual double potentialEnergy(const SimTK::State& state) const = 0;
 };
 

@@ -2,7 +2,6 @@
 
 #include <Eigen/Cholesky>
 
-#include "model/all_terms.h"
 #include "model/kinematics.h"
 #include "model/task_pose.h"
 
@@ -12,33 +11,39 @@ CartesianInverseDynamics::CartesianInverseDynamics(const Model& model, const Mat
                                                    double Kd_per_s)
     : model_(model), R0_(R0), Kp_(Kp_per_s2), Kd_(Kd_per_s) {}
 
-const Vec7& CartesianInverseDynamics::torque(const Vec7& q, const Vec7& qd, const TaskReference& ref,
-                                             const Vec7& tau0) {
-  computeAllTerms(model_, data_, q, qd);
-  const Pose flange = flangePose(model_, data_);
+void CartesianInverseDynamics::updateTask(const Data& terms, const Vec7& qd, const TaskReference& ref) {
+  const Pose flange = flangePose(model_, terms);
   const Vec3 phi = eulerZYX(flange.R * R0_.transpose());
-  Mat6x7 J;
-  Vec6 Jdot_qd;
-  geometricToAnalytical(phi, data_.J, data_.Jdot_qd, qd, J, Jdot_qd);
-
+  geometricToAnalytical(phi, terms.J, terms.Jdot_qd, qd, J_, Jdot_qd_);
   x_ << flange.p, phi;
   x_d_ << ref.p_m, Vec3::Zero();
-  e_ = x_d_ - x_;  // φ is already wrapped to (−π, π] and φ_d = 0
-  Vec6 xd_d, xdd_d;
+  e_ = x_d_ - x_;  // φ is wrapped to (−π, π] and φ_d = 0
+  Vec6 xd_d;
   xd_d << ref.pd_m_per_s, Vec3::Zero();
-  xdd_d << ref.pdd_m_per_s2, Vec3::Zero();
-  ed_ = xd_d - J * qd;
+  xdd_d_ << ref.pdd_m_per_s2, Vec3::Zero();
+  ed_ = xd_d - J_ * qd;
+}
 
-  // Λ and H_M from one Cholesky factorisation of M and one of Λ⁻¹.
-  const Eigen::LLT<Mat7> Mllt(data_.M);
-  const Eigen::Matrix<double, 7, 6> MinvJT = Mllt.solve(J.transpose());
-  const Eigen::Matrix<double, 6, 6> Lambda_inv = J * MinvJT;
-  const Eigen::LLT<Eigen::Matrix<double, 6, 6>> Lllt(Lambda_inv);
-  const Eigen::Matrix<double, 6, 7> H = Lllt.solve(MinvJT.transpose());  // Λ J M⁻¹ (M symmetric)
+template <int m>
+Vec7 CartesianInverseDynamics::taskTorque(const Data& terms, const Vec7& tau0, NullProjector projector) const {
+  using MatMx7 = Eigen::Matrix<double, m, kNumJoints>;
+  using VecM = Eigen::Matrix<double, m, 1>;
+  const MatMx7 J = J_.topRows<m>();
+  // Λ and H_M from one Cholesky factorisation of M and one of Λ⁻¹ (eq. 18).
+  const Eigen::LLT<Mat7> Mllt(terms.M);
+  const Eigen::Matrix<double, kNumJoints, m> MinvJT = Mllt.solve(J.transpose());
+  const Eigen::LLT<Eigen::Matrix<double, m, m>> Lllt(J * MinvJT);
+  const MatMx7 H = Lllt.solve(MinvJT.transpose());  // Λ J M⁻¹ (M symmetric)
+  const VecM xdd_cmd = xdd_d_.head<m>() + Kp_ * e_.head<m>() + Kd_ * ed_.head<m>() - Jdot_qd_.head<m>();
+  const VecM F = Lllt.solve(xdd_cmd) + H * terms.Cqd;  // (21)
+  const Vec7 tau_null = projector == NullProjector::Dynamic ? Vec7(tau0 - J.transpose() * (H * tau0))
+                                                            : Vec7(pseudoinverseProjector<m>(J) * tau0);
+  return J.transpose() * F + terms.g + tau_null;  // (20)
+}
 
-  const Vec6 F = Lllt.solve(Vec6(xdd_d + Kp_ * e_ + Kd_ * ed_ - Jdot_qd)) + H * data_.Cqd;  // (21)
-  tau_ = J.transpose() * F + data_.g + tau0 - J.transpose() * (H * tau0);                  // (20)
-  return tau_;
+Vec7 CartesianInverseDynamics::torque(const Data& terms, const Vec7& tau0, TaskSpace task,
+                                      NullProjector projector) const {
+  return task == TaskSpace::Full ? taskTorque<6>(terms, tau0, projector) : taskTorque<3>(terms, tau0, projector);
 }
 
 }  // namespace lwr

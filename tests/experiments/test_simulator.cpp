@@ -197,6 +197,7 @@ TEST_F(SceneWithContact, EventTimesMatchBisection) {
   ASSERT_FALSE(run->events.empty());
   const double dt = scenario->controlPeriod();
   for (const RunEvent& e : run->events) {
+    if (e.kind != "contact_onset" && e.kind != "contact_loss") continue;  // mode changes are tick-aligned
     const std::size_t k = static_cast<std::size_t>(std::floor(e.t_s / dt));
     ASSERT_LT(k + 1, run->numTicks());
     const double t_bisect = bisectContactTime(*scenario, *run, k, e.index - 1);

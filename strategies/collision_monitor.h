@@ -1,0 +1,48 @@
+#pragma once
+// Collision detection and the reaction mode, De Luca & Ferrajoli 2008:
+//   CD = max_j |r_j| / r_low,j   (eq. 23),   r_CD = max_j |r_j|   (eq. 25).
+// Modes (design.md sec. 4): reacting while CD > 1; relaxed while r_CD > r_relax
+// (and, with a hysteresis band b, until r_CD falls below r_relax − b);
+// aborted once r_CD > r_abort (latched). r_relax and r_abort are optional
+// (0 = none). Every mode change is an event with the time, the joint that
+// triggered it (1..7) and its |r_j|.
+#include <string>
+#include <vector>
+
+#include "analysis/run_result.h"
+#include "model/types.h"
+
+namespace lwr {
+
+enum class Mode : int { Tracking = 0, Reacting = 1, Relaxed = 2, Aborted = 3, Stopped = 4 };
+const char* modeName(Mode mode);
+
+struct MonitorThresholds {
+  Vec7 r_low_Nm = Vec7::Constant(1.0);
+  double r_relax_Nm = 0.0;       // 0: no relaxation
+  double r_abort_Nm = 0.0;       // 0: no abort
+  double relax_hysteresis_Nm = 0.0;
+};
+
+class CollisionMonitor {
+ public:
+  // Throws std::invalid_argument naming the option: r_low <= 0, r_relax set
+  // but <= max r_low, r_abort set but <= r_relax (when set), band < 0.
+  explicit CollisionMonitor(const MonitorThresholds& thresholds);
+
+  // One tick; appends an event to `events` when the mode changes.
+  Mode update(double t_s, const Vec7& r, std::vector<RunEvent>* events = nullptr);
+
+  Mode mode() const { return mode_; }
+  double CD() const { return CD_; }
+  double rCD() const { return r_CD_; }
+  bool detected() const { return detected_; }  // CD > 1 at least once
+
+ private:
+  MonitorThresholds th_;
+  Mode mode_ = Mode::Tracking;
+  double CD_ = 0.0, r_CD_ = 0.0;
+  bool detected_ = false;
+};
+
+}  // namespace lwr

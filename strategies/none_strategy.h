@@ -1,0 +1,17 @@
+#pragma once
+// `none`: the Cartesian controller only, eqs. (20)-(22) with τ0 = −K_V0 q̇.
+#include "strategies/strategy.h"
+
+namespace lwr {
+
+class NoneStrategy : public Strategy {
+ public:
+  using Strategy::Strategy;
+  std::string name() const override { return "none"; }
+  Vec7 torque(const ControlInput& in) override {
+    return controller_.torque(in.terms, -gains_.K_V0.cwiseProduct(in.qd), TaskSpace::Full, gains_.projector);
+  }
+  Mode mode(const ControlInput&) const override { return Mode::Tracking; }
+};
+
+}  // namespace lwr

@@ -1,0 +1,26 @@
+#pragma once
+// `relax`: eq. (26). The full task with the null-space reaction (24) while
+// r_CD <= r_relax; the position-only task (m_r = 3, J_rel, Λ_rel, H_M,rel)
+// while r_relax < r_CD <= r_abort; τ = K_R r − K_V q̇ + g once r_CD > r_abort
+// (latched by the monitor).
+#include "strategies/strategy.h"
+
+namespace lwr {
+
+class RelaxStrategy : public Strategy {
+ public:
+  using Strategy::Strategy;
+  std::string name() const override { return "relax"; }
+  Vec7 torque(const ControlInput& in) override {
+    switch (in.monitor.mode()) {
+      case Mode::Aborted:
+        return gains_.K_R.cwiseProduct(in.r) - gains_.K_V.cwiseProduct(in.qd) + in.terms.g;
+      case Mode::Relaxed:
+        return controller_.torque(in.terms, nullSpaceTorque(in), TaskSpace::PositionOnly, gains_.projector);
+      default:
+        return controller_.torque(in.terms, nullSpaceTorque(in), TaskSpace::Full, gains_.projector);
+    }
+  }
+};
+
+}  // namespace lwr

@@ -1,0 +1,24 @@
+#pragma once
+// `stop` (a common baseline): the Cartesian controller until detection, then
+// for good τ = g − K_V q̇: brake to rest with joint damping, hold gravity.
+#include "strategies/strategy.h"
+
+namespace lwr {
+
+class StopStrategy : public Strategy {
+ public:
+  using Strategy::Strategy;
+  std::string name() const override { return "stop"; }
+  Vec7 torque(const ControlInput& in) override {
+    if (in.monitor.CD() > 1.0) stopped_ = true;
+    if (!stopped_)
+      return controller_.torque(in.terms, -gains_.K_V0.cwiseProduct(in.qd), TaskSpace::Full, gains_.projector);
+    return in.terms.g - gains_.K_V.cwiseProduct(in.qd);
+  }
+  Mode mode(const ControlInput&) const override { return stopped_ ? Mode::Stopped : Mode::Tracking; }
+
+ private:
+  bool stopped_ = false;
+};
+
+}  // namespace lwr
