@@ -67,3 +67,14 @@ gtest_discover_tests(test_simulator DISCOVERY_TIMEOUT 120)
 # lwr-sim: exit codes, no half-written file, the HDF5 file it writes.
 add_test(NAME apps.lwr_sim
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/test_lwr_sim.py $<TARGET_FILE:lwr-sim>)
+
+# strategies/
+add_executable(test_collision_monitor strategies/test_collision_monitor.cpp)
+target_link_libraries(test_collision_monitor PRIVATE lwr_strategies GTest::gtest_main lwr_warnings)
+target_include_directories(test_collision_monitor PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(test_collision_monitor DISCOVERY_TIMEOUT 60)
+
+add_executable(test_observer experiments/test_observer.cpp)
+target_link_libraries(test_observer PRIVATE lwr_simulator GTest::gtest_main lwr_warnings)
+target_include_directories(test_observer PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(test_observer DISCOVERY_TIMEOUT 120)

@@ -1,0 +1,128 @@
+// The momentum observer in the simulated plant: r ≈ 0 in free motion, and
+// the first-order step response of eq. (8) to an unmodelled constant joint
+// torque, for each discrete form, checked against a re-computation from the
+// recorded data and against the continuous response.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "experiments/simulator.h"
+#include "model/coriolis.h"
+#include "model/crba.h"
+#include "model/gravity.h"
+#include "tests/test_util.h"
+
+namespace lwr {
+namespace {
+
+Scenario freeScenario() {
+  Scenario sc;
+  sc.obstacle_enabled = false;
+  sc.strategy = "none";
+  return sc;
+}
+
+// β_k = Cᵀq̇ − g at the recorded states (controller's model = plant's).
+std::vector<Vec7> betaOf(const RunResult& r) {
+  const Model model = buildModel(test::defaultParams());
+  Data d;
+  std::vector<Vec7> beta;
+  for (std::size_t k = 0; k < r.numTicks(); ++k)
+    beta.push_back(coriolisTransposeTimesVelocity(model, d, r.q[k], r.qd[k]) - computeGravity(model, d, r.q[k]));
+  return beta;
+}
+
+TEST(Observer, FreeMotionResidualTrapezoid) {
+  const Scenario sc = freeScenario();
+  const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
+  ASSERT_EQ(r.status, "ok");
+  Vec7 worst = Vec7::Zero();
+  for (const Vec7& rk : r.r) worst = worst.cwiseMax(rk.cwiseAbs());
+  std::printf("free motion, trapezoid: max |r_j| / r_low,j = %.2e\n", worst.cwiseQuotient(sc.r_low_Nm).maxCoeff());
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_LT(worst[j], 0.01 * sc.r_low_Nm[j]) << "joint " << j + 1;
+}
+
+TEST(Observer, FreeMotionResidualRectangleWithinItsBias) {
+  Scenario sc = freeScenario();
+  sc.observer_quadrature = "rectangle";
+  const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
+  ASSERT_EQ(r.status, "ok");
+  const std::vector<Vec7> beta = betaOf(r);
+  const double dt = sc.controlPeriod();
+  Vec7 beta_rate = Vec7::Zero(), worst = Vec7::Zero();
+  for (std::size_t k = 1; k < beta.size(); ++k) beta_rate = beta_rate.cwiseMax(((beta[k] - beta[k - 1]) / dt).cwiseAbs());
+  for (const Vec7& rk : r.r) worst = worst.cwiseMax(rk.cwiseAbs());
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_LE(worst[j], dt / 2 * beta_rate[j] + 1e-6) << "joint " << j + 1;
+  EXPECT_GT(worst.maxCoeff(), 1e-4) << "the rectangle rule's bias must be visible";
+}
+
+struct StepCase {
+  const char* filter;
+  double continuous_tolerance;  // of |d|
+};
+
+class ObserverStep : public ::testing::TestWithParam<StepCase> {};
+
+TEST_P(ObserverStep, FirstOrderResponseToAConstantJointTorque) {
+  Scenario sc = freeScenario();
+  sc.observer_filter = GetParam().filter;
+  sc.K_I_per_s << 60, 80, 100, 120, 140, 160, 180;
+  sc.rest_before_s = 0.4;
+  sc.disturbance_torque_Nm << 0, 5.0, 0, -3.0, 0, 0, 0;  // joints 2 and 4
+  sc.disturbance_start_s = 0.05;                           // a tick
+  const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
+  ASSERT_EQ(r.status, "ok");
+  const double dt = sc.controlPeriod();
+  const Vec7 d = sc.disturbance_torque_Nm;
+
+  // (i) The recorded r is the implemented discrete form applied to τ̂_k
+  // recomputed here from the recorded q, q̇ and applied τ.
+  const Model model = buildModel(test::defaultParams());
+  Data data;
+  const std::vector<Vec7> beta = betaOf(r);
+  Vec7 r_re = Vec7::Zero();
+  double worst_re = 0.0, scale = 0.0;
+  for (std::size_t k = 1; k < r.numTicks(); ++k) {
+    const Vec7 p = crba(model, data, r.q[k]) * r.qd[k];
+    const Vec7 p_prev = crba(model, data, r.q[k - 1]) * r.qd[k - 1];
+    const Vec7 tau_hat = (p - p_prev - dt * r.tau[k - 1] - 0.5 * dt * (beta[k - 1] + beta[k])) / dt;
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double a = sc.K_I_per_s[j] * dt;
+      const std::string f = sc.observer_filter;
+      r_re[j] = f == "explicit"   ? r_re[j] + a * (tau_hat[j] - r_re[j])
+                : f == "implicit" ? (r_re[j] + a * tau_hat[j]) / (1 + a)
+                                  : std::exp(-a) * r_re[j] + (1 - std::exp(-a)) * tau_hat[j];
+    }
+    worst_re = std::max(worst_re, (r.r[k] - r_re).cwiseAbs().maxCoeff());
+    scale = std::max(scale, r_re.cwiseAbs().maxCoeff());
+  }
+  EXPECT_LE(worst_re, 1e-9 * scale);
+
+  // (ii) The continuous response d (1 − e^{−K_I (t − t0)}) of eq. (8).
+  double worst = 0.0;
+  for (std::size_t k = 0; k < r.numTicks() && r.t[k] < sc.rest_before_s; ++k) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double s = r.t[k] - sc.disturbance_start_s;
+      const double expected = s > 0 ? d[j] * (1 - std::exp(-sc.K_I_per_s[j] * s)) : 0.0;
+      worst = std::max(worst, std::abs(r.r[k][j] - expected));
+    }
+  }
+  std::printf("%s: largest deviation from the continuous step response %.3e of |d|max\n", sc.observer_filter.c_str(),
+              worst / d.cwiseAbs().maxCoeff());
+  EXPECT_LE(worst, GetParam().continuous_tolerance * d.cwiseAbs().maxCoeff());
+}
+
+INSTANTIATE_TEST_SUITE_P(Forms, ObserverStep,
+                         ::testing::Values(StepCase{"explicit", 0.025}, StepCase{"implicit", 0.025},
+                                           StepCase{"exact", 0.001}),
+                         [](const ::testing::TestParamInfo<StepCase>& i) { return std::string(i.param.filter); });
+
+TEST(Observer, RejectsUnstableExplicitGain) {
+  Scenario sc = freeScenario();
+  sc.observer_filter = "explicit";
+  sc.K_I_per_s.setConstant(2500.0);  // K_I Δt = 2.5
+  EXPECT_THROW(simulateRun(sc, test::defaultParams(), test::defaultParams()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lwr
