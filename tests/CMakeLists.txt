@@ -25,7 +25,7 @@ add_test(NAME apps.lwr_dynamics
 find_package(benchmark REQUIRED)
 find_package(orocos_kdl REQUIRED)
 add_executable(lwr-bench-dynamics bench/bench_dynamics.cpp bench/kdl_chain.cpp)
-target_link_libraries(lwr-bench-dynamics PRIVATE lwr_model benchmark::benchmark ${orocos_kdl_LIBRARIES} lwr_warnings)
+target_link_libraries(lwr-bench-dynamics PRIVATE lwr_model lwr_strategies benchmark::benchmark ${orocos_kdl_LIBRARIES} lwr_warnings)
 target_include_directories(lwr-bench-dynamics PRIVATE ${PROJECT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
 add_executable(lwr-bench-simbody bench/bench_simbody.cpp)
 target_link_libraries(lwr-bench-simbody PRIVATE lwr_simulator benchmark::benchmark lwr_warnings)

@@ -8,11 +8,27 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/chainjnttojacdotsolver.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
+#include <atomic>
+#include <new>
 #include <random>
+
+// Counts heap allocations, to show that a controller tick makes none. (The
+// replacement operator new/delete pair is malloc/free on purpose; gcc cannot
+// see that they match.)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 #include "model/all_terms.h"
 #include "model/coriolis.h"
@@ -20,6 +36,9 @@
 #include "model/gravity.h"
 #include "model/jacobian.h"
 #include "model/rnea.h"
+#include "strategies/collision_monitor.h"
+#include "strategies/momentum_observer.h"
+#include "strategies/strategy.h"
 #include "tests/bench/kdl_chain.h"
 #include "tests/bench/ratio_reporter.h"
 
@@ -174,6 +193,43 @@ void BM_ControllerTick_Separate(benchmark::State& st) {
     benchmark::DoNotOptimize(b.data());
   }
 }
+
+// One whole controller tick (no plant): model terms, task update, observer
+// (eq. 7), monitor (eqs. 23, 25), strategy torque. Half the states are
+// "in collision" (a residual above the thresholds) so the reaction paths run.
+void controllerTick(benchmark::State& st, const char* name, double r_relax, double r_abort) {
+  const Mat3 R0 = Mat3::Identity();
+  CartesianInverseDynamics task(model(), R0, 170.0, 20.0);
+  MomentumObserver observer(Vec7::Constant(100.0), 1e-3);
+  MonitorThresholds th;
+  th.r_low_Nm << 2, 2, 1, 1, 1, 0.4, 0.4;
+  th.r_relax_Nm = r_relax;
+  th.r_abort_Nm = r_abort;
+  CollisionMonitor monitor(th);
+  auto strategy = makeStrategy(name, task, StrategyGains{});
+  Data d;
+  Vec7 tau_prev = Vec7::Zero();
+  int n = 0;
+  const long before = g_allocations.load();
+  for (auto _ : st) {
+    const int i = n++ & (States::kCount - 1);
+    const Vec7& q = states().q[i];
+    const Vec7& qd = states().qd[i];
+    computeAllTerms(model(), d, q, qd);
+    task.updateTask(d, qd, TaskReference{});
+    const Vec7 r = observer.update(d.M, d.CTqd, d.g, qd, tau_prev) + ((i & 1) ? Vec7(3.5 * states().x[i]) : Vec7::Zero());
+    monitor.update(0.0, r);
+    tau_prev = strategy->torque({0.0, q, qd, r, monitor, d});
+    benchmark::DoNotOptimize(tau_prev.data());
+  }
+  st.counters["allocations_per_tick"] =
+      static_cast<double>(g_allocations.load() - before) / static_cast<double>(st.iterations());
+}
+void BM_Tick_none(benchmark::State& st) { controllerTick(st, "none", 0, 0); }
+void BM_Tick_nullspace(benchmark::State& st) { controllerTick(st, "nullspace", 0, 0); }
+void BM_Tick_relax(benchmark::State& st) { controllerTick(st, "relax", 3.0, 0); }
+void BM_Tick_reflex(benchmark::State& st) { controllerTick(st, "reflex", 0, 0); }
+void BM_Tick_stop(benchmark::State& st) { controllerTick(st, "stop", 0, 0); }
 
 // ------------------------------------------------------------------ KDL ---
 struct Kdl {
@@ -338,6 +394,11 @@ LWR_BENCH(BM_CTqd_ViaCMatrix);
 LWR_BENCH(BM_CTqd_FiniteDiffT);
 LWR_BENCH(BM_ControllerTick_AllTerms);
 LWR_BENCH(BM_ControllerTick_Separate);
+LWR_BENCH(BM_Tick_none);
+LWR_BENCH(BM_Tick_nullspace);
+LWR_BENCH(BM_Tick_relax);
+LWR_BENCH(BM_Tick_reflex);
+LWR_BENCH(BM_Tick_stop);
 LWR_BENCH(BM_KDL_RNE);
 LWR_BENCH(BM_KDL_JntToMass);
 LWR_BENCH(BM_KDL_JntToGravity);
@@ -370,6 +431,10 @@ int main(int argc, char** argv) {
   rep.ratio("BM_KDL_CTqd_MdotFD", "BM_CTqd_ON", "");
   rep.ratio("BM_KDL_ControllerTick", "BM_ControllerTick_AllTerms", "");
   rep.ratio("BM_ControllerTick_Separate", "BM_ControllerTick_AllTerms", "");
+  rep.ratio("BM_KDL_ControllerTick", "BM_Tick_relax", "(KDL's dynamic terms alone vs our whole relax tick)");
+  if (rep.has("BM_Tick_relax"))
+    std::printf("  whole relax tick (terms + observer + monitor + strategy): %.0f ns (target <= 5000)\n",
+                rep.ns("BM_Tick_relax"));
   if (rep.has("BM_ControllerTick_AllTerms"))
     std::printf("  controller tick (M, g, Cq̇, Cᵀq̇, J, J̇q̇): %.0f ns (target <= 3000)\n",
                 rep.ns("BM_ControllerTick_AllTerms"));
