@@ -68,8 +68,17 @@ struct Scenario {
   Vec7 K_V_reflex_Nms_per_rad = (Vec7() << 50.0, 40.0, 30.0, 20.0, 15.0, 13.0, 10.0).finished();
   std::string null_projector = "dynamic";  // dynamic (eq. 18) | pinv (I − J#J)
 
-  // --- an unmodelled joint torque on the plant (observer studies and tests)
+  // Scripted self-motion excitation added to τ0 (A sin(2π f t + j), joint j).
+  double excitation_amplitude_Nm = 0.0;
+  double excitation_frequency_Hz = 2.0;
+
+  // --- unmodelled external forces on the plant (observer studies and tests),
+  // from disturbance_start_s on: a joint torque, and a force (world frame) at
+  // a point fixed on one link (its DH frame; link 0 = none).
   Vec7 disturbance_torque_Nm = Vec7::Zero();
+  int disturbance_link = 0;
+  Vec3 disturbance_force_N = Vec3::Zero();
+  Vec3 disturbance_point_m = Vec3::Zero();
   double disturbance_start_s = 0.0;
 
   // --- integration -------------------------------------------------------

@@ -20,22 +20,27 @@ namespace {
 
 constexpr double kRunawaySpeed_rad_per_s = 100.0;  // far above any LWR joint (max 3.6 rad/s)
 
-// An unmodelled constant joint torque from a start time on (observer studies).
-class DisturbanceTorque : public BodyForceSource {
+// Unmodelled constant external forces from a start time on (observer
+// studies): a joint torque, and a world-frame force at a point of one link.
+class Disturbance : public BodyForceSource {
  public:
-  DisturbanceTorque(const SimbodyPlant& plant, const Vec7& tau, double start_s)
-      : plant_(plant), tau_(tau), start_s_(start_s) {}
-  void addBodyForces(const SimTK::State&, SimTK::Vector_<SimTK::SpatialVec>&) const override {}
+  Disturbance(const SimbodyPlant& plant, const Scenario& sc) : plant_(plant), sc_(sc) {}
+  void addBodyForces(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& F) const override {
+    if (s.getTime() < sc_.disturbance_start_s || sc_.disturbance_link == 0) return;
+    const Vec3& p = sc_.disturbance_point_m;
+    const Vec3& f = sc_.disturbance_force_N;
+    plant_.link(sc_.disturbance_link - 1)
+        .applyForceToBodyPoint(s, SimTK::Vec3(p.x(), p.y(), p.z()), SimTK::Vec3(f.x(), f.y(), f.z()), F);
+  }
   void addMobilityForces(const SimTK::State& s, SimTK::Vector& f) const override {
-    if (s.getTime() < start_s_) return;
-    for (int k = 0; k < kNumJoints; ++k) f[plant_.link(k).getFirstUIndex(s)] += tau_[k];
+    if (s.getTime() < sc_.disturbance_start_s) return;
+    for (int k = 0; k < kNumJoints; ++k) f[plant_.link(k).getFirstUIndex(s)] += sc_.disturbance_torque_Nm[k];
   }
   double potentialEnergy(const SimTK::State&) const override { return 0.0; }
 
  private:
   const SimbodyPlant& plant_;
-  Vec7 tau_;
-  double start_s_;
+  const Scenario& sc_;
 };
 
 // The controller side of one run: its model, the observer, the monitor and
@@ -223,9 +228,9 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
     contact = std::make_unique<ObstacleContact>(plant, pp, sphere);
     plant.addBodyForceSource(contact.get());
   }
-  std::unique_ptr<DisturbanceTorque> disturbance;
-  if (!sc.disturbance_torque_Nm.isZero()) {
-    disturbance = std::make_unique<DisturbanceTorque>(plant, sc.disturbance_torque_Nm, sc.disturbance_start_s);
+  std::unique_ptr<Disturbance> disturbance;
+  if (!sc.disturbance_torque_Nm.isZero() || (sc.disturbance_link != 0 && !sc.disturbance_force_N.isZero())) {
+    disturbance = std::make_unique<Disturbance>(plant, sc);
     plant.addBodyForceSource(disturbance.get());
   }
 
@@ -243,6 +248,8 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
   gains.K_V = sc.K_V_Nms_per_rad;
   gains.K_V_reflex = sc.K_V_reflex_Nms_per_rad;
   gains.projector = parseNullProjector(sc.null_projector);
+  gains.excitation_amplitude_Nm = sc.excitation_amplitude_Nm;
+  gains.excitation_frequency_Hz = sc.excitation_frequency_Hz;
   MonitorThresholds thresholds{sc.r_low_Nm, sc.r_relax_Nm, sc.r_abort_Nm, sc.relax_hysteresis_Nm};
   Controller controller{cmodel,
                         CartesianInverseDynamics(cmodel, start.R, sc.Kp_per_s2, sc.Kd_per_s),

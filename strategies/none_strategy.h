@@ -9,7 +9,7 @@ class NoneStrategy : public Strategy {
   using Strategy::Strategy;
   std::string name() const override { return "none"; }
   Vec7 torque(const ControlInput& in) override {
-    return controller_.torque(in.terms, -gains_.K_V0.cwiseProduct(in.qd), TaskSpace::Full, gains_.projector);
+    return controller_.torque(in.terms, dampingTorque(in), TaskSpace::Full, gains_.projector);
   }
   Mode mode(const ControlInput&) const override { return Mode::Tracking; }
 };

@@ -12,7 +12,7 @@ class StopStrategy : public Strategy {
   Vec7 torque(const ControlInput& in) override {
     if (in.monitor.CD() > 1.0) stopped_ = true;
     if (!stopped_)
-      return controller_.torque(in.terms, -gains_.K_V0.cwiseProduct(in.qd), TaskSpace::Full, gains_.projector);
+      return controller_.torque(in.terms, dampingTorque(in), TaskSpace::Full, gains_.projector);
     return in.terms.g - gains_.K_V.cwiseProduct(in.qd);
   }
   Mode mode(const ControlInput&) const override { return stopped_ ? Mode::Stopped : Mode::Tracking; }

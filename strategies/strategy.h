@@ -8,6 +8,7 @@
 //   nullspace  eq. (20) with τ0 of eq. (24), projected by I − Jᵀ H_M
 //   relax      eq. (26): full task, position-only task above r_relax, K_R r − K_V q̇ + g above r_abort
 //   stop       on detection brake with joint damping K_V and hold gravity
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -24,6 +25,10 @@ struct StrategyGains {
   Vec7 K_V = 2.0 * K_V0;                  // N·m·s/rad, eq. (26)
   Vec7 K_V_reflex = 2.0 * K_V0;           // N·m·s/rad; 0 is the literal eq. (9)
   NullProjector projector = NullProjector::Dynamic;
+  // A scripted self-motion excitation added to τ0: A sin(2π f t + j) on joint
+  // j (0-based), to see what dynamic consistency buys. 0 by default.
+  double excitation_amplitude_Nm = 0.0;
+  double excitation_frequency_Hz = 2.0;
 };
 
 struct ControlInput {
@@ -48,9 +53,17 @@ class Strategy {
   virtual Mode mode(const ControlInput& in) const { return in.monitor.mode(); }
 
  protected:
+  // τ0 = −K_V0 q̇ (eq. 24 without collision), plus the optional excitation.
+  Vec7 dampingTorque(const ControlInput& in) const {
+    Vec7 tau0 = -gains_.K_V0.cwiseProduct(in.qd);
+    if (gains_.excitation_amplitude_Nm != 0.0)
+      for (int j = 0; j < kNumJoints; ++j)
+        tau0[j] += gains_.excitation_amplitude_Nm * std::sin(2.0 * M_PI * gains_.excitation_frequency_Hz * in.t_s + j);
+    return tau0;
+  }
   // Eq. (24): τ0 = K_R0 r − K_V0 q̇ while CD > 1, else −K_V0 q̇.
   Vec7 nullSpaceTorque(const ControlInput& in) const {
-    Vec7 tau0 = -gains_.K_V0.cwiseProduct(in.qd);
+    Vec7 tau0 = dampingTorque(in);
     if (in.monitor.CD() > 1.0) tau0 += gains_.K_R0.cwiseProduct(in.r);
     return tau0;
   }

@@ -10,6 +10,8 @@
 #include "model/coriolis.h"
 #include "model/crba.h"
 #include "model/gravity.h"
+#include "model/jacobian.h"
+#include "model/kinematics.h"
 #include "tests/test_util.h"
 
 namespace lwr {
@@ -116,6 +118,76 @@ INSTANTIATE_TEST_SUITE_P(Forms, ObserverStep,
                          ::testing::Values(StepCase{"explicit", 0.025}, StepCase{"implicit", 0.025},
                                            StepCase{"exact", 0.001}),
                          [](const ::testing::TestParamInfo<StepCase>& i) { return std::string(i.param.filter); });
+
+// A constant world-frame force at a point of link 4: τ_K = J_pᵀ F changes as
+// the arm moves; r is the exact first-order filter of it (eq. 8).
+TEST(Observer, TracksTheTorqueOfAConstantForceOnLink4) {
+  Scenario sc = freeScenario();
+  sc.disturbance_link = 4;
+  sc.disturbance_force_N = Vec3(0.0, 15.0, -10.0);
+  sc.disturbance_point_m = Vec3(0.0, 0.0, 0.1);  // on the forearm's axis, 0.1 m from the elbow
+  sc.disturbance_start_s = 0.2;
+  const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
+  ASSERT_EQ(r.status, "ok");
+  const Model model = buildModel(test::defaultParams());
+  Data data;
+  std::vector<Vec7> tauK;
+  for (std::size_t k = 0; k < r.numTicks(); ++k) {
+    forwardKinematics(model, data, r.q[k]);
+    const Pose link4 = linkPose(model, data, 3);
+    tauK.push_back(r.t[k] >= sc.disturbance_start_s
+                       ? Vec7(linkPointJacobian(data, 3, link4.p + link4.R * sc.disturbance_point_m).transpose() *
+                              sc.disturbance_force_N)
+                       : Vec7::Zero());
+  }
+  const double dt = sc.controlPeriod();
+  Vec7 filtered = Vec7::Zero(), peak = Vec7::Zero();
+  double worst = 0.0;
+  for (std::size_t k = 1; k < r.numTicks(); ++k) {
+    // τ_K over [t_{k−1}, t_k) by the trapezoid; the force starts at a tick.
+    const Vec7 mean = r.t[k - 1] >= sc.disturbance_start_s ? Vec7(0.5 * (tauK[k - 1] + tauK[k])) : Vec7::Zero();
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double decay = std::exp(-sc.K_I_per_s[j] * dt);
+      filtered[j] = decay * filtered[j] + (1 - decay) * mean[j];
+    }
+    worst = std::max(worst, (r.r[k] - filtered).cwiseAbs().maxCoeff());
+    peak = peak.cwiseMax(tauK[k].cwiseAbs());
+  }
+  std::printf("force on link 4: max |r − filtered τ_K| = %.3e N*m (max |τ_K| %.2f N*m)\n", worst, peak.maxCoeff());
+  EXPECT_GT(peak.maxCoeff(), 1.0);
+  EXPECT_LE(worst, 0.01 * peak.maxCoeff());
+}
+
+// A scripted self-motion torque of 20 N·m in the dynamically consistent null
+// space barely moves the end effector: only through the zero-order hold, so
+// the change of the task error is O(Δt). With I − J#J it is not.
+double excitationEffect(double rate_Hz, const char* projector) {
+  Scenario sc = freeScenario();
+  sc.saturation = false;
+  sc.control_rate_Hz = rate_Hz;
+  sc.null_projector = projector;
+  const RunResult quiet = simulateRun(sc, test::defaultParams(), test::defaultParams());
+  sc.excitation_amplitude_Nm = 20.0;
+  const RunResult excited = simulateRun(sc, test::defaultParams(), test::defaultParams());
+  EXPECT_EQ(excited.status, "ok");
+  double worst = 0.0;
+  for (std::size_t k = 0; k < quiet.numTicks(); ++k) {
+    Vec6 d;
+    d << excited.e_pos[k] - quiet.e_pos[k], excited.e_ori[k] - quiet.e_ori[k];
+    worst = std::max(worst, d.cwiseAbs().maxCoeff());
+  }
+  return worst;
+}
+
+TEST(Observer, NullSpaceExcitationLeavesTheTaskAlone) {
+  const double e1 = excitationEffect(1000.0, "dynamic"), e2 = excitationEffect(2000.0, "dynamic");
+  const double pinv = excitationEffect(1000.0, "pinv");
+  std::printf("task error change by a 20 N*m null-space excitation: dynamic %.3e (1 kHz), %.3e (2 kHz); pinv %.3e\n",
+              e1, e2, pinv);
+  EXPECT_LE(e1, 1.0 * 1e-3);  // c·Δt with c = 1 (m or rad)/s
+  EXPECT_LE(e2, 0.5 * e1);
+  EXPECT_GT(pinv, 10.0 * e1);
+}
 
 TEST(Observer, RejectsUnstableExplicitGain) {
   Scenario sc = freeScenario();

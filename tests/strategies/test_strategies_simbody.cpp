@@ -6,7 +6,7 @@
 
 #include "model/simbody_plant.h"
 // Eigen side after Simbody (build-notes item 3).
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
 
 #include "model/all_terms.h"
 #include "model/task_pose.h"
@@ -80,8 +80,10 @@ class StrategiesVsSimbody : public ::testing::Test {
     for (;;) {
       test::RandomState s = sampler.next();
       computeAllTerms(model, data, s.q, s.qd);
-      Eigen::JacobiSVD<Mat6x7> svd(data.J);
-      if (svd.singularValues().minCoeff() < 0.05) continue;
+      // σ_min(J) = sqrt(λ_min(J Jᵀ)).
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(data.J * data.J.transpose(),
+                                                                           Eigen::EigenvaluesOnly);
+      if (eig.eigenvalues().minCoeff() < 0.05 * 0.05) continue;
       const Vec3 tilt(sampler.uniform(-0.3, 0.3), sampler.uniform(-0.3, 0.3), sampler.uniform(-0.3, 0.3));
       R0 = Eigen::AngleAxisd(tilt.norm(), tilt.normalized()).toRotationMatrix().transpose() *
            (data.oMj[6].R * model.flange_in_joint7.R);
