@@ -39,7 +39,9 @@ struct Scenario {
 
   // --- obstacle: fixed sphere, Hunt-Crossley F = k δⁿ (1 + 3/2 c δ̇), F >= 0
   bool obstacle_enabled = true;
-  Vec3 obstacle_center_m = Vec3(0.35, -0.09, 0.60);  // above the path, near the elbow, before halfway
+  // Above the path, near the elbow, before halfway: found by lwr-scene-search
+  // (test 1's first impact on link 4 at 0.316 s).
+  Vec3 obstacle_center_m = Vec3(0.379, -0.056, 0.566);
   double obstacle_radius_m = 0.04;           // 8 cm diameter
   double obstacle_stiffness_N_per_mn = 1e4;  // k, N/mⁿ
   double obstacle_exponent = 1.0;            // n
