@@ -2,3 +2,7 @@
 add_library(lwr_metrics metrics.cpp)
 target_include_directories(lwr_metrics PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_metrics PUBLIC Eigen3::Eigen PRIVATE lwr_warnings)
+
+# lwr-report: a thin wrapper around the Python (matplotlib, h5py) report.
+configure_file(report/lwr-report.in ${CMAKE_BINARY_DIR}/bin/lwr-report @ONLY
+               FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)

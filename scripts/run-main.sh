@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs the main job: lwr-sim with no arguments, the
-# paper's three tests (runs test1, test2, test3) into results/paper.h5, with a
-# table of the metrics. Until the collision strategies land (issue 5) the three
-# tests run the Cartesian controller only and are identical; the figures
-# (lwr-report) come with the main-job issue.
+# Sets up, builds and runs the main job: lwr-sim with no arguments (the
+# paper's three tests, runs test1, test2, test3) into results/paper.h5 with a
+# table of the metrics, then lwr-report's figures (PNG and PDF) and the
+# summary CSV into results/paper_figures/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 mkdir -p results
 build/bin/lwr-sim --output results/paper.h5 "$@"
+build/bin/lwr-report results/paper.h5 --out results/paper_figures

@@ -82,3 +82,6 @@ add_executable(test_strategies_simbody strategies/test_strategies_simbody.cpp)
 target_link_libraries(test_strategies_simbody PRIVATE lwr_strategies lwr_plant GTest::gtest_main lwr_warnings)
 target_include_directories(test_strategies_simbody PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(test_strategies_simbody DISCOVERY_TIMEOUT 60)
+add_test(NAME apps.lwr_report
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/test_lwr_report.py $<TARGET_FILE:lwr-sim>
+                 ${CMAKE_BINARY_DIR}/bin/lwr-report)
