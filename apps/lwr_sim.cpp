@@ -46,6 +46,58 @@ void printTable(const std::vector<lwr::RunResult>& runs) {
   }
 }
 
+// The paper's figures for its three tests (sec. VI), as text ("-" where the
+// paper gives no number). Its robot model and scene differ: compare trends.
+struct PaperRow {
+  const char* metric;
+  const char* test[3];
+};
+const PaperRow kPaper[] = {
+    {"peak contact force (N)", {"55", "27", "-"}},
+    {"impact speed (m/s)", {"2.3", "1.1", "-"}},
+    {"links hit", {"4,5", "4", "4"}},
+    {"impacts", {"3+1", "3", "2"}},
+    {"max position error (mm)", {"-", "1/20 of test 1", "grows"}},
+    {"max orientation error (deg)", {"~6", "~30", "-"}},
+    {"relax at (s)", {"-", "first impact", "first impact"}},
+    {"abort at (s)", {"-", "-", "~0.35"}},
+    {"rest after abort (s)", {"-", "-", "~0.09"}},
+};
+
+std::string cell(double v, int digits) {
+  if (std::isnan(v)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+// Our figure next to the paper's, for runs test1..test3.
+void printPaperComparison(const std::vector<lwr::RunResult>& runs) {
+  std::printf("\n%-28s", "metric");
+  for (const lwr::RunResult& r : runs) std::printf(" %12s %14s", r.name.c_str(), "paper");
+  std::printf("\n");
+  for (const PaperRow& row : kPaper) {
+    std::printf("%-28s", row.metric);
+    for (const lwr::RunResult& r : runs) {
+      const int i = r.name.back() - '1';
+      std::string ours;
+      const std::string m = row.metric;
+      if (m.rfind("peak", 0) == 0) ours = cell(metric(r, "peak_contact_force_N"), 1);
+      else if (m.rfind("impact speed", 0) == 0) ours = cell(metric(r, "impact_speed_m_per_s"), 2);
+      else if (m.rfind("links", 0) == 0) ours = text(r, "links_hit");
+      else if (m.rfind("impacts", 0) == 0) ours = cell(metric(r, "num_impacts"), 0);
+      else if (m.rfind("max position", 0) == 0) ours = cell(1e3 * metric(r, "max_position_error_m"), 1);
+      else if (m.rfind("max orientation", 0) == 0) ours = cell(metric(r, "max_orientation_error_rad") * 180.0 / M_PI, 1);
+      else if (m.rfind("relax", 0) == 0) ours = cell(metric(r, "relax_time_s"), 3);
+      else if (m.rfind("abort", 0) == 0) ours = cell(metric(r, "abort_time_s"), 3);
+      else ours = cell(metric(r, "rest_time_s") - metric(r, "abort_time_s"), 3);
+      std::printf(" %12s %14s", ours.c_str(), i >= 0 && i < 3 ? row.test[i] : "-");
+    }
+    std::printf("\n");
+  }
+  std::printf("(paper: De Luca & Ferrajoli 2008, sec. VI; its model and scene differ, so compare trends)\n");
+}
+
 std::string commandLine(int argc, char** argv) {
   std::string s;
   for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
@@ -123,6 +175,7 @@ int main(int argc, char** argv) {
     }
     lwr::writeRunsToHdf5(output, runs, {commandLine(argc, argv), ""}, {});
     printTable(runs);
+    if (scenario_file.empty() && test == 0) printPaperComparison(runs);
     std::printf("\nwrote %s\n", output.c_str());
     for (const lwr::RunResult& r : runs)
       if (r.status != "ok") return kRunFailed;

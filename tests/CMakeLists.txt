@@ -85,3 +85,8 @@ gtest_discover_tests(test_strategies_simbody DISCOVERY_TIMEOUT 60)
 add_test(NAME apps.lwr_report
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/test_lwr_report.py $<TARGET_FILE:lwr-sim>
                  ${CMAKE_BINARY_DIR}/bin/lwr-report)
+
+add_executable(test_paper_tests experiments/test_paper_tests.cpp)
+target_link_libraries(test_paper_tests PRIVATE lwr_runner GTest::gtest_main lwr_warnings)
+target_include_directories(test_paper_tests PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(test_paper_tests DISCOVERY_TIMEOUT 120)
