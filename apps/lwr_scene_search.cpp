@@ -5,7 +5,10 @@
 // obstacle-free run: at time t* and distance s from the elbow along link 4's
 // axis, moved ahead along that point's velocity (and up) so the link meets
 // the sphere there. Each candidate runs tests 1 and 2; the table is sorted by
-// how well test 1 matches (link 4 first, time window), then by |F_peak − 55 N|.
+// how well test 1 matches (link 4 first, time window), then whether test 2's
+// relaxation cuts the peak force (the paper's trend), then by |F_peak − 55 N|.
+// --poses also varies the start pose (27 IK start configurations); --quick
+// runs a handful of candidates (a smoke test).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,14 +18,17 @@
 #include "contact/sphere_capsule.h"
 #include "experiments/runner.h"
 #include "experiments/simulator.h"
+#include "experiments/inverse_kinematics.h"
 #include "model/kinematics.h"
 
 namespace {
 
 struct Candidate {
+  int pose = 0;
+  lwr::Vec7 q0;
   lwr::Vec3 center;
   double t_star, s_m, lift_m;
-  double first_contact = NAN, peak1 = NAN, peak2 = NAN, pos_err1 = NAN;
+  double first_contact = NAN, peak1 = NAN, peak2 = NAN, pos_err1 = NAN, speed1 = NAN;
   int first_link = 0, impacts = 0;
   bool link4_only_first = false;
   std::string links;
@@ -34,18 +40,44 @@ double metric(const lwr::RunResult& r, const char* name) { return lwr::metricVal
 
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
+  const bool poses = argc > 1 && std::string(argv[1]) == "--poses";
   lwr::Scenario base;
   const lwr::LwrParameters params = lwr::loadScenarioModel(base);
   const lwr::Model model = lwr::buildModel(params);
+  // Start poses: the default, and (--poses) the flange at other start points
+  // with the tool down and the elbow swung by the IK seed's joint 3.
+  std::vector<lwr::Vec7> starts{base.q_initial_rad};
+  if (poses) {
+    lwr::Mat3 down;
+    down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+    for (double x0 : {0.45, 0.55, 0.65})
+      for (double z0 : {0.25, 0.35, 0.45})
+        for (double q3 : {-0.8, 0.0, 0.8}) {
+          lwr::Vec7 seed;
+          seed << -0.3, -0.4, q3, 1.6, 0.0, -0.9, 0.0;
+          const lwr::IkResult ik = lwr::solveFlangePose(model, lwr::Vec3(x0, -0.445, z0), down, seed, 500, 1e-9);
+          // The line starts at FK(q0) anyway: a millimetre off the target point is fine.
+          const bool in_limits = (ik.q.array() > params.q_min_rad.array()).all() &&
+                                 (ik.q.array() < params.q_max_rad.array()).all();
+          if (ik.position_error_m < 1e-3 && ik.orientation_error_rad < 1e-2 && in_limits) starts.push_back(ik.q);
+        }
+  }
+  std::vector<Candidate> cands;
+  for (std::size_t pose = 0; pose < starts.size(); ++pose) {
+  base.q_initial_rad = starts[pose];
   lwr::Scenario free = base;
   free.obstacle_enabled = false;
   free.strategy = "none";
   const lwr::RunResult nominal = lwr::simulateRun(free, params, params);
+  if (nominal.status != "ok" || lwr::metricValue(nominal.metrics, "max_position_error_m") > 1e-2) continue;
 
-  std::vector<Candidate> cands;
-  const std::vector<double> times = quick ? std::vector<double>{0.30, 0.36} : std::vector<double>{0.28, 0.31, 0.34, 0.37, 0.40, 0.43};
-  const std::vector<double> dists = quick ? std::vector<double>{0.12} : std::vector<double>{0.06, 0.10, 0.14, 0.18};
-  const std::vector<double> lifts = quick ? std::vector<double>{0.0} : std::vector<double>{-0.02, 0.0, 0.02};
+  const std::vector<double> times = quick   ? std::vector<double>{0.30, 0.36}
+                                   : poses ? std::vector<double>{0.30, 0.36, 0.42}
+                                           : std::vector<double>{0.28, 0.31, 0.34, 0.37, 0.40, 0.43};
+  const std::vector<double> dists = quick   ? std::vector<double>{0.12}
+                                   : poses ? std::vector<double>{0.10, 0.16}
+                                           : std::vector<double>{0.06, 0.10, 0.14, 0.18};
+  const std::vector<double> lifts = quick || poses ? std::vector<double>{0.0} : std::vector<double>{-0.02, 0.0, 0.02};
   lwr::Data d;
   for (double t : times)
     for (double s : dists)
@@ -60,6 +92,8 @@ int main(int argc, char** argv) {
         // Skip spheres that would already overlap the arm at rest at t = 0.
         lwr::forwardKinematics(model, d, nominal.q[0]);
         Candidate c;
+        c.pose = static_cast<int>(pose);
+        c.q0 = starts[pose];
         c.t_star = t;
         c.s_m = s;
         c.lift_m = lift;
@@ -74,17 +108,22 @@ int main(int argc, char** argv) {
         }
         if (!overlaps) cands.push_back(c);
       }
+  }
 
   std::fprintf(stderr, "lwr-scene-search: %zu candidates, 2 runs each\n", cands.size());
   for (Candidate& c : cands) {
     std::vector<lwr::Scenario> tests = lwr::paperTests(base);
-    for (lwr::Scenario& sc : tests) sc.obstacle_center_m = c.center;
+    for (lwr::Scenario& sc : tests) {
+      sc.obstacle_center_m = c.center;
+      sc.q_initial_rad = c.q0;
+    }
     const lwr::RunResult t1 = lwr::runScenario(tests[0]);
     const lwr::RunResult t2 = lwr::runScenario(tests[1]);
     c.first_contact = metric(t1, "first_contact_s");
     c.peak1 = metric(t1, "peak_contact_force_N");
     c.peak2 = metric(t2, "peak_contact_force_N");
     c.pos_err1 = metric(t1, "max_position_error_m");
+    c.speed1 = metric(t1, "impact_speed_m_per_s");
     c.impacts = static_cast<int>(metric(t1, "num_impacts"));
     c.links = lwr::linksHitString(t1);
     // Which links touch at the first contact tick.
@@ -101,17 +140,23 @@ int main(int argc, char** argv) {
   };
   std::sort(cands.begin(), cands.end(), [&](const Candidate& a, const Candidate& b) {
     if (good(a) != good(b)) return good(a);
+    const bool cut_a = a.peak2 < a.peak1, cut_b = b.peak2 < b.peak1;  // relaxation cuts the force (paper)
+    if (cut_a != cut_b) return cut_a;
     return std::abs(a.peak1 - 55.0) < std::abs(b.peak1 - 55.0);
   });
-  std::printf("%-26s %5s %5s %6s %8s %6s %7s %8s %8s %6s %9s\n", "centre (m)", "t*", "s", "lift", "contact", "first",
-              "links", "F1/N", "F2/N", "F2/F1", "e1/mm");
+  std::printf("%4s %-26s %5s %5s %6s %8s %6s %7s %8s %7s %8s %6s %9s\n", "pose", "centre (m)", "t*", "s", "lift",
+              "contact", "first", "links", "F1/N", "v1", "F2/N", "F2/F1", "e1/mm");
   for (const Candidate& c : cands)
-    std::printf("%7.3f,%7.3f,%7.3f    %5.2f %5.2f %6.2f %8.3f %6s %7s %8.1f %8.1f %6.2f %9.2f\n", c.center.x(),
-                c.center.y(), c.center.z(), c.t_star, c.s_m, c.lift_m, c.first_contact,
-                c.link4_only_first ? "4" : std::to_string(c.first_link).c_str(), c.links.c_str(), c.peak1, c.peak2,
-                c.peak2 / c.peak1, 1e3 * c.pos_err1);
-  if (!cands.empty() && good(cands.front()))
-    std::printf("\nbest: --obstacle.center %.4f,%.4f,%.4f\n", cands.front().center.x(), cands.front().center.y(),
-                cands.front().center.z());
+    std::printf("%4d %7.3f,%7.3f,%7.3f    %5.2f %5.2f %6.2f %8.3f %6s %7s %8.1f %7.2f %8.1f %6.2f %9.2f\n", c.pose,
+                c.center.x(), c.center.y(), c.center.z(), c.t_star, c.s_m, c.lift_m, c.first_contact,
+                c.link4_only_first ? "4" : std::to_string(c.first_link).c_str(), c.links.c_str(), c.peak1, c.speed1,
+                c.peak2, c.peak2 / c.peak1, 1e3 * c.pos_err1);
+  if (!cands.empty() && good(cands.front())) {
+    const Candidate& b = cands.front();
+    std::printf("\nbest: --obstacle.center %.4f,%.4f,%.4f --trajectory.q_initial", b.center.x(), b.center.y(),
+                b.center.z());
+    for (int j = 0; j < lwr::kNumJoints; ++j) std::printf("%c%.4f", j ? ',' : ' ', b.q0[j]);
+    std::printf("\n");
+  }
   return 0;
 }

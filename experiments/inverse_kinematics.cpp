@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "model/jacobian.h"
 #include "model/kinematics.h"
@@ -31,6 +32,8 @@ IkResult solveFlangePose(const Model& model, const Vec3& p_target_m, const Mat3&
     const Mat7 N = Mat7::Identity() - Jpinv * J;
     res.q += Jpinv * err + 0.1 * N * (q_seed - res.q);
   }
+  // Revolute joints: report the angles in (−π, π] (same pose).
+  for (int j = 0; j < kNumJoints; ++j) res.q[j] = std::atan2(std::sin(res.q[j]), std::cos(res.q[j]));
   return res;
 }
 
