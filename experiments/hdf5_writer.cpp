@@ -19,6 +19,7 @@
 #include <system_error>
 #include <utility>
 
+#include "analysis/hdf5_reader.h"
 #include "lwr_version.h"
 
 namespace lwr {
@@ -403,12 +404,13 @@ void writeEvents(hid_t g, const std::vector<RunEvent>& events) {
   table.write(g, "events", "run events: t [s], kind, index (link or joint 1..7, 0 none), value");
 }
 
-void writeRun(hid_t runs_group, const RunResult& run) {
+void writeRun(hid_t runs_group, const RunResult& run, bool time_series) {
   const Handle g = createGroup(runs_group, run.name);
   for (const auto& [name, value] : run.parameters) writeAttribute(g.id(), name, value);
   writeStringAttribute(g.id(), "status", run.status);
   for (const auto& [name, value] : run.metrics) writeDoubleAttribute(g.id(), name, {}, &value);
   for (const auto& [name, value] : run.text_metrics) writeStringAttribute(g.id(), name, value);
+  if (!time_series) return;
   writeTickDatasets(g.id(), run);
   writeEvents(g.id(), run.events);
 }
@@ -476,34 +478,151 @@ std::string utcNow() {
   return text;
 }
 
-void writeRootAttributes(hid_t file, const FileInfo& info) {
+void writeRootAttributes(hid_t file, const FileInfo& info, const WriteOptions& options) {
   writeStringAttribute(file, "software_version", LWR_SOFTWARE_VERSION);
   writeStringAttribute(file, "git_commit", LWR_GIT_COMMIT);
   writeStringAttribute(file, "created_utc", info.created_utc.empty() ? utcNow() : info.created_utc);
   writeStringAttribute(file, "command_line", info.command_line);
   writeStringAttribute(file, "schema_version", kSchemaVersion);
+  for (const auto& [name, value] : options.root_attributes) writeStringAttribute(file, name, value);
+}
+
+Handle createFile(const std::string& file_path) {
+  const Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "H5Pcreate failed");
+  // SEMI: closing fails (instead of silently staying open) if an object leaked.
+  check(H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_SEMI), "H5Pset_fclose_degree failed");
+  return Handle(H5Fcreate(file_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()), H5Fclose,
+                "cannot create '" + file_path + "'");
+}
+
+Handle createTimingGroup(hid_t file, const WriteOptions& options) {
+  Handle timing = createGroup(file, "timing");
+  writeStringAttribute(timing.id(), "description",
+                       "wall-clock times, host and worker ids; not part of any equality check");
+  for (const auto& [name, value] : options.timing_attributes) writeAttribute(timing.id(), name, value);
+  return timing;
 }
 
 // Creates (truncating) and fills `file_path`, then closes it. Every HDF5
 // object is scoped inside, so the close below really closes the file.
 void writeFile(const std::string& file_path, const std::vector<RunResult>& runs, const FileInfo& info,
-               const std::vector<std::string>& summary_parameters) {
-  const Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "H5Pcreate failed");
-  // SEMI: closing fails (instead of silently staying open) if an object leaked.
-  check(H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_SEMI), "H5Pset_fclose_degree failed");
-  Handle file(H5Fcreate(file_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()), H5Fclose,
-              "cannot create '" + file_path + "'");
-  writeRootAttributes(file.id(), info);
+               const std::vector<std::string>& summary_parameters, const WriteOptions& options) {
+  Handle file = createFile(file_path);
+  writeRootAttributes(file.id(), info, options);
   {
     const Handle runs_group = createGroup(file.id(), "runs");
-    for (const RunResult& run : runs) writeRun(runs_group.id(), run);
+    for (const RunResult& run : runs) writeRun(runs_group.id(), run, options.time_series);
   }
   writeSummary(file.id(), runs, summary_parameters);
-  {
-    const Handle timing = createGroup(file.id(), "timing");
-    writeStringAttribute(timing.id(), "description",
-                         "wall-clock times, host and worker ids; not part of any equality check");
+  createTimingGroup(file.id(), options);
+  check(file.close(), "cannot close (flush) '" + file_path + "'");
+}
+
+// The /summary rows of the parts as attribute-only runs, so that the
+// assembled /summary is built by the same writeSummary (same column order
+// and NaN/"" rules) as a file written in one go.
+std::vector<RunResult> summaryRowsOf(const std::vector<std::string>& parts, std::vector<std::string>& parameters,
+                                     std::vector<std::vector<std::string>>& run_names) {
+  std::vector<RunResult> rows;
+  std::set<std::string> seen;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const H5Summary summary = readSummary(parts[k]);
+    if (k == 0) {
+      parameters = summary.parameter_names;
+    } else if (summary.parameter_names != parameters) {
+      throw std::invalid_argument("assembleRunFiles: '" + parts[k] + "' has other summary parameters than '" + parts[0] + "'");
+    }
+    run_names.emplace_back();
+    for (const H5SummaryRow& row : summary.rows) {
+      if (!seen.insert(row.name).second) throw std::invalid_argument("assembleRunFiles: run name '" + row.name + "' used twice");
+      RunResult r;
+      r.name = row.name;
+      r.status = row.status;
+      for (std::size_t i = 0; i < parameters.size(); ++i) r.parameters.emplace_back(parameters[i], row.parameters[i]);
+      for (std::size_t i = 0; i < summary.metric_names.size(); ++i)
+        r.metrics.emplace_back(summary.metric_names[i], row.metrics[i]);
+      for (std::size_t i = 0; i < summary.text_metric_names.size(); ++i)
+        r.text_metrics.emplace_back(summary.text_metric_names[i], row.text_metrics[i]);
+      run_names.back().push_back(row.name);
+      rows.push_back(std::move(r));
+    }
   }
+  return rows;
+}
+
+herr_t collectName(const char* name, void* out) noexcept {
+  try {
+    static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+    return 0;
+  } catch (...) {  // no exception may cross the C library
+    return -1;
+  }
+}
+
+// Attributes one by one, in creation order. H5Ocopy of a group whose
+// attributes are in dense storage (more than 8) and include variable-length
+// strings crashes in HDF5 1.10 (H5T__conv_vlen via H5A__dense_post_copy_file_all),
+// so run groups are copied by hand; their datasets (two compact attributes
+// each) go through H5Ocopy, which keeps chunks and filters as they are.
+void copyAttributes(hid_t src, hid_t dst) {
+  std::vector<std::string> names;
+  auto op = [](hid_t, const char* name, const H5A_info_t*, void* out) noexcept { return collectName(name, out); };
+  check(H5Aiterate2(src, H5_INDEX_CRT_ORDER, H5_ITER_INC, nullptr, op, &names), "cannot list attributes");
+  for (const std::string& name : names) {
+    const Handle attr(H5Aopen(src, name.c_str(), H5P_DEFAULT), H5Aclose, "cannot open attribute '" + name + "'");
+    const Handle type(H5Aget_type(attr.id()), H5Tclose, "H5Aget_type failed");
+    if (H5Tget_class(type.id()) == H5T_STRING && H5Tis_variable_str(type.id()) > 0) {
+      const Handle memory = stringType(H5T_VARIABLE);
+      char* data = nullptr;
+      check(H5Aread(attr.id(), memory.id(), &data), "cannot read attribute '" + name + "'");
+      const std::string value = data ? data : "";
+      H5free_memory(data);
+      writeStringAttribute(dst, name, value);
+      continue;
+    }
+    // Fixed-size values (float64 scalars and vectors): the bytes as stored.
+    const Handle space(H5Aget_space(attr.id()), H5Sclose, "H5Aget_space failed");
+    const hssize_t points = H5Sget_simple_extent_npoints(space.id());
+    std::vector<unsigned char> buffer(static_cast<std::size_t>(std::max<hssize_t>(points, 0)) * H5Tget_size(type.id()));
+    if (!buffer.empty()) check(H5Aread(attr.id(), type.id(), buffer.data()), "cannot read attribute '" + name + "'");
+    const Handle copy(H5Acreate2(dst, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                      "cannot create attribute '" + name + "'");
+    if (!buffer.empty()) check(H5Awrite(copy.id(), type.id(), buffer.data()), "cannot write attribute '" + name + "'");
+  }
+}
+
+void copyGroup(hid_t src_file, const std::string& src_path, hid_t dst_parent, const std::string& dst_name) {
+  const Handle src(H5Gopen2(src_file, src_path.c_str(), H5P_DEFAULT), H5Gclose, "cannot open '" + src_path + "'");
+  const Handle dst = createGroup(dst_parent, dst_name);
+  copyAttributes(src.id(), dst.id());
+  std::vector<std::string> links;
+  auto op = [](hid_t, const char* name, const H5L_info_t*, void* out) noexcept { return collectName(name, out); };
+  check(H5Literate(src.id(), H5_INDEX_CRT_ORDER, H5_ITER_INC, nullptr, op, &links), "cannot list '" + src_path + "'");
+  for (const std::string& link : links) {
+    check(H5Ocopy(src.id(), link.c_str(), dst.id(), link.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+          "cannot copy '" + src_path + "/" + link + "'");
+  }
+}
+
+void assembleFile(const std::string& file_path, const std::vector<std::string>& parts, const FileInfo& info,
+                  const WriteOptions& options) {
+  std::vector<std::string> parameters;
+  std::vector<std::vector<std::string>> run_names;
+  const std::vector<RunResult> rows = summaryRowsOf(parts, parameters, run_names);
+  Handle file = createFile(file_path);
+  writeRootAttributes(file.id(), info, options);
+  {
+    const Handle runs_group = createGroup(file.id(), "runs");
+    const Handle timing = createTimingGroup(file.id(), options);
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+      const Handle part(H5Fopen(parts[k].c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+                        "cannot open '" + parts[k] + "'");
+      for (const std::string& name : run_names[k]) copyGroup(part.id(), "runs/" + name, runs_group.id(), name);
+      if (!run_names[k].empty() && H5Lexists(part.id(), "timing", H5P_DEFAULT) > 0)
+        copyGroup(part.id(), "timing", timing.id(), run_names[k].front());
+    }
+  }
+  writeSummary(file.id(), rows, parameters);
   check(file.close(), "cannot close (flush) '" + file_path + "'");
 }
 
@@ -529,11 +648,35 @@ void removeTemporary(const std::string& tmp) {
 
 void writeRunsToHdf5(const std::string& path, const std::vector<RunResult>& runs, const FileInfo& info,
                      const std::vector<std::string>& summary_parameters) {
+  writeRunsToHdf5(path, runs, info, summary_parameters, WriteOptions{});
+}
+
+void assembleRunFiles(const std::string& path, const std::vector<std::string>& parts, const FileInfo& info,
+                      const WriteOptions& options) {
+  const std::string tmp = path + ".tmp";
+  const ErrorCapture capture;
+  try {
+    assembleFile(tmp, parts, info, options);
+    syncToDisk(tmp);
+    std::filesystem::rename(tmp, path);
+  } catch (const std::invalid_argument&) {
+    removeTemporary(tmp);
+    throw;
+  } catch (const std::exception& e) {
+    removeTemporary(tmp);
+    std::string message = "assembleRunFiles: cannot write '" + path + "': " + e.what();
+    if (!capture.firstError().empty()) message += " [HDF5: " + capture.firstError() + "]";
+    throw std::runtime_error(message);
+  }
+}
+
+void writeRunsToHdf5(const std::string& path, const std::vector<RunResult>& runs, const FileInfo& info,
+                     const std::vector<std::string>& summary_parameters, const WriteOptions& options) {
   validate(runs, summary_parameters);
   const std::string tmp = path + ".tmp";
   const ErrorCapture capture;
   try {
-    writeFile(tmp, runs, info, summary_parameters);
+    writeFile(tmp, runs, info, summary_parameters, options);
     syncToDisk(tmp);
     std::filesystem::rename(tmp, path);
   } catch (const std::exception& e) {

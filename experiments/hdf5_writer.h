@@ -61,4 +61,33 @@ struct FileInfo {
 void writeRunsToHdf5(const std::string& path, const std::vector<RunResult>& runs, const FileInfo& info,
                      const std::vector<std::string>& summary_parameters);
 
+// Optional extras for batch files (lwr-batch); the defaults reproduce the
+// 4-argument writeRunsToHdf5 exactly.
+struct WriteOptions {
+  // false: each /runs/<name> group holds its attributes only (no per-tick
+  // datasets, no events): large parameter studies read /summary anyway.
+  bool time_series = true;
+  // Extra root string attributes (e.g. grid_file), after the standard ones.
+  std::vector<std::pair<std::string, std::string>> root_attributes;
+  // Attributes of /timing (wall times, host, worker ids): never compared.
+  std::vector<std::pair<std::string, AttributeValue>> timing_attributes;
+};
+
+void writeRunsToHdf5(const std::string& path, const std::vector<RunResult>& runs, const FileInfo& info,
+                     const std::vector<std::string>& summary_parameters, const WriteOptions& options);
+
+// Assembles ONE file at `path` (atomically, as writeRunsToHdf5) from files
+// written by writeRunsToHdf5 (`parts`, in this order): every /runs/<name>
+// group is copied as is (H5Ocopy: same datasets, attributes, compression),
+// /summary is rebuilt from the parts' /summary rows in part order (metric and
+// text-metric columns: union, first-seen order, NaN or "" where missing; the
+// summary parameters must be the same in every part), and each part's
+// /timing group becomes /timing/<its first run name>. Root attributes as
+// writeRunsToHdf5 with `options.root_attributes`; `options.time_series` is
+// ignored (the parts decide). Throws std::invalid_argument for duplicate run
+// names or differing summary parameters, std::runtime_error naming the file
+// when reading or writing fails (`path` is then left untouched).
+void assembleRunFiles(const std::string& path, const std::vector<std::string>& parts, const FileInfo& info,
+                      const WriteOptions& options);
+
 }  // namespace lwr

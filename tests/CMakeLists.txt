@@ -90,3 +90,11 @@ add_executable(test_paper_tests experiments/test_paper_tests.cpp)
 target_link_libraries(test_paper_tests PRIVATE lwr_runner GTest::gtest_main lwr_warnings)
 target_include_directories(test_paper_tests PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(test_paper_tests DISCOVERY_TIMEOUT 120)
+
+# lwr-batch: grid expansion (GoogleTest) and the program end to end (h5py).
+add_executable(test_grid batch/test_grid.cpp)
+target_link_libraries(test_grid PRIVATE lwr_batch GTest::gtest_main lwr_warnings)
+target_include_directories(test_grid PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(test_grid DISCOVERY_TIMEOUT 60)
+add_test(NAME apps.lwr_batch
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apps/test_lwr_batch.py $<TARGET_FILE:lwr-batch>)

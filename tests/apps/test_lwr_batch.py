@@ -1,0 +1,200 @@
+#!/usr/bin/python3
+"""lwr-batch end to end, read with h5py (not the project's reader):
+--jobs 1 and 2 give identical files outside /timing; a batch killed with
+SIGKILL and resumed gives the file of an uninterrupted run; exit codes, bad
+grids, --dry-run, summary mode, refusing parts of another grid."""
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+exe = sys.argv[1]
+failures = []
+
+# Short runs (0.4 s of simulated time) keep the whole test well under a minute.
+SHORT = """[trajectory]
+duration = 0.3
+rest_before = 0.05
+rest_after = 0.05
+length = 0.4
+"""
+GRID = SHORT + "[obstacle]\nstiffness = 1e4, 2e4\nradius = 0.03:0.01:0.05\n"
+# 24 cases for the kill test: long enough to be interrupted part-way.
+LONG_GRID = SHORT + "[obstacle]\nstiffness = 1e4, 1.5e4, 2e4, 2.5e4\nradius = linspace(0.03, 0.05, 6)\n"
+IGNORED_ROOT = {"created_utc", "command_line"}
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+
+
+def run(*args, cwd):
+    return subprocess.run([exe, *args], capture_output=True, text=True, cwd=cwd)
+
+
+def attrs_equal(a, b):
+    if set(a.keys()) != set(b.keys()):
+        return False
+    for k in a.keys():
+        x, y = a[k], b[k]
+        if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
+            if not np.array_equal(np.asarray(x), np.asarray(y), equal_nan=True):
+                return False
+        elif isinstance(x, float) and np.isnan(x):
+            if not (isinstance(y, float) and np.isnan(y)):
+                return False
+        elif x != y:
+            return False
+    return True
+
+
+def differences(path_a, path_b, skip_root=IGNORED_ROOT):
+    """Every dataset and attribute outside /timing, bit for bit (NaN == NaN)."""
+    out = []
+    with h5py.File(path_a, "r") as a, h5py.File(path_b, "r") as b:
+        ra = {k: v for k, v in a.attrs.items() if k not in skip_root}
+        rb = {k: v for k, v in b.attrs.items() if k not in skip_root}
+        if not attrs_equal(ra, rb):
+            out.append("root attributes")
+        if list(a["runs"].keys()) != list(b["runs"].keys()):
+            out.append(f"run lists {list(a['runs'].keys())} != {list(b['runs'].keys())}")
+            return out
+        sa, sb = a["summary"][:], b["summary"][:]
+        if sa.dtype != sb.dtype or sa.tobytes() != sb.tobytes():
+            out.append("/summary")
+        for name in a["runs"]:
+            ga, gb = a["runs"][name], b["runs"][name]
+            if not attrs_equal(dict(ga.attrs), dict(gb.attrs)):
+                out.append(f"{name} attributes")
+            if sorted(ga.keys()) != sorted(gb.keys()):
+                out.append(f"{name} datasets")
+                continue
+            for ds in ga:
+                if ga[ds][()].tobytes() != gb[ds][()].tobytes() or ga[ds].dtype != gb[ds].dtype:
+                    out.append(f"{name}/{ds}")
+    return out
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    grid = os.path.join(tmp, "grid.ini")
+    with open(grid, "w") as fh:
+        fh.write(GRID)
+
+    # --dry-run: the count and the first cases, nothing written.
+    r = run("--dry-run", "--grid", grid, cwd=tmp)
+    check(r.returncode == 0 and r.stdout.startswith("6 cases"), f"--dry-run: {r.returncode} {r.stdout} {r.stderr}")
+    check("case-0005  obstacle.stiffness=2e4  obstacle.radius=0.05" in r.stdout, f"dry-run listing: {r.stdout}")
+    check(not os.path.exists(os.path.join(tmp, "results.h5")), "--dry-run writes nothing")
+
+    # --jobs 1 and --jobs 2: identical outside /timing.
+    one, two = os.path.join(tmp, "one.h5"), os.path.join(tmp, "two.h5")
+    r1 = run("--grid", grid, "--jobs", "1", "-o", one, cwd=tmp)
+    r2 = run("--grid", grid, "--jobs", "2", "-o", two, cwd=tmp)
+    check(r1.returncode == 0 and r2.returncode == 0, f"batches exit 0: {r1.stderr} {r2.stderr}")
+    d = differences(one, two)
+    check(not d, f"--jobs 1 vs 2 differ: {d}")
+    check(not os.path.exists(one + ".parts"), "parts removed after a complete batch")
+    with h5py.File(one, "r") as f:
+        check(list(f["runs"].keys()) == [f"case-{i:04d}" for i in range(6)], f"runs: {list(f['runs'].keys())}")
+        s = f["summary"][:]
+        check(list(s["name"]) == [f"case-{i:04d}".encode() for i in range(6)], "summary row i = case i")
+        check(np.array_equal(s["obstacle.stiffness"], [1e4] * 3 + [2e4] * 3), "stiffness column, first slowest")
+        check(np.array_equal(s["obstacle.radius"], [0.03, 0.04, 0.05] * 2), "radius column, last fastest")
+        check(f["runs/case-0004"].attrs["obstacle.radius"] == 0.04, "run attribute of the varied option")
+        check("q" in f["runs/case-0000"], "series saved for small grids")
+        check(f["runs/case-0000/q"].compression == "gzip", "copied datasets keep their compression")
+        check(f.attrs["grid_file"] == GRID, "grid text stored as root attribute grid_file")
+        check(f["timing/case-0000"].attrs["wall_time_s"] > 0, "per-case wall time under /timing")
+    with h5py.File(two, "r") as f:
+        check(f["timing"].attrs["jobs"] == 2, "job count under /timing")
+
+    # Summary mode: run groups hold attributes only.
+    summ = os.path.join(tmp, "summ.h5")
+    r = run("--grid", grid, "--save", "summary", "-o", summ, "--quiet", cwd=tmp)
+    check(r.returncode == 0, f"--save summary exits 0: {r.stderr}")
+    with h5py.File(summ, "r") as f:
+        check(len(f["runs/case-0000"].keys()) == 0, "summary mode: no datasets in run groups")
+        check(f["runs/case-0000"].attrs["status"] == "ok", "summary mode: attributes kept")
+    with h5py.File(summ, "r") as a, h5py.File(one, "r") as b:
+        check(a["summary"][:].tobytes() == b["summary"][:].tobytes(), "same /summary in both save modes")
+
+    # Bad input: exit 2 naming the file and line, nothing written.
+    bad = os.path.join(tmp, "bad.ini")
+    for text, expect in [("[obstacle]\nstiffness = 1e4, -1\n", "bad.ini:2"),
+                         ("[obstacle]\nstifness = 1\n", "bad.ini:2: unknown option"),
+                         ("[obstacle]\nradius = linspace(0.1, 0.2, 0)\n", "bad.ini:2"),
+                         ("strategy = relax\n[monitor]\nr_relax = 3, 5\nr_abort = 4\n", "case-0001")]:
+        with open(bad, "w") as fh:
+            fh.write(text)
+        r = run("--grid", bad, "-o", os.path.join(tmp, "bad.h5"), cwd=tmp)
+        check(r.returncode == 2 and expect in r.stderr, f"bad grid {text!r}: {r.returncode} {r.stderr}")
+    check(not os.path.exists(os.path.join(tmp, "bad.h5")), "no file for a bad grid")
+    r = run("--grid", grid, "--jobs", "0", cwd=tmp)
+    check(r.returncode == 2 and "--jobs" in r.stderr, f"--jobs 0 is exit 2: {r.stderr}")
+
+    # A failing case is recorded and the batch goes on: exit 1, parts kept.
+    failing = os.path.join(tmp, "failing.ini")
+    with open(failing, "w") as fh:
+        fh.write(SHORT + "[control]\nKd = 20, 5000\nsaturation = false\n")
+    ff = os.path.join(tmp, "failing.h5")
+    r = run("--grid", failing, "-o", ff, cwd=tmp)
+    check(r.returncode == 1, f"a failed case exits 1 (got {r.returncode}: {r.stderr})")
+    with h5py.File(ff, "r") as f:
+        st = list(f["summary"][:]["status"])
+        check(st[0] == b"ok" and st[1].startswith(b"failed: "), f"statuses {st}")
+    check(os.path.isdir(ff + ".parts"), "parts kept when a case failed")
+
+    # Kill part-way (SIGKILL), resume, compare with an uninterrupted run.
+    long_grid = os.path.join(tmp, "long.ini")
+    with open(long_grid, "w") as fh:
+        fh.write(LONG_GRID)
+    ref = os.path.join(tmp, "ref.h5")
+    r = run("--grid", long_grid, "-o", ref, cwd=tmp)
+    check(r.returncode == 0, f"reference batch: {r.stderr}")
+    for kill_after in (1, 9):  # parts present when killed
+        out = os.path.join(tmp, f"killed{kill_after}.h5")
+        parts = out + ".parts"
+        p = subprocess.Popen([exe, "--grid", long_grid, "-o", out, "--jobs", "1", "--checkpoint-every", "4"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=tmp)
+        deadline = time.time() + 30
+        while time.time() < deadline and p.poll() is None:
+            if os.path.isdir(parts) and sum(n.endswith(".h5") for n in os.listdir(parts)) >= kill_after:
+                break
+            time.sleep(0.002)
+        killed = p.poll() is None
+        if killed:
+            os.kill(p.pid, signal.SIGKILL)
+        p.wait()
+        check(killed, f"batch still running after {kill_after} parts (test too slow to interrupt it)")
+        if os.path.exists(out):  # the last assembly before the kill opens and holds whole cases
+            with h5py.File(out, "r") as f:
+                n = len(f["runs"])
+                check(f["summary"].shape == (n,) and int(f.attrs["batch_assembled"]) == n and n % 4 == 0,
+                      f"checkpoint file after kill: {n} runs")
+        r = run("--grid", long_grid, "-o", out, "--resume", "--jobs", "2", cwd=tmp)
+        check(r.returncode == 0, f"--resume exits 0: {r.stderr}")
+        check("from parts" in r.stdout and not r.stdout.startswith("24 cases: 24 run"), f"resume reused parts: {r.stdout}")
+        d = differences(ref, out)
+        check(not d, f"resumed file differs from an uninterrupted run: {d}")
+        check(not os.path.exists(parts), "parts removed after the resumed batch completed")
+
+    # A parts directory is refused without --resume, and for another grid.
+    out = os.path.join(tmp, "other.h5")
+    subprocess.run([exe, "--grid", grid, "-o", out, "--keep-parts"], capture_output=True, cwd=tmp)
+    r = run("--grid", grid, "-o", out, cwd=tmp)
+    check(r.returncode == 2 and "--resume" in r.stderr, f"existing parts without --resume: {r.stderr}")
+    r = run("--grid", long_grid, "-o", out, "--resume", cwd=tmp)
+    check(r.returncode == 2 and "different batch" in r.stderr, f"resume with another grid: {r.stderr}")
+    r = run("--grid", grid, "-o", out, "--resume", cwd=tmp)
+    check(r.returncode == 0 and "0 run, 6 from parts" in r.stdout, f"resume of a complete batch: {r.stdout}")
+
+if failures:
+    print("FAILED:\n  " + "\n  ".join(failures))
+    sys.exit(1)
+print("ok")
