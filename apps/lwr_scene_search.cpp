@@ -72,10 +72,10 @@ int main(int argc, char** argv) {
   if (nominal.status != "ok" || lwr::metricValue(nominal.metrics, "max_position_error_m") > 1e-2) continue;
 
   const std::vector<double> times = quick   ? std::vector<double>{0.30, 0.36}
-                                   : poses ? std::vector<double>{0.30, 0.36, 0.42}
+                                   : poses ? std::vector<double>{0.30, 0.36, 0.42, 0.47}
                                            : std::vector<double>{0.28, 0.31, 0.34, 0.37, 0.40, 0.43};
   const std::vector<double> dists = quick   ? std::vector<double>{0.12}
-                                   : poses ? std::vector<double>{0.10, 0.16}
+                                   : poses ? std::vector<double>{0.10, 0.16, 0.19}
                                            : std::vector<double>{0.06, 0.10, 0.14, 0.18};
   const std::vector<double> lifts = quick || poses ? std::vector<double>{0.0} : std::vector<double>{-0.02, 0.0, 0.02};
   lwr::Data d;
@@ -151,6 +151,12 @@ int main(int argc, char** argv) {
                 c.center.x(), c.center.y(), c.center.z(), c.t_star, c.s_m, c.lift_m, c.first_contact,
                 c.link4_only_first ? "4" : std::to_string(c.first_link).c_str(), c.links.c_str(), c.peak1, c.speed1,
                 c.peak2, c.peak2 / c.peak1, 1e3 * c.pos_err1);
+  std::printf("\nstart poses (trajectory.q_initial, rad):\n");
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    std::printf("  %2zu:", i);
+    for (int j = 0; j < lwr::kNumJoints; ++j) std::printf("%c%.4f", j ? ',' : ' ', starts[i][j]);
+    std::printf("\n");
+  }
   if (!cands.empty() && good(cands.front())) {
     const Candidate& b = cands.front();
     std::printf("\nbest: --obstacle.center %.4f,%.4f,%.4f --trajectory.q_initial", b.center.x(), b.center.y(),
