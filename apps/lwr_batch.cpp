@@ -107,9 +107,11 @@ int main(int argc, char** argv) {
       return kOk;
     }
     const lwr::BatchReport r = lwr::runBatch(grid, options);
-    std::printf("%zu cases: %zu run, %zu from parts, %zu failed; %.1f s with %u jobs (%.2f cases/s)\nwrote %s\n",
+    std::printf("%zu cases: %zu run, %zu from parts, %zu failed; %.1f s with %u jobs (%.2f cases/s); "
+                "HDF5 writing and assembly %.2f s (%.1f %% of the wall time)\nwrote %s\n",
                 r.cases, r.ran, r.reused, r.failed, r.wall_s, r.jobs,
-                r.wall_s > 0 ? static_cast<double>(r.ran) / r.wall_s : 0.0, options.output.c_str());
+                r.wall_s > 0 ? static_cast<double>(r.ran) / r.wall_s : 0.0, r.io_s,
+                r.wall_s > 0 ? 100.0 * r.io_s / r.wall_s : 0.0, options.output.c_str());
     if (r.parts_kept) std::printf("parts kept in %s%s\n", r.parts_dir.c_str(), r.failed ? " (--resume reruns the failed cases)" : "");
     return r.failed ? kRunFailed : kOk;
   } catch (const lwr::OptionError& e) {

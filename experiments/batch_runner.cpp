@@ -227,7 +227,9 @@ BatchReport runBatch(const Grid& grid, const BatchOptions& options) {
                            {"jobs", static_cast<double>(jobs)},
                            {"wall_time_s", secondsSince(t0)},
                            {"description_cases", std::string("/timing/<case>: that case's part timing")}};
+    const auto io_start = Clock::now();
     assembleRunFiles(options.output, parts, FileInfo{options.command_line, ""}, o);
+    report.io_s += secondsSince(io_start);
   };
 
   // --- workers: take the next case, run it, hand it to this thread.
@@ -282,8 +284,10 @@ BatchReport runBatch(const Grid& grid, const BatchOptions& options) {
                                       {"host", host},
                                       {"jobs", static_cast<double>(jobs)}};
     if (f.run.status != "ok") ++report.failed;
+    const auto io_start = Clock::now();
     writeRunsToHdf5(part_paths[f.case_index], {f.run}, FileInfo{options.command_line, ""}, summary_parameters,
                     part_options);
+    report.io_s += secondsSince(io_start);
     done[f.case_index] = 1;
     ++report.ran;
     progress.caseDone();

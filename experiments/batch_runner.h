@@ -45,6 +45,7 @@ struct BatchReport {
   std::size_t failed = 0;  // cases whose status is not "ok" (ran by this call)
   unsigned jobs = 0;
   double wall_s = 0.0;
+  double io_s = 0.0;       // HDF5: part files and assemblies (the writer thread)
   bool parts_kept = false;
   std::string parts_dir;
 };

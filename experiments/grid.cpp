@@ -438,10 +438,13 @@ std::vector<std::string> builtinStudies() { return {"thresholds", "rotor"}; }
 std::string builtinStudyText(const std::string& name) {
   if (name == "thresholds")
     return "# lwr-batch --study thresholds: relax/abort thresholds around the paper's 3 and 4 N*m\n"
-           "# (sec. VI) on the default scene; only pairs with r_abort > r_relax (> max r_low = 2 N*m).\n"
+           "# (sec. VI) and the null-space reflex gain K_R0 around its 50, on the default scene;\n"
+           "# only pairs with r_abort > r_relax (> max r_low = 2 N*m).\n"
            "strategy = relax\n"
            "[grid]\n"
            "invalid = skip\n"
+           "[strategy]\n"
+           "K_R0 = 25; 50; 100\n"  // a vector option: values split by ;
            "[monitor]\n"
            "r_relax = 2.5:0.5:4.5\n"
            "r_abort = 3:0.5:5.5\n";

@@ -131,7 +131,7 @@ TEST(Grid, PaperTestAndStudies) {
   EXPECT_EQ(rotor.cases[3].scenario.rotor_inertia_scale, 1.0);
   EXPECT_EQ(summaryParameters(rotor), (std::vector<std::string>{"model.rotor_inertia_scale", "paper_test"}));
   const Grid thresholds = parseGridText(builtinStudyText("thresholds"), "study thresholds");
-  EXPECT_GE(thresholds.cases.size(), 15u);
+  EXPECT_EQ(thresholds.cases.size(), 60u);  // 3 gains x the 20 ordered threshold pairs
   for (const GridCase& c : thresholds.cases) EXPECT_GT(c.scenario.r_abort_Nm, c.scenario.r_relax_Nm);
   EXPECT_THROW(builtinStudyText("nope"), OptionError);
 }
