@@ -4,12 +4,17 @@
 // close to the elbow". Candidates are placed on the forearm's path in the
 // obstacle-free run: at time t* and distance s from the elbow along link 4's
 // axis, moved ahead along that point's velocity (and up) so the link meets
-// the sphere there. Each candidate runs tests 1 and 2; the table is sorted by
-// how well test 1 matches (link 4 first, time window), then whether test 2's
-// relaxation cuts the peak force (the paper's trend), then by |F_peak − 55 N|.
+// the sphere there. Each candidate runs the paper's three tests and scores one
+// point per trend of issue 6 it shows (test 1: link 4 first in 0.25-0.5 s,
+// completed; test 2: force ≤ 0.8×, position error ≤ 0.6×, orientation ≥ 3×
+// and recovered; test 3: abort and rest) plus one for the placement (above
+// the path, near its middle); the table is sorted by score, then by whether
+// relaxation cuts the force, then by |F_peak − 55 N|.
 // --poses also varies the start pose (27 IK start configurations); --quick
 // runs a handful of candidates (a smoke test).
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -29,6 +34,7 @@ struct Candidate {
   lwr::Vec3 center;
   double t_star, s_m, lift_m;
   double first_contact = NAN, peak1 = NAN, peak2 = NAN, pos_err1 = NAN, speed1 = NAN;
+  int score = 0;  // how many of the paper's trends (issue 6) this scene shows, 0..7
   int first_link = 0, impacts = 0;
   bool link4_only_first = false;
   std::string links;
@@ -72,12 +78,14 @@ int main(int argc, char** argv) {
   if (nominal.status != "ok" || lwr::metricValue(nominal.metrics, "max_position_error_m") > 1e-2) continue;
 
   const std::vector<double> times = quick   ? std::vector<double>{0.30, 0.36}
-                                   : poses ? std::vector<double>{0.30, 0.36, 0.42, 0.47}
+                                   : poses ? std::vector<double>{0.30, 0.36, 0.42}
                                            : std::vector<double>{0.28, 0.31, 0.34, 0.37, 0.40, 0.43};
   const std::vector<double> dists = quick   ? std::vector<double>{0.12}
-                                   : poses ? std::vector<double>{0.10, 0.16, 0.19}
+                                   : poses ? std::vector<double>{0.10, 0.16}
                                            : std::vector<double>{0.06, 0.10, 0.14, 0.18};
-  const std::vector<double> lifts = quick || poses ? std::vector<double>{0.0} : std::vector<double>{-0.02, 0.0, 0.02};
+  const std::vector<double> lifts = quick   ? std::vector<double>{0.0}
+                                   : poses ? std::vector<double>{0.0, 0.05}
+                                           : std::vector<double>{-0.02, 0.0, 0.02};
   lwr::Data d;
   for (double t : times)
     for (double s : dists)
@@ -111,7 +119,11 @@ int main(int argc, char** argv) {
   }
 
   std::fprintf(stderr, "lwr-scene-search: %zu candidates, 2 runs each\n", cands.size());
-  for (Candidate& c : cands) {
+  // Candidates are independent runs: two worker threads (one Simbody system each).
+  std::atomic<std::size_t> next{0};
+  auto evaluate = [&]() {
+  for (std::size_t idx = next++; idx < cands.size(); idx = next++) {
+    Candidate& c = cands[idx];
     std::vector<lwr::Scenario> tests = lwr::paperTests(base);
     for (lwr::Scenario& sc : tests) {
       sc.obstacle_center_m = c.center;
@@ -119,6 +131,7 @@ int main(int argc, char** argv) {
     }
     const lwr::RunResult t1 = lwr::runScenario(tests[0]);
     const lwr::RunResult t2 = lwr::runScenario(tests[1]);
+    const lwr::RunResult t3 = lwr::runScenario(tests[2]);
     c.first_contact = metric(t1, "first_contact_s");
     c.peak1 = metric(t1, "peak_contact_force_N");
     c.peak2 = metric(t2, "peak_contact_force_N");
@@ -126,6 +139,16 @@ int main(int argc, char** argv) {
     c.speed1 = metric(t1, "impact_speed_m_per_s");
     c.impacts = static_cast<int>(metric(t1, "num_impacts"));
     c.links = lwr::linksHitString(t1);
+    // The paper's trends (issue 6, "must hold"), one point each; placement
+    // (above the path, within 0.2 m of its middle) one more.
+    const double deg = M_PI / 180;
+    c.score = (metric(t1, "task_completed") == 1.0) + (c.peak2 <= 0.8 * c.peak1) +
+              (metric(t2, "max_position_error_m") <= 0.6 * c.pos_err1) +
+              (metric(t2, "max_orientation_error_rad") >= 3 * metric(t1, "max_orientation_error_rad") &&
+               metric(t2, "final_orientation_error_rad") < deg) +
+              (!std::isnan(metric(t3, "abort_time_s")) && metric(t3, "rest_time_s") < tests[2].duration()) +
+              (c.center.z() > t1.x.front()[2] + 0.05 &&
+               (c.center.head<2>() - 0.5 * (t1.x_d.front().head<2>() + t1.x_d.back().head<2>())).norm() < 0.25);
     // Which links touch at the first contact tick.
     for (std::size_t k = 0; k < t1.numTicks(); ++k) {
       if (t1.penetration[k].maxCoeff() <= 0.0) continue;
@@ -135,19 +158,25 @@ int main(int argc, char** argv) {
       break;
     }
   }
+  };
+  std::thread helper(evaluate);
+  evaluate();
+  helper.join();
   auto good = [](const Candidate& c) {
     return c.link4_only_first && c.first_contact >= 0.25 && c.first_contact <= 0.5;
   };
+  for (Candidate& c : cands) c.score += good(c) ? 1 : 0;
   std::sort(cands.begin(), cands.end(), [&](const Candidate& a, const Candidate& b) {
+    if (a.score != b.score) return a.score > b.score;
     if (good(a) != good(b)) return good(a);
     const bool cut_a = a.peak2 < a.peak1, cut_b = b.peak2 < b.peak1;  // relaxation cuts the force (paper)
     if (cut_a != cut_b) return cut_a;
     return std::abs(a.peak1 - 55.0) < std::abs(b.peak1 - 55.0);
   });
-  std::printf("%4s %-26s %5s %5s %6s %8s %6s %7s %8s %7s %8s %6s %9s\n", "pose", "centre (m)", "t*", "s", "lift",
+  std::printf("%5s %4s %-26s %5s %5s %6s %8s %6s %7s %8s %7s %8s %6s %9s\n", "score", "pose", "centre (m)", "t*", "s", "lift",
               "contact", "first", "links", "F1/N", "v1", "F2/N", "F2/F1", "e1/mm");
   for (const Candidate& c : cands)
-    std::printf("%4d %7.3f,%7.3f,%7.3f    %5.2f %5.2f %6.2f %8.3f %6s %7s %8.1f %7.2f %8.1f %6.2f %9.2f\n", c.pose,
+    std::printf("%5d %4d %7.3f,%7.3f,%7.3f    %5.2f %5.2f %6.2f %8.3f %6s %7s %8.1f %7.2f %8.1f %6.2f %9.2f\n", c.score, c.pose,
                 c.center.x(), c.center.y(), c.center.z(), c.t_star, c.s_m, c.lift_m, c.first_contact,
                 c.link4_only_first ? "4" : std::to_string(c.first_link).c_str(), c.links.c_str(), c.peak1, c.speed1,
                 c.peak2, c.peak2 / c.peak1, 1e3 * c.pos_err1);

@@ -19,10 +19,10 @@ struct Scenario {
   std::string rotor_model = "implicit";  // implicit | constrained (see model/simbody_plant.h)
 
   // --- trajectory: straight line, trapezoidal acceleration, constant orientation
-  // Elbow up, tool pointing down, flange at (0.55, -0.445, 0.35) m: the line
-  // then runs across the front of the robot along +y (provisional scene; the
-  // main-job issue chooses it by a scripted search).
-  Vec7 q_initial_rad = (Vec7() << -0.5053, -1.0109, -0.4274, 0.8662, 0.3706, -1.3248, 2.3046).finished();
+  // Elbow up, tool pointing down, flange at (0.55, -0.445, 0.45) m: the line
+  // then runs across the front of the robot along +y. Chosen with the sphere
+  // by `lwr-scene-search --poses` (start pose 16; README, "The scene").
+  Vec7 q_initial_rad = (Vec7() << -0.5430, -0.9413, -0.3881, 0.7153, 0.3113, -1.5245, 2.3474).finished();
   Vec3 line_direction = Vec3(0.0, 1.0, 0.0);  // unit vector (normalised on load), world frame
   // The line starts at the flange position of q_initial plus this offset, so
   // a non-zero offset is an initial task error e(0) (m, world frame).
@@ -39,9 +39,9 @@ struct Scenario {
 
   // --- obstacle: fixed sphere, Hunt-Crossley F = k δⁿ (1 + 3/2 c δ̇), F >= 0
   bool obstacle_enabled = true;
-  // Above the path, near the elbow, before halfway: found by lwr-scene-search
-  // (test 1's first impact on link 4 at 0.316 s).
-  Vec3 obstacle_center_m = Vec3(0.379, -0.056, 0.566);
+  // 0.2 m above the path, near the elbow, shortly before halfway (found by
+  // lwr-scene-search --poses: test 1's first impact on link 4 at 0.274 s).
+  Vec3 obstacle_center_m = Vec3(0.3632, -0.1331, 0.6502);
   double obstacle_radius_m = 0.04;           // 8 cm diameter
   double obstacle_stiffness_N_per_mn = 1e4;  // k, N/mⁿ
   double obstacle_exponent = 1.0;            // n

@@ -89,7 +89,6 @@ add_test(NAME apps.lwr_report
 add_executable(test_paper_tests experiments/test_paper_tests.cpp)
 target_link_libraries(test_paper_tests PRIVATE lwr_runner GTest::gtest_main lwr_warnings)
 target_include_directories(test_paper_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(test_paper_tests PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_paper_tests DISCOVERY_TIMEOUT 120)
 
 # lwr-batch: grid expansion (GoogleTest) and the program end to end (h5py).

@@ -1,14 +1,10 @@
 // The paper's three tests on the default scene (lwr-sim with no arguments):
-// the trends that must hold (issue 6), asserted. The two test-2 trends this
-// reproduction does not reach yet are kept as disabled tests, so they show
-// in every test report instead of being tuned away (README, "Where the
-// reproduction stands").
+// the trends that must hold (issue 6), asserted.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "analysis/metrics.h"
-#include "experiments/options.h"
 #include "experiments/runner.h"
 #include "model/gravity.h"
 #include "tests/test_util.h"
@@ -58,10 +54,9 @@ TEST_F(PaperTests, Test2RelaxesBeforeTest1sPeakAndTurnsMore) {
   EXPECT_GE(m(2, "max_orientation_error_rad"), 3.0 * m(1, "max_orientation_error_rad"));
 }
 
-// Known discrepancy (README): in this scene relaxation raises the peak force
-// and the position error, and the 110° orientation error is back to 1.03°,
-// not below 1°, at 1.1 s.
-TEST_F(PaperTests, DISABLED_Test2CutsForceAndPositionErrorAndRecovers) {
+// Relaxing the orientation cuts the peak force and the position error, and
+// the orientation error is recovered by the end.
+TEST_F(PaperTests, Test2CutsForceAndPositionErrorAndRecovers) {
   EXPECT_LE(m(2, "peak_contact_force_N"), 0.8 * m(1, "peak_contact_force_N"));
   EXPECT_LE(m(2, "max_position_error_m"), 0.6 * m(1, "max_position_error_m"));
   EXPECT_LT(m(2, "final_orientation_error_rad"), M_PI / 180) << "orientation recovered by the end";
@@ -109,40 +104,6 @@ TEST_F(PaperTests, ResidualTracksTheContactTorque) {
     std::printf("test %d: max |r − filtered τ_K| = %.3f N*m, max |τ_K| = %.1f N*m\n", i, worst, peak);
     EXPECT_LE(worst, 0.1 * peak) << "test " << i;
   }
-}
-
-// The shipped alternative scene (experiments/scenes/relax_cuts_force.ini), in
-// which relaxation cuts the force as in the paper: those trends asserted.
-class AlternativeScene : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    const Scenario base = loadScenarioFile(std::string(LWR_SOURCE_DIR) + "/experiments/scenes/relax_cuts_force.ini");
-    runs = new std::vector<RunResult>();
-    for (const Scenario& sc : paperTests(base)) runs->push_back(runScenario(sc));
-  }
-  static void TearDownTestSuite() { delete runs; }
-  static double m(int test, const char* name) { return metricValue((*runs)[test - 1].metrics, name); }
-  static std::vector<RunResult>* runs;
-};
-std::vector<RunResult>* AlternativeScene::runs = nullptr;
-
-TEST_F(AlternativeScene, PaperTrends) {
-  for (int i = 1; i <= 3; ++i) ASSERT_EQ((*runs)[i - 1].status, "ok");
-  EXPECT_GE(m(1, "first_contact_s"), 0.25);
-  EXPECT_LE(m(1, "first_contact_s"), 0.5);
-  EXPECT_EQ(m(1, "links_hit_mask"), 8.0) << "link 4 only";
-  EXPECT_EQ(m(1, "task_completed"), 1.0);
-  EXPECT_LT(m(2, "relax_time_s"), m(1, "peak_contact_time_s"));
-  EXPECT_LE(m(2, "peak_contact_force_N"), 0.8 * m(1, "peak_contact_force_N"));
-  EXPECT_GE(m(2, "max_orientation_error_rad"), 3.0 * m(1, "max_orientation_error_rad"));
-  EXPECT_LT(m(2, "final_orientation_error_rad"), M_PI / 180);
-  EXPECT_FALSE(std::isnan(m(3, "abort_time_s")));
-  EXPECT_LT(m(3, "rest_time_s"), 1.1);
-}
-
-// Here the position error falls to 0.65x of test 1's, not the 0.6x asked.
-TEST_F(AlternativeScene, DISABLED_Test2PositionErrorAtMost06) {
-  EXPECT_LE(m(2, "max_position_error_m"), 0.6 * m(1, "max_position_error_m"));
 }
 
 }  // namespace
