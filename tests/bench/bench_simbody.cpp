@@ -15,6 +15,7 @@
 #include "model/crba.h"
 #include "model/gravity.h"
 #include "experiments/simulator.h"
+#include "tests/bench/bench_states.h"
 #include "tests/bench/ratio_reporter.h"
 
 namespace lwr::bench {
@@ -25,20 +26,8 @@ const LwrParameters& params() {
   return p;
 }
 
-struct States {
-  static constexpr int kCount = 64;
-  std::array<Vec7, kCount> q, qd;
-  States() {
-    std::mt19937_64 rng(7);
-    for (int n = 0; n < kCount; ++n)
-      for (int i = 0; i < kNumJoints; ++i) {
-        q[n][i] = std::uniform_real_distribution<double>(params().q_min_rad[i], params().q_max_rad[i])(rng);
-        qd[n][i] = std::uniform_real_distribution<double>(-params().qd_max_rad_per_s[i], params().qd_max_rad_per_s[i])(rng);
-      }
-  }
-};
 const States& states() {
-  static const States s;
+  static const States s(params());
   return s;
 }
 
