@@ -10,10 +10,26 @@ LwrParameters loadScenarioModel(const Scenario& scenario) {
   return loadLwrParameters(scenario.model_file.empty() ? defaultModelFile() : scenario.model_file);
 }
 
+LwrParameters loadControllerModel(const Scenario& scenario) {
+  const std::string& file = !scenario.controller_model_file.empty() ? scenario.controller_model_file
+                            : !scenario.model_file.empty()          ? scenario.model_file
+                                                                    : defaultModelFile();
+  LoadOptions options;
+  options.dynamics_set = scenario.controller_dynamics_set;
+  options.allow_physically_inconsistent = true;  // the controller's model, never the plant's
+  LwrParameters p = loadLwrParameters(file, options);
+  for (LinkInertial& link : p.links) {
+    link.mass_kg *= scenario.controller_mass_scale;
+    link.inertia_com_kg_m2 *= scenario.controller_mass_scale;
+  }
+  return p;
+}
+
 RunResult runScenario(const Scenario& scenario) {
   const LwrParameters params = loadScenarioModel(scenario);
+  const LwrParameters controller = loadControllerModel(scenario);
   SimulationStats stats;
-  RunResult run = simulateRun(scenario, params, params, &stats);
+  RunResult run = simulateRun(scenario, params, controller, &stats);
   run.parameters = scenarioAttributes(scenario);
   MetricsContext ctx = makeMetricsContext(params.qd_max_rad_per_s, params.q_min_rad, params.q_max_rad,
                                           params.tau_max_Nm);

@@ -13,6 +13,12 @@ namespace lwr {
 // The plant's parameters for a scenario: model.file (or the shipped file).
 LwrParameters loadScenarioModel(const Scenario& scenario);
 
+// The controller's and observer's own parameters (model error): model.controller_file
+// (or the plant's file), its model.controller_dynamics set (physically
+// inconsistent sets allowed here only), masses and inertias scaled by
+// model.controller_mass_scale.
+LwrParameters loadControllerModel(const Scenario& scenario);
+
 // Simulates and fills parameters, metrics and text metrics.
 RunResult runScenario(const Scenario& scenario);
 

@@ -17,6 +17,13 @@ struct Scenario {
   std::string model_file;              // empty: the shipped model/lwr4_params.yaml
   double rotor_inertia_scale = 1.0;    // multiplies drives.reflected_rotor_inertia
   std::string rotor_model = "implicit";  // implicit | constrained (see model/simbody_plant.h)
+  // Model error: the controller's and observer's own model (the plant keeps
+  // model_file). Empty: the plant's file. The dynamics set may be one that is
+  // not physically consistent (controller side only); the mass scale
+  // multiplies every link's mass and inertia (not the rotors).
+  std::string controller_model_file;
+  std::string controller_dynamics_set = "recommended";  // recommended | gaz2016_verbatim
+  double controller_mass_scale = 1.0;
 
   // --- trajectory: straight line, trapezoidal acceleration, constant orientation
   // Elbow up, tool pointing down, flange at (0.55, -0.445, 0.45) m: the line

@@ -55,3 +55,4 @@ target_include_directories(lwr-bench-dynamics PRIVATE ${PROJECT_SOURCE_DIR} ${or
 add_executable(lwr-bench-simbody bench/bench_simbody.cpp)
 target_link_libraries(lwr-bench-simbody PRIVATE lwr_simulator benchmark::benchmark lwr_warnings)
 target_include_directories(lwr-bench-simbody PRIVATE ${PROJECT_SOURCE_DIR})
+lwr_gtest(test_model_error SOURCES experiments/test_model_error.cpp LIBS lwr_runner)
