@@ -90,6 +90,14 @@ struct Scenario {
   Vec3 disturbance_point_m = Vec3::Zero();
   double disturbance_start_s = 0.0;
 
+  // --- joint friction in the plant (eq. 1's f), and the observer's model of it
+  Vec7 friction_viscous_Nms_per_rad = Vec7::Zero();
+  Vec7 friction_coulomb_Nm = Vec7::Zero();
+  double friction_smoothing_rad_per_s = 0.01;
+  // The observer's f hook uses the plant's friction times this scale (0: no
+  // compensation; 1: exact; other values: a wrong friction model).
+  double observer_friction_scale = 0.0;
+
   // --- integration -------------------------------------------------------
   std::string integrator = "rk-merson";  // rk-merson | rk3 | verlet | cpodes
   double accuracy = 1e-5;                // integrator relative accuracy

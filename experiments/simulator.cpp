@@ -10,6 +10,7 @@
 #include "model/kinematics.h"
 #include "model/simbody_plant.h"
 #include "model/all_terms.h"
+#include "model/joint_friction.h"
 #include "strategies/cartesian_controller.h"
 #include "strategies/collision_monitor.h"
 #include "strategies/momentum_observer.h"
@@ -43,6 +44,22 @@ class Disturbance : public BodyForceSource {
   const Scenario& sc_;
 };
 
+// Joint friction in the plant: the generalized force −f(q̇).
+class PlantFriction : public BodyForceSource {
+ public:
+  PlantFriction(const SimbodyPlant& plant, const JointFriction& f) : plant_(plant), f_(f) {}
+  void addBodyForces(const SimTK::State&, SimTK::Vector_<SimTK::SpatialVec>&) const override {}
+  void addMobilityForces(const SimTK::State& s, SimTK::Vector& out) const override {
+    const Vec7 f = f_.torque(plant_.jointU(s));
+    for (int k = 0; k < kNumJoints; ++k) out[plant_.link(k).getFirstUIndex(s)] -= f[k];
+  }
+  double potentialEnergy(const SimTK::State&) const override { return 0.0; }
+
+ private:
+  const SimbodyPlant& plant_;
+  JointFriction f_;
+};
+
 // The controller side of one run: its model, the observer, the monitor and
 // the strategy, with its workspace (the controller sees nothing else).
 struct Controller {
@@ -53,6 +70,7 @@ struct Controller {
   std::unique_ptr<Strategy> strategy;
   Data terms;
   Vec7 tau_applied_prev = Vec7::Zero();
+  JointFriction friction_model;  // the observer's f (eq. 7); zero: none
 };
 
 // Everything one run shares between the controller tick and the event handlers.
@@ -91,7 +109,8 @@ void controllerTick(RunContext& c, SimTK::State& s) {
   computeAllTerms(ctl.model, ctl.terms, q, qd);  // one pass for observer, task and strategy
   ctl.task.updateTask(ctl.terms, qd, {ref.p_m, ref.pd_m_per_s, ref.pdd_m_per_s2});
   // The observer sees the torque applied over the previous tick (saturated, held), eq. (7).
-  const Vec7 r = ctl.observer.update(ctl.terms.M, ctl.terms.CTqd, ctl.terms.g, qd, ctl.tau_applied_prev);
+  const Vec7 f = ctl.friction_model.isZero() ? Vec7::Zero() : ctl.friction_model.torque(qd);
+  const Vec7 r = ctl.observer.update(ctl.terms.M, ctl.terms.CTqd, ctl.terms.g, qd, ctl.tau_applied_prev, f);
   ctl.monitor.update(t, r, &c.out.events);
   const ControlInput in{t, q, qd, r, ctl.monitor, ctl.terms};
   const Vec7 tau_cmd = ctl.strategy->torque(in);
@@ -228,6 +247,12 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
     contact = std::make_unique<ObstacleContact>(plant, pp, sphere);
     plant.addBodyForceSource(contact.get());
   }
+  const JointFriction friction{sc.friction_viscous_Nms_per_rad, sc.friction_coulomb_Nm, sc.friction_smoothing_rad_per_s};
+  std::unique_ptr<PlantFriction> plant_friction;
+  if (!friction.isZero()) {
+    plant_friction = std::make_unique<PlantFriction>(plant, friction);
+    plant.addBodyForceSource(plant_friction.get());
+  }
   std::unique_ptr<Disturbance> disturbance;
   if (!sc.disturbance_torque_Nm.isZero() || (sc.disturbance_link != 0 && !sc.disturbance_force_N.isZero())) {
     disturbance = std::make_unique<Disturbance>(plant, sc);
@@ -258,7 +283,10 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
                         CollisionMonitor(thresholds),
                         nullptr,
                         Data(),
-                        Vec7::Zero()};
+                        Vec7::Zero(),
+                        JointFriction{sc.observer_friction_scale * friction.viscous_Nms_per_rad,
+                                      sc.observer_friction_scale * friction.coulomb_Nm,
+                                      friction.smoothing_rad_per_s}};
   controller.strategy = makeStrategy(sc.strategy, controller.task, gains);
 
   RunContext ctx{sc, plant, contact.get(), trajectory, controller, pp.tau_max_Nm, out, -1, ""};

@@ -8,6 +8,7 @@
 
 #include "analysis/metrics.h"
 #include "experiments/runner.h"
+#include "model/joint_friction.h"
 #include "model/rnea.h"
 #include "tests/test_util.h"
 
@@ -83,6 +84,40 @@ TEST(ModelError, InconsistentGazSetForTheControllerOnly) {
   LoadOptions plant;
   plant.dynamics_set = "gaz2016_verbatim";
   EXPECT_THROW(loadLwrParameters(defaultModelFile(), plant), ParameterError);
+}
+
+// Joint friction in the plant is an external torque −f(q̇) to an observer
+// that does not model it; with the observer's f hook set to the plant's
+// friction, the residual returns to (nearly) zero.
+TEST(ModelError, FrictionSeenByTheObserverAndCompensated) {
+  Scenario sc = freeMotion();
+  sc.friction_viscous_Nms_per_rad.setConstant(2.0);
+  sc.friction_coulomb_Nm.setConstant(1.0);
+  sc.friction_smoothing_rad_per_s = 0.1;
+  const RunResult bare = runScenario(sc);
+  ASSERT_EQ(bare.status, "ok");
+  const JointFriction f{sc.friction_viscous_Nms_per_rad, sc.friction_coulomb_Nm, sc.friction_smoothing_rad_per_s};
+  const double dt = sc.controlPeriod();
+  Vec7 filtered = Vec7::Zero();
+  double worst = 0.0, peak = 0.0;
+  for (std::size_t k = 1; k < bare.numTicks(); ++k) {
+    const Vec7 mean = -0.5 * (f.torque(bare.qd[k - 1]) + f.torque(bare.qd[k]));
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double a = std::exp(-sc.K_I_per_s[j] * dt);
+      filtered[j] = a * filtered[j] + (1 - a) * mean[j];
+    }
+    worst = std::max(worst, (bare.r[k] - filtered).cwiseAbs().maxCoeff());
+    peak = std::max(peak, filtered.cwiseAbs().maxCoeff());
+  }
+  sc.observer_friction_scale = 1.0;
+  const RunResult compensated = runScenario(sc);
+  double comp = 0.0;
+  for (const Vec7& r : compensated.r) comp = std::max(comp, r.cwiseAbs().maxCoeff());
+  std::printf("friction: uncompensated max |r| %.3f N*m (vs filtered -f: %.2e); compensated %.2e N*m\n", peak, worst,
+              comp);
+  EXPECT_GT(peak, 1.0);
+  EXPECT_LE(worst, 0.02 * peak);
+  EXPECT_LE(comp, 0.02 * peak);
 }
 
 }  // namespace
