@@ -2,6 +2,7 @@
 // command line, INI files, the HDF5 attributes and the error messages that
 // design.md sec. 8 promises (option or file:line, and the allowed range).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -49,7 +50,9 @@ std::string argsError(const std::vector<std::string>& args) {
 // A temporary INI file, removed at the end of the test.
 class TempIni {
  public:
-  explicit TempIni(const std::string& text) : path_(testing::TempDir() + "lwr_options_" + name() + ".ini") {
+  // The process id keeps parallel CTest processes (one per test) apart.
+  explicit TempIni(const std::string& text)
+      : path_(testing::TempDir() + "lwr_options_" + std::to_string(::getpid()) + "_" + name() + ".ini") {
     std::ofstream(path_) << text;
   }
   ~TempIni() { std::remove(path_.c_str()); }
