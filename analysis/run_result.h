@@ -34,6 +34,7 @@ struct RunResult {
   // Per tick.
   std::vector<double> t;                          // s
   std::vector<Vec7> q, qd;                        // rad, rad/s (true plant state)
+  std::vector<Vec7> q_meas, qd_meas;              // what the controller measured; empty with ideal sensors
   std::vector<Vec7> tau, tau_cmd;                 // N·m, after / before saturation
   std::vector<Vec7> tau_ext;                      // N·m, Σ J_Kᵀ F_K of the contact model
   std::vector<Vec7> r;                            // N·m, momentum residual (zeros until issue 5)

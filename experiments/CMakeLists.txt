@@ -28,7 +28,7 @@ target_include_directories(lwr_options PUBLIC ${PROJECT_SOURCE_DIR}
 target_link_libraries(lwr_options PUBLIC Eigen3::Eigen Boost::program_options PRIVATE lwr_warnings)
 
 # One run: Simbody plant + contact + events + digital controller.
-add_library(lwr_simulator simulator.cpp inverse_kinematics.cpp)
+add_library(lwr_simulator simulator.cpp inverse_kinematics.cpp sensors.cpp)
 target_include_directories(lwr_simulator PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_simulator PUBLIC lwr_contact lwr_strategies lwr_trajectory PRIVATE lwr_warnings)
 

@@ -287,6 +287,12 @@ void validateTickCounts(const RunResult& run) {
       {"contact_link", run.contact_link.size()},
       {"mode", run.mode.size()},
   };
+  // Measured q, q̇ exist only when sensors are simulated: empty or one per tick.
+  for (const auto& [field, size] : {std::pair<const char*, std::size_t>{"q_meas", run.q_meas.size()},
+                                    std::pair<const char*, std::size_t>{"qd_meas", run.qd_meas.size()}})
+    if (size != 0 && size != n)
+      invalid("run '" + run.name + "': " + field + " has " + std::to_string(size) + " rows but t has " +
+              std::to_string(n) + " (one row per tick, or none)");
   for (const auto& [field, size] : sizes) {
     if (size != n) {
       invalid("run '" + run.name + "': " + field + " has " + std::to_string(size) + " rows but t has " +
@@ -358,6 +364,10 @@ void writeTickDatasets(hid_t g, const RunResult& run) {
   writeDataset(g, "t", {n}, run.t, "s", "time of controller tick k");
   writeDataset(g, "q", {n, j}, flatten(run.q), "rad", "joint positions, true plant state at t_k");
   writeDataset(g, "qd", {n, j}, flatten(run.qd), "rad/s", "joint velocities, true plant state at t_k");
+  if (!run.q_meas.empty()) {
+    writeDataset(g, "q_meas", {n, j}, flatten(run.q_meas), "rad", "joint positions the controller measured at t_k");
+    writeDataset(g, "qd_meas", {n, j}, flatten(run.qd_meas), "rad/s", "joint velocities the controller measured at t_k");
+  }
   writeDataset(g, "tau", {n, j}, flatten(run.tau), "N*m",
                "joint torque computed at t_k after saturation, applied over [t_k, t_k+1)");
   writeDataset(g, "tau_cmd", {n, j}, flatten(run.tau_cmd), "N*m", "joint torque at t_k before saturation");

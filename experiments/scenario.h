@@ -98,6 +98,13 @@ struct Scenario {
   // compensation; 1: exact; other values: a wrong friction model).
   double observer_friction_scale = 0.0;
 
+  // --- sensing (experiments/sensors.h; all off by default) ----------------
+  int sensors_encoder_bits = 0;            // bits per turn; 0: ideal
+  double sensors_velocity_filter_Hz = 0.0; // q̇ from filtered differences; 0: the true q̇
+  double sensors_q_noise_rad = 0.0;        // standard deviation
+  double sensors_tau_noise_Nm = 0.0;       // standard deviation, torque seen by the observer
+  int sensors_seed = 1;
+
   // --- integration -------------------------------------------------------
   std::string integrator = "rk-merson";  // rk-merson | rk3 | verlet | cpodes
   double accuracy = 1e-5;                // integrator relative accuracy

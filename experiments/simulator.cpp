@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "contact/obstacle_contact.h"
+#include "experiments/sensors.h"
 #include "experiments/trajectory.h"
 #include "model/kinematics.h"
 #include "model/simbody_plant.h"
@@ -71,6 +72,8 @@ struct Controller {
   Data terms;
   Vec7 tau_applied_prev = Vec7::Zero();
   JointFriction friction_model;  // the observer's f (eq. 7); zero: none
+  Sensors sensors;
+  bool ideal_sensors;
 };
 
 // Everything one run shares between the controller tick and the event handlers.
@@ -94,23 +97,27 @@ void controllerTick(RunContext& c, SimTK::State& s) {
   if (k <= c.last_tick) return;  // a tick already taken (t = 0 is taken by hand)
   c.last_tick = k;
   c.plant.system().realize(s, SimTK::Stage::Velocity);
-  const Vec7 q = c.plant.jointQ(s), qd = c.plant.jointU(s);
-  if (!q.allFinite() || !qd.allFinite()) {
+  const Vec7 q_true = c.plant.jointQ(s), qd_true = c.plant.jointU(s);
+  if (!q_true.allFinite() || !qd_true.allFinite()) {
     c.failure = "non-finite joint state at t = " + std::to_string(s.getTime()) + " s";
     return;
   }
-  if (qd.cwiseAbs().maxCoeff() > kRunawaySpeed_rad_per_s) {
+  if (qd_true.cwiseAbs().maxCoeff() > kRunawaySpeed_rad_per_s) {
     c.failure = "runaway joint speed at t = " + std::to_string(s.getTime()) + " s";
     return;
   }
   const double t = k * dt;
   const CartesianReference ref = c.trajectory.at(t);
   Controller& ctl = c.controller;
+  // The controller sees only what its sensors measure.
+  Vec7 q = q_true, qd = qd_true;
+  if (!ctl.ideal_sensors) ctl.sensors.measure(q_true, qd_true, q, qd);
   computeAllTerms(ctl.model, ctl.terms, q, qd);  // one pass for observer, task and strategy
   ctl.task.updateTask(ctl.terms, qd, {ref.p_m, ref.pd_m_per_s, ref.pdd_m_per_s2});
   // The observer sees the torque applied over the previous tick (saturated, held), eq. (7).
   const Vec7 f = ctl.friction_model.isZero() ? Vec7::Zero() : ctl.friction_model.torque(qd);
-  const Vec7 r = ctl.observer.update(ctl.terms.M, ctl.terms.CTqd, ctl.terms.g, qd, ctl.tau_applied_prev, f);
+  const Vec7 tau_seen = ctl.ideal_sensors ? ctl.tau_applied_prev : ctl.sensors.measuredTorque(ctl.tau_applied_prev);
+  const Vec7 r = ctl.observer.update(ctl.terms.M, ctl.terms.CTqd, ctl.terms.g, qd, tau_seen, f);
   ctl.monitor.update(t, r, &c.out.events);
   const ControlInput in{t, q, qd, r, ctl.monitor, ctl.terms};
   const Vec7 tau_cmd = ctl.strategy->torque(in);
@@ -127,8 +134,12 @@ void controllerTick(RunContext& c, SimTK::State& s) {
 
   RunResult& o = c.out;
   o.t.push_back(t);
-  o.q.push_back(q);
-  o.qd.push_back(qd);
+  o.q.push_back(q_true);
+  o.qd.push_back(qd_true);
+  if (!ctl.ideal_sensors) {
+    o.q_meas.push_back(q);
+    o.qd_meas.push_back(qd);
+  }
   o.tau.push_back(tau);
   o.tau_cmd.push_back(tau_cmd);
   o.tau_ext.push_back(tau_ext);
@@ -275,6 +286,12 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
   gains.projector = parseNullProjector(sc.null_projector);
   gains.excitation_amplitude_Nm = sc.excitation_amplitude_Nm;
   gains.excitation_frequency_Hz = sc.excitation_frequency_Hz;
+  SensorOptions sensor_options;
+  sensor_options.encoder_bits = sc.sensors_encoder_bits;
+  sensor_options.velocity_filter_Hz = sc.sensors_velocity_filter_Hz;
+  sensor_options.q_noise_rad = sc.sensors_q_noise_rad;
+  sensor_options.tau_noise_Nm = sc.sensors_tau_noise_Nm;
+  sensor_options.seed = static_cast<std::uint64_t>(sc.sensors_seed);
   MonitorThresholds thresholds{sc.r_low_Nm, sc.r_relax_Nm, sc.r_abort_Nm, sc.relax_hysteresis_Nm};
   Controller controller{cmodel,
                         CartesianInverseDynamics(cmodel, start.R, sc.Kp_per_s2, sc.Kd_per_s),
@@ -286,7 +303,9 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
                         Vec7::Zero(),
                         JointFriction{sc.observer_friction_scale * friction.viscous_Nms_per_rad,
                                       sc.observer_friction_scale * friction.coulomb_Nm,
-                                      friction.smoothing_rad_per_s}};
+                                      friction.smoothing_rad_per_s},
+                        Sensors(sensor_options, sc.controlPeriod()),
+                        sensor_options.ideal()};
   controller.strategy = makeStrategy(sc.strategy, controller.task, gains);
 
   RunContext ctx{sc, plant, contact.get(), trajectory, controller, pp.tau_max_Nm, out, -1, ""};
