@@ -323,6 +323,49 @@ double geodesicAngleBetweenZYX(const Vec3& phi_a, const Vec3& phi_b) {
   return quaternionAngle(quaternionFromZYX(phi_a).conjugate() * quaternionFromZYX(phi_b));
 }
 
+// For each tick, whether some link penetrated within the preceding window
+// (the tick included).
+std::vector<bool> contactInWindow(const RunResult& run, double window_s) {
+  const std::size_t n = run.numTicks();
+  std::vector<bool> out(n, false);
+  double last_contact = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (run.penetration[k].maxCoeff() > 0.0) last_contact = run.t[k];
+    out[k] = run.t[k] - last_contact <= window_s + 1e-9;  // tick times are rounded
+  }
+  return out;
+}
+
+// Rising edges of "some |r_j| > r_low,j" with no contact in the window.
+double falseAlarmCount(const RunResult& run, const MetricsContext& ctx) {
+  const std::size_t n = run.numTicks();
+  if (!hasRows(run.r, n) || !hasRows(run.penetration, n) || !allFinite(ctx.r_low_Nm)) return kNaN;
+  const std::vector<bool> contact = contactInWindow(run, ctx.false_alarm_window_s);
+  int count = 0;
+  bool above_prev = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool above = (run.r[k].cwiseAbs().array() > ctx.r_low_Nm.array()).any();
+    if (above && !above_prev && !contact[k]) ++count;
+    above_prev = above;
+  }
+  return count;
+}
+
+// RMS of r_j over the free-motion ticks (no contact in the window).
+Vec7 freeMotionResidualRms(const RunResult& run, const MetricsContext& ctx) {
+  const std::size_t n = run.numTicks();
+  if (!hasRows(run.r, n) || !hasRows(run.penetration, n)) return Vec7::Constant(kNaN);
+  const std::vector<bool> contact = contactInWindow(run, ctx.false_alarm_window_s);
+  Vec7 sum = Vec7::Zero();
+  std::size_t m = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (contact[k]) continue;
+    sum += run.r[k].cwiseAbs2();
+    ++m;
+  }
+  return m ? Vec7((sum / static_cast<double>(m)).cwiseSqrt()) : Vec7::Constant(kNaN);
+}
+
 MetricList computeMetrics(const RunResult& run, const MetricsContext& ctx) {
   const std::size_t n = run.numTicks();
   const std::vector<ContactEpisode> episodes = contactEpisodes(run, ctx.episode_merge_gap_s);
@@ -335,7 +378,7 @@ MetricList computeMetrics(const RunResult& run, const MetricsContext& ctx) {
   const std::vector<double> ori_err = orientationErrors(run);
   const bool peak_found = peak.link != 0;
 
-  return {
+  MetricList metrics = {
       {"peak_contact_force_N", peak.force_N},
       {"impact_speed_m_per_s", impactSpeed(run, ctx, impact)},
       {"impact_speed_normal_m_per_s", impactSpeedNormal(run, impact)},
@@ -360,7 +403,12 @@ MetricList computeMetrics(const RunResult& run, const MetricsContext& ctx) {
       {"detection_time_s", detection},
       {"peak_contact_link", peak_found ? static_cast<double>(peak.link) : kNaN},
       {"peak_contact_time_s", peak_found ? run.t[peak.tick] : kNaN},
+      {"false_alarm_count", falseAlarmCount(run, ctx)},
   };
+  const Vec7 rms = freeMotionResidualRms(run, ctx);
+  for (int j = 0; j < kNumJoints; ++j)
+    metrics.emplace_back("free_motion_residual_rms_Nm_" + std::to_string(j + 1), rms[j]);
+  return metrics;
 }
 
 double metricValue(const MetricList& metrics, const std::string& name) {

@@ -86,6 +86,10 @@ struct MetricsContext {
   Vec7 r_low_Nm = Vec7::Constant(std::numeric_limits<double>::quiet_NaN());  // detection thresholds
   double episode_merge_gap_s = 0.005;   // contact episodes closer than this are one impact
   double rest_speed_rad_per_s = 0.01;   // ‖q̇‖∞ below this counts as rest
+  // A detection (some |r_j| rising above r_low,j) with no contact in the
+  // preceding window is a false alarm; ticks with no contact in the preceding
+  // window count as free motion for the residual's RMS.
+  double false_alarm_window_s = 0.05;
   // Per tick, per link: speed (m/s) of the link's material point at its
   // contact point, 0 without contact. Not in RunResult (yet); nullptr, or a
   // series without N rows, makes impact_speed_m_per_s NaN. Not owned.

@@ -372,10 +372,30 @@ TEST(Metrics, TaskNotCompletedWhenAbortedOrFailed) {
 
 // --- Edge cases and the contract -------------------------------------------------
 
+// Detections (rising edges of |r_j| > r_low,j; r_low,1 = 2 N·m here) count as
+// false alarms when no link touched in the preceding 50 ms.
+TEST(Metrics, FalseAlarmsAndFreeMotionResidual) {
+  RunResult run = quietRun(300);
+  for (std::size_t k = 0; k < 300; ++k) run.r[k][2] = 0.2;  // a steady 0.2 N·m on joint 3
+  for (std::size_t k = 20; k <= 22; ++k) run.r[k][0] = 3.0;  // alarm 1: no contact before
+  for (std::size_t k = 100; k <= 120; ++k) touch(run, k, 4, 10.0);
+  for (std::size_t k = 105; k <= 110; ++k) run.r[k][0] = 3.0;  // a true detection
+  run.r[165][0] = 3.0;  // 45 ms after the last contact tick (120): not a false alarm
+  run.r[180][0] = 3.0;  // 60 ms after: alarm 2
+  run.r[181][0] = 3.0;  // the same alarm (no new rising edge)
+  const MetricList m = computeMetrics(run, testContext());
+  EXPECT_EQ(metric(m, "false_alarm_count"), 2.0);
+  // Free motion: ticks with no contact in the preceding 50 ms (not 100..170).
+  // Joint 3 carries 0.2 N·m throughout; joint 1 has 3 N·m on 5 of the 229 free ticks.
+  EXPECT_NEAR(metric(m, "free_motion_residual_rms_Nm_3"), 0.2, 1e-15);
+  EXPECT_NEAR(metric(m, "free_motion_residual_rms_Nm_1"), std::sqrt(5 * 9.0 / 229), 1e-12);
+  EXPECT_EQ(metric(m, "free_motion_residual_rms_Nm_2"), 0.0);
+}
+
 TEST(Metrics, EmptyRunIsNaNExceptCounts) {
   const MetricList m = computeMetrics(RunResult{}, testContext());
   for (const auto& [name, value] : m) {
-    if (name == "num_impacts" || name == "links_hit_mask" || name == "saturated_ticks")
+    if (name == "num_impacts" || name == "links_hit_mask" || name == "saturated_ticks" || name == "false_alarm_count")
       EXPECT_EQ(value, 0.0) << name;
     else
       EXPECT_TRUE(std::isnan(value)) << name;

@@ -189,6 +189,30 @@ TEST(Observer, NullSpaceExcitationLeavesTheTaskAlone) {
   EXPECT_GT(pinv, 10.0 * e1);
 }
 
+// A step external torque of size A on joint 4 against its threshold ε with
+// the exact filter: r = A (1 − e^{−K_I t}) crosses ε at −ln(1 − ε/A)/K_I;
+// the detection (a tick) is at most one tick later.
+TEST(Observer, DetectionDelayOfAStep) {
+  for (double A : {1.5, 3.0, 10.0}) {
+    Scenario sc = freeScenario();
+    sc.disturbance_torque_Nm.setZero();
+    sc.disturbance_torque_Nm[3] = A;
+    sc.disturbance_start_s = 0.05;
+    sc.rest_before_s = 0.2;
+    const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
+    ASSERT_EQ(r.status, "ok");
+    const double eps = sc.r_low_Nm[3], K = sc.K_I_per_s[3];
+    const double predicted = -std::log(1 - eps / A) / K;
+    std::size_t k = 0;
+    while (k < r.numTicks() && std::abs(r.r[k][3]) <= eps) ++k;
+    ASSERT_LT(k, r.numTicks());
+    const double delay = r.t[k] - sc.disturbance_start_s;
+    std::printf("step %.1f N*m: detected after %.4f s, predicted %.4f s\n", A, delay, predicted);
+    EXPECT_GE(delay, predicted - 1e-9);
+    EXPECT_LE(delay, predicted + sc.controlPeriod() + 1e-9);
+  }
+}
+
 TEST(Observer, RejectsUnstableExplicitGain) {
   Scenario sc = freeScenario();
   sc.observer_filter = "explicit";
