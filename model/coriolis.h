@@ -22,7 +22,9 @@ namespace lwr {
 const Vec7& coriolisTimesVector(const Model& model, Data& data, const Vec7& q, const Vec7& qd, const Vec7& x);
 
 // O(n) recursion: data.CTqd = Cᵀ(q, q̇) q̇ (N·m), the dynamic term of the
-// residual, eq. (7).
+// residual, eq. (7). It updates data.R for joints 2..7 only (joint 1 does not
+// enter T), so a *GivenTransforms call must not follow it without
+// updateJointTransforms.
 const Vec7& coriolisTransposeTimesVelocity(const Model& model, Data& data, const Vec7& q, const Vec7& qd);
 
 // Kinetic energy T = ½ q̇ᵀ M(q) q̇ (J), by one velocity pass; includes the rotors.
