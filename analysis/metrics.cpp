@@ -184,6 +184,14 @@ double detectionTime(const RunResult& run, const MetricsContext& ctx) {
   return firstTime(run, n, [&](std::size_t k) { return (run.r[k].cwiseAbs().array() > ctx.r_low_Nm.array()).any(); });
 }
 
+double contactDetectionTime(const RunResult& run, const MetricsContext& ctx, double first_contact) {
+  const std::size_t n = run.numTicks();
+  if (!hasRows(run.r, n) || !allFinite(ctx.r_low_Nm) || !std::isfinite(first_contact)) return kNaN;
+  return firstTime(run, n, [&](std::size_t k) {
+    return run.t[k] >= first_contact && (run.r[k].cwiseAbs().array() > ctx.r_low_Nm.array()).any();
+  });
+}
+
 double firstModeTime(const RunResult& run, int mode) {
   const std::size_t n = run.numTicks();
   if (!hasRows(run.mode, n)) return kNaN;
@@ -351,6 +359,21 @@ double falseAlarmCount(const RunResult& run, const MetricsContext& ctx) {
   return count;
 }
 
+// Fraction of the free-motion ticks with some |r_j| > r_low,j: unlike the
+// count of rising edges it grows monotonically as the thresholds fall.
+double falseAlarmTickFraction(const RunResult& run, const MetricsContext& ctx) {
+  const std::size_t n = run.numTicks();
+  if (!hasRows(run.r, n) || !hasRows(run.penetration, n) || !allFinite(ctx.r_low_Nm)) return kNaN;
+  const std::vector<bool> contact = contactInWindow(run, ctx.false_alarm_window_s);
+  std::size_t free = 0, above = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (contact[k]) continue;
+    ++free;
+    if ((run.r[k].cwiseAbs().array() > ctx.r_low_Nm.array()).any()) ++above;
+  }
+  return free ? static_cast<double>(above) / static_cast<double>(free) : kNaN;
+}
+
 // RMS of r_j over the free-motion ticks (no contact in the window).
 Vec7 freeMotionResidualRms(const RunResult& run, const MetricsContext& ctx) {
   const std::size_t n = run.numTicks();
@@ -404,6 +427,8 @@ MetricList computeMetrics(const RunResult& run, const MetricsContext& ctx) {
       {"peak_contact_link", peak_found ? static_cast<double>(peak.link) : kNaN},
       {"peak_contact_time_s", peak_found ? run.t[peak.tick] : kNaN},
       {"false_alarm_count", falseAlarmCount(run, ctx)},
+      {"false_alarm_tick_fraction", falseAlarmTickFraction(run, ctx)},
+      {"contact_detection_delay_s", contactDetectionTime(run, ctx, first_contact) - first_contact},
   };
   const Vec7 rms = freeMotionResidualRms(run, ctx);
   for (int j = 0; j < kNumJoints; ++j)

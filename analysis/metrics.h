@@ -35,6 +35,15 @@
 //                            |r_j| > r_low_j, before contact or not.
 //  detection_delay_s         detection_time_s - first_contact_s; negative for
 //                            a false alarm before the first contact.
+//  false_alarm_tick_fraction (extra) fraction of the free-motion ticks (no
+//                            contact in the preceding window) with some
+//                            |r_j| > r_low_j; monotone in the thresholds, so
+//                            it is the false-alarm axis of an ROC curve.
+//  contact_detection_delay_s (extra) t of the first tick at or after the
+//                            first contact with some |r_j| > r_low_j, minus
+//                            first_contact_s: the delay of detecting the real
+//                            collision even when false alarms came before
+//                            (0 when r is already above r_low at contact).
 //  relax_time_s, abort_time_s  t of the first tick with mode 2, resp. 3.
 //  rest_time_s               earliest t_k such that ‖q̇‖∞ < rest speed at every
 //                            tick from k to the end; NaN if the last tick is

@@ -433,7 +433,7 @@ Grid loadGridFile(const std::string& path) {
   return parseGridText(buf.str(), path);
 }
 
-std::vector<std::string> builtinStudies() { return {"thresholds", "rotor"}; }
+std::vector<std::string> builtinStudies() { return {"thresholds", "rotor", "detection"}; }
 
 std::string builtinStudyText(const std::string& name) {
   if (name == "thresholds")
@@ -453,6 +453,17 @@ std::string builtinStudyText(const std::string& name) {
            "# (each scale's tests 1, 2, 3 are consecutive cases, for test-2/test-1 comparisons).\n"
            "model.rotor_inertia_scale = 0.5, 1, 2, 5\n"
            "paper_test = 1, 2, 3\n";
+  if (name == "detection")
+    return "# lwr-batch --study detection: the detector alone (strategy none, the paper's test 1 path\n"
+           "# and sphere) with Gaussian noise on the torque the observer is told was applied, against\n"
+           "# the detection-threshold scale (r_low_scale * r_low, r_low = 1 % of the torque limits).\n"
+           "# From noise-free cases (no false alarms) to thresholds below the noise floor (false\n"
+           "# alarms); metrics: false_alarm_count, contact_detection_delay_s, free-motion residual RMS.\n"
+           "strategy = none\n"
+           "[monitor]\n"
+           "r_low_scale = 0.1, 0.2, 0.3, 0.5, 0.75, 1, 1.5, 2, 3\n"
+           "[sensors]\n"
+           "tau_noise = 0, 0.25, 0.5, 1, 2\n";
   std::string allowed;
   for (const std::string& s : builtinStudies()) allowed += (allowed.empty() ? "" : ", ") + s;
   throw OptionError("--study: '" + name + "' is not a built-in study; allowed: " + allowed);

@@ -137,6 +137,7 @@ const std::vector<Binding>& bindings() {
       bind("observer.quadrature", &Scenario::observer_quadrature),
       bind("observer.filter", &Scenario::observer_filter),
       bind("monitor.r_low", &Scenario::r_low_Nm),
+      bind("monitor.r_low_scale", &Scenario::r_low_scale),
       bind("monitor.r_relax", &Scenario::r_relax_Nm),
       bind("monitor.r_abort", &Scenario::r_abort_Nm),
       bind("monitor.relax_hysteresis", &Scenario::relax_hysteresis_Nm),
@@ -527,9 +528,10 @@ void validateScenario(Scenario& s) {
                       " s is longer than one control period (1/control.rate = " + formatNumber(period) +
                       " s); allowed: 0 (one period) or <= " + formatNumber(period) + " s");
   // The paper's ordering of the thresholds (sec. V): r_relax > max r_low, r_abort > r_relax.
-  const double low = s.r_low_Nm.maxCoeff();
+  const double low = s.detectionThresholds().maxCoeff();
   if (s.r_relax_Nm > 0.0 && !(s.r_relax_Nm > low))
-    throw OptionError("monitor.r_relax: " + formatNumber(s.r_relax_Nm) + " N*m; allowed: 0 (none) or > max monitor.r_low = " +
+    throw OptionError("monitor.r_relax: " + formatNumber(s.r_relax_Nm) +
+                      " N*m; allowed: 0 (none) or > max monitor.r_low (times monitor.r_low_scale) = " +
                       formatNumber(low) + " N*m");
   const double floor = s.r_relax_Nm > 0.0 ? s.r_relax_Nm : low;
   if (s.r_abort_Nm > 0.0 && !(s.r_abort_Nm > floor))

@@ -68,6 +68,7 @@ struct Scenario {
   std::string observer_filter = "exact";          // explicit | implicit | exact
   // Detection thresholds r_low: 1 % of the torque limits 200, 200, 100, 100, 100, 40, 40 N·m.
   Vec7 r_low_Nm = (Vec7() << 2.0, 2.0, 1.0, 1.0, 1.0, 0.4, 0.4).finished();
+  double r_low_scale = 1.0;          // detection uses r_low_scale · r_low (one knob for threshold studies)
   double r_relax_Nm = 0.0;           // 0: no relaxation (paper test 1); test 2 and 3: 3 N·m
   double r_abort_Nm = 0.0;           // 0: no abort; test 3: 4 N·m
   double relax_hysteresis_Nm = 0.0;  // relaxed until r_CD < r_relax − band
@@ -113,6 +114,8 @@ struct Scenario {
 
   double controlPeriod() const { return 1.0 / control_rate_Hz; }
   double duration() const { return rest_before_s + motion_time_s + rest_after_s; }
+  // The thresholds the monitor and the metrics use, eq. (23).
+  Vec7 detectionThresholds() const { return r_low_scale * r_low_Nm; }
 };
 
 }  // namespace lwr

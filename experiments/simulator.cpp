@@ -292,7 +292,7 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
   sensor_options.q_noise_rad = sc.sensors_q_noise_rad;
   sensor_options.tau_noise_Nm = sc.sensors_tau_noise_Nm;
   sensor_options.seed = static_cast<std::uint64_t>(sc.sensors_seed);
-  MonitorThresholds thresholds{sc.r_low_Nm, sc.r_relax_Nm, sc.r_abort_Nm, sc.relax_hysteresis_Nm};
+  MonitorThresholds thresholds{sc.detectionThresholds(), sc.r_relax_Nm, sc.r_abort_Nm, sc.relax_hysteresis_Nm};
   Controller controller{cmodel,
                         CartesianInverseDynamics(cmodel, start.R, sc.Kp_per_s2, sc.Kd_per_s),
                         MomentumObserver(sc.K_I_per_s, sc.controlPeriod(), parseObserverQuadrature(sc.observer_quadrature),

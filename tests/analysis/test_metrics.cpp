@@ -183,6 +183,12 @@ TEST(Metrics, FalseAlarmGivesANegativeDelay) {
   touch(run, 200, 4, 5.0);
   const MetricList m = computeMetrics(run, testContext());
   EXPECT_DOUBLE_EQ(metric(m, "detection_delay_s"), run.t[50] - run.t[200]);
+  // The real collision: r_low,7 is crossed again 3 ticks after the contact.
+  EXPECT_TRUE(std::isnan(metric(m, "contact_detection_delay_s")));  // never crossed after contact yet
+  run.r[203][6] = -0.45;
+  const MetricList m2 = computeMetrics(run, testContext());
+  EXPECT_DOUBLE_EQ(metric(m2, "contact_detection_delay_s"), run.t[203] - run.t[200]);
+  EXPECT_DOUBLE_EQ(metric(m2, "detection_delay_s"), run.t[50] - run.t[200]);  // unchanged
 }
 
 TEST(Metrics, RelaxAndAbortTimesAreFirstTicksInThoseModes) {
@@ -385,6 +391,8 @@ TEST(Metrics, FalseAlarmsAndFreeMotionResidual) {
   run.r[181][0] = 3.0;  // the same alarm (no new rising edge)
   const MetricList m = computeMetrics(run, testContext());
   EXPECT_EQ(metric(m, "false_alarm_count"), 2.0);
+  // Free ticks: 0..99 and 171..299 (229); above r_low,1 among them: 20..22 and 180, 181.
+  EXPECT_DOUBLE_EQ(metric(m, "false_alarm_tick_fraction"), 5.0 / 229.0);
   // Free motion: ticks with no contact in the preceding 50 ms (not 100..170).
   // Joint 3 carries 0.2 N·m throughout; joint 1 has 3 N·m on 5 of the 229 free ticks.
   EXPECT_NEAR(metric(m, "free_motion_residual_rms_Nm_3"), 0.2, 1e-15);

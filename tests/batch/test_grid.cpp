@@ -133,6 +133,10 @@ TEST(Grid, PaperTestAndStudies) {
   const Grid thresholds = parseGridText(builtinStudyText("thresholds"), "study thresholds");
   EXPECT_EQ(thresholds.cases.size(), 60u);  // 3 gains x the 20 ordered threshold pairs
   for (const GridCase& c : thresholds.cases) EXPECT_GT(c.scenario.r_abort_Nm, c.scenario.r_relax_Nm);
+  const Grid detection = parseGridText(builtinStudyText("detection"), "study detection");
+  ASSERT_EQ(detection.cases.size(), 45u);
+  EXPECT_EQ(detection.cases[0].scenario.strategy, "none");
+  EXPECT_EQ(summaryParameters(detection), (std::vector<std::string>{"monitor.r_low_scale", "sensors.tau_noise"}));
   EXPECT_THROW(builtinStudyText("nope"), OptionError);
 }
 

@@ -330,6 +330,11 @@ TEST(OptionErrors, CrossFieldRules) {
   expectContainsAll(argsError({"--control.rate", "1000", "--integrator.max_step", "0.002"}),
                     {"integrator.max_step", "control.rate", "0.001"});
   EXPECT_EQ(argsError({"--control.rate", "500", "--integrator.max_step", "0.002"}), "");
+  // r_relax must stay above the scaled detection thresholds (max 2 N*m x 2).
+  expectContainsAll(argsError({"--monitor.r_relax", "3", "--monitor.r_low_scale", "2"}),
+                    {"monitor.r_relax", "monitor.r_low_scale", "4"});
+  EXPECT_EQ(argsError({"--monitor.r_relax", "3", "--monitor.r_low_scale", "1.4"}), "");
+  expectContainsAll(argsError({"--monitor.r_low_scale", "0"}), {"monitor.r_low_scale", "> 0"});
   lwr::Scenario s;
   s.rest_after_s = -1.0;  // set in code: still checked
   expectContainsAll(errorOf([&] { lwr::validateScenario(s); }), {"trajectory.rest_after", "-1", ">= 0"});

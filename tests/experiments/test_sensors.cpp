@@ -84,5 +84,29 @@ TEST(Sensors, SeededNoise) {
   EXPECT_GT(worst, 1e-3);
 }
 
+// monitor.r_low_scale is the same as scaling r_low: the runs are bit-identical
+// (and the scale really reaches the monitor: a large scale delays detection).
+TEST(Sensors, ThresholdScaleEqualsScaledThresholds) {
+  Scenario scaled = quick();
+  scaled.strategy = "nullspace";  // detection changes the commanded torque
+  scaled.sensors_tau_noise_Nm = 0.3;
+  scaled.r_low_scale = 0.25;
+  Scenario explicit_low = scaled;
+  explicit_low.r_low_scale = 1.0;
+  explicit_low.r_low_Nm = 0.25 * scaled.r_low_Nm;
+  const RunResult a = runScenario(scaled), b = runScenario(explicit_low);
+  ASSERT_EQ(a.status, "ok");
+  EXPECT_TRUE(sameRun(a, b));
+  auto metric = [](const RunResult& r, const std::string& name) {
+    for (const auto& [n, v] : r.metrics)
+      if (n == name) return v;
+    return std::nan("");
+  };
+  EXPECT_EQ(metric(a, "false_alarm_count"), metric(b, "false_alarm_count"));
+  Scenario unscaled = scaled;
+  unscaled.r_low_scale = 1.0;
+  EXPECT_FALSE(sameRun(a, runScenario(unscaled)));
+}
+
 }  // namespace
 }  // namespace lwr
