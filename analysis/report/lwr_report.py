@@ -5,11 +5,24 @@ For every run: position error, orientation error, residuals with the
 thresholds drawn, control torques, and contact force with the contact link
 (the paper's Figs. 2-12), as PNG and PDF; one figure comparing the runs; a
 scene figure like the paper's Fig. 1 (the arm's capsules and the sphere at
-t = 0, at first contact and at peak force); and the summary as CSV.
+t = 0, at first contact and at peak force); and the summary as CSV
+(summary.csv: every /summary column, floats as repr, NaN as nan).
 Units: SI in the file; mm, degrees and N*m on the axes. Joints and links 1..7.
 
+Batch files (lwr-batch: a grid_file attribute, /summary parameter columns or
+more than 20 runs) also get analysis figures: the trade-off of peak contact
+force against max position error (Pareto front, pareto_front.csv), heat maps
+of metrics over two varied parameters, histograms of Monte-Carlo samples
+(grids with a [sample] section), and for detection studies (/summary column
+monitor.r_low_scale) an ROC-style figure (detection_roc.csv). Per-run figures
+are drawn for at most 20 runs unless --run-figures all (or --runs).
+
 Usage: lwr-report FILE.h5 [--out DIR] [--runs test1,test2] [--formats png,pdf]
-Exit codes: 0 success, 2 bad input (missing or unreadable file, unknown run).
+       [--run-figures auto|all|none] [--analysis auto|on|off]
+       [--heatmap METRIC:PARAM_X:PARAM_Y]... [--histograms auto|on|off]
+       [--histogram-metrics m1,m2]
+Exit codes: 0 success, 2 bad input (missing or unreadable file, unknown run,
+unknown metric or parameter).
 """
 import argparse
 import csv
@@ -24,6 +37,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
+
+import batch_analysis as batch  # noqa: E402  (same directory)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_MODEL = os.path.normpath(os.path.join(HERE, "..", "..", "model", "lwr4_params.yaml"))
@@ -201,25 +216,54 @@ def scene_figure(name, g, arm, out, formats):
     save(fig, out, f"{name}_scene", formats)
 
 
+def csv_cell(v):
+    """One /summary value as CSV text that reads back exactly: strings as
+    UTF-8 text, integers as digits, floats as repr (shortest round-trip form,
+    NaN as nan, infinities as inf/-inf)."""
+    if isinstance(v, bytes):
+        return v.decode("utf-8")
+    if isinstance(v, str):
+        return v
+    if isinstance(v, (np.integer, int)):
+        return str(int(v))
+    return repr(float(v))
+
+
 def write_summary_csv(f, out):
     if "summary" not in f:
-        return
+        return False
     s = f["summary"][:]
-    with open(os.path.join(out, "summary.csv"), "w", newline="") as fh:
+    with open(os.path.join(out, "summary.csv"), "w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
         w.writerow(s.dtype.names)
         for row in s:
-            w.writerow([v.decode() if isinstance(v, bytes) else repr(float(v)) for v in row])
+            w.writerow([csv_cell(v) for v in row])
+    return True
+
+
+MAX_AUTO_RUN_FIGURES = 20
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter,
                                  epilog=__doc__.split("\n\n", 1)[1])
-    ap.add_argument("file", help="HDF5 file written by lwr-sim")
+    ap.add_argument("file", help="HDF5 file written by lwr-sim or lwr-batch")
     ap.add_argument("--out", default=None, help="output directory (default: FILE without .h5, plus _figures)")
-    ap.add_argument("--runs", default=None, help="comma-separated run names (default: all)")
+    ap.add_argument("--runs", default=None, help="comma-separated run names for the per-run figures (default: all)")
     ap.add_argument("--formats", default="png,pdf", help="figure formats (default png,pdf)")
     ap.add_argument("--model", default=DEFAULT_MODEL, help="model file for the scene figure (default: the shipped one)")
+    ap.add_argument("--run-figures", default="auto", choices=["auto", "all", "none"],
+                    help=f"per-run figures: auto = when at most {MAX_AUTO_RUN_FIGURES} runs are selected "
+                         "(or --runs is given), all, none")
+    ap.add_argument("--analysis", default="auto", choices=["auto", "on", "off"],
+                    help="batch analysis figures (trade-off, heat maps, histograms, ROC): auto = for batch files")
+    ap.add_argument("--heatmap", action="append", default=[], metavar="METRIC:PARAM_X:PARAM_Y",
+                    help="heat map of a /summary metric over two varied parameters (repeatable; "
+                         "replaces the default heat maps)")
+    ap.add_argument("--histograms", default="auto", choices=["auto", "on", "off"],
+                    help="histograms of metrics: auto = when the grid has a [sample] section "
+                         "(or, without a grid, at least 20 runs)")
+    ap.add_argument("--histogram-metrics", default=None, help="comma-separated /summary metrics for the histograms")
     args = ap.parse_args()
     if not os.path.isfile(args.file):
         fail(f"{args.file}: no such file")
@@ -230,6 +274,9 @@ def main():
     if "runs" not in f:
         fail(f"{args.file}: no /runs group (not written by lwr-sim?)")
     names = list(f["runs"].keys())
+    if "summary" in f:  # /summary row order is the case order
+        order = [batch.decode(x) for x in f["summary"]["name"]]
+        names = [n for n in order if n in f["runs"]] + [n for n in names if n not in order]
     if args.runs:
         wanted = args.runs.split(",")
         for w in wanted:
@@ -240,19 +287,52 @@ def main():
     for fmt in formats:
         if fmt not in ("png", "pdf", "svg"):
             fail(f"--formats: '{fmt}' is not allowed; allowed: png, pdf, svg")
+
+    data = batch.BatchData(f)
+    analysis = args.analysis == "on" or (args.analysis == "auto" and (batch.is_batch(f, data) or args.heatmap))
+    heatmaps = []
+    for spec in args.heatmap:
+        try:
+            heatmaps.append(batch.check_heatmap(data, spec))
+        except ValueError as e:
+            fail(str(e))
+    hist_metrics = batch.HISTOGRAM_METRICS
+    if args.histogram_metrics:
+        hist_metrics = [m for m in args.histogram_metrics.split(",") if m]
+        for m in hist_metrics:
+            if m not in data.metric_columns:
+                fail(f"--histogram-metrics: no metric '{m}' in /summary; allowed: {', '.join(data.metric_columns)}")
+
     out = args.out or (os.path.splitext(args.file)[0] + "_figures")
     os.makedirs(out, exist_ok=True)
-    arm = Arm(args.model)
     runs = [(n, f["runs"][n]) for n in names]
-    for name, g in runs:
-        if g["t"].shape[0] == 0:
-            continue
-        run_figures(name, g, out, formats)
-        scene_figure(name, g, arm, out, formats)
-    if len(runs) > 1:
-        comparison_figure(runs, out, formats)
-    write_summary_csv(f, out)
-    print(f"lwr-report: wrote figures for {len(runs)} run(s) to {out}")
+    series = [(n, g) for n, g in runs if "t" in g and g["t"].shape[0] > 0]
+    draw_runs = args.run_figures == "all" or (args.run_figures == "auto" and (
+        args.runs is not None or len(runs) <= MAX_AUTO_RUN_FIGURES))
+    drawn = 0
+    if draw_runs and series:
+        arm = Arm(args.model)
+        for name, g in series:
+            run_figures(name, g, out, formats)
+            scene_figure(name, g, arm, out, formats)
+            drawn += 1
+        if len(series) > 1:
+            comparison_figure(series, out, formats)
+    elif series and args.run_figures == "auto":
+        print(f"lwr-report: {len(runs)} runs: no per-run figures (--run-figures all or --runs to draw them)")
+    written = []
+    if analysis:
+        written += batch.tradeoff_figure(data, out, formats)
+        for metric, px, py in (heatmaps or batch.default_heatmaps(data)):
+            written += batch.heatmap_figure(data, metric, px, py, out, formats)
+        if args.histograms == "on" or (args.histograms == "auto" and batch.histograms_wanted(data)):
+            written += batch.histogram_figure(data, hist_metrics, out, formats)
+        written += batch.roc_figure(data, out, formats)
+    has_csv = write_summary_csv(f, out)
+    print(f"lwr-report: wrote figures for {drawn} run(s)" + (f", {len(written)} analysis figure(s)" if analysis else "")
+          + (", summary.csv" if has_csv else "") + f" to {out}")
+    for w in written:
+        print(f"  {w}")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,232 @@
+#!/usr/bin/python3
+"""lwr-report on batch files: a real 2x2 lwr-batch grid (obstacle.stiffness x
+strategy) gets every figure, the trade-off with its Pareto front, the heat maps
+asked for and summary.csv, which reads back equal to /summary bit for bit;
+--heatmap rejects unknown metrics and parameters with exit 2; synthetic files
+written here with h5py (same layout as lwr-batch's, docs/schema.md) give the
+ROC figure of a detection study with the right points, the default heat maps
+and the Monte-Carlo histograms.
+
+Usage: test_lwr_report_batch.py LWR-BATCH LWR-REPORT"""
+import csv
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+batch, report = sys.argv[1], sys.argv[2]
+failures = []
+
+SHORT = """[trajectory]
+duration = 0.3
+rest_before = 0.05
+rest_after = 0.05
+length = 0.4
+"""
+GRID = "strategy = relax, reflex\n" + SHORT + "[obstacle]\nstiffness = 1e4, 2e4\n"
+RUN_FIGURES = ("position_error", "orientation_error", "residuals", "torques", "contact_force", "scene")
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+
+
+def run_report(*args):
+    return subprocess.run([report, *args], capture_output=True, text=True)
+
+
+def figure_written(out, name, formats=("png", "pdf")):
+    return all(os.path.isfile(os.path.join(out, f"{name}.{ext}")) and os.path.getsize(os.path.join(out, f"{name}.{ext}")) > 3000
+               for ext in formats)
+
+
+def same(a, b):
+    """Exact equality of a /summary value and the value read back from CSV text."""
+    if isinstance(a, bytes):
+        return b == a.decode("utf-8")
+    x = float(b)
+    return (math.isnan(x) and math.isnan(a)) or (x == float(a) and math.copysign(1, x) == math.copysign(1, float(a)))
+
+
+def check_csv_round_trip(h5, csv_path, what):
+    with open(csv_path, newline="", encoding="utf-8") as fh:
+        rows = list(csv.reader(fh))
+    with h5py.File(h5, "r") as f:
+        s = f["summary"][:]
+    check(rows[0] == list(s.dtype.names), f"{what}: CSV header = every /summary field ({rows[0]})")
+    check(len(rows) - 1 == len(s), f"{what}: one CSV row per /summary row ({len(rows) - 1} vs {len(s)})")
+    bad = [(i, name) for i, rec in enumerate(s) for k, name in enumerate(s.dtype.names)
+           if i + 1 < len(rows) and not same(rec[name], rows[i + 1][k])]
+    check(not bad, f"{what}: CSV cells differ from /summary: {bad[:5]}")
+    for r in rows[1:]:
+        for cell in r:
+            check(cell.lower() != "nan" or cell == "nan", f"{what}: NaN written as 'nan' ({cell})")
+
+
+def pareto(points):
+    """Brute force: indices not dominated when minimising both coordinates."""
+    out = []
+    for i, (x, y) in enumerate(points):
+        if not any((x2 <= x and y2 <= y and (x2 < x or y2 < y)) for j, (x2, y2) in enumerate(points) if j != i):
+            out.append(i)
+    return out
+
+
+def write_synthetic(path, params, rows, grid_text, run_attrs=None):
+    """A batch-like file: root attributes, /runs/<name> attributes only, /summary.
+    params: names of the parameter columns; rows: dicts with name, status, parameters and metrics."""
+    metrics = [k for k in rows[0] if k not in params and k not in ("name", "status")]
+    string = h5py.string_dtype("utf-8")
+    dt = np.dtype([("name", "S64")] + [(p, "<f8") for p in params] + [("status", "S64")] + [(m, "<f8") for m in metrics])
+    table = np.zeros(len(rows), dtype=dt)
+    with h5py.File(path, "w") as f:
+        for k, v in (("software_version", "0.1.0"), ("git_commit", "test"), ("created_utc", "2026-01-01T00:00:00Z"),
+                     ("command_line", "synthetic"), ("schema_version", "1"), ("grid_file", grid_text),
+                     ("batch_cases", str(len(rows))), ("batch_assembled", str(len(rows)))):
+            f.attrs.create(k, v, dtype=string)
+        runs = f.create_group("runs")
+        for i, r in enumerate(rows):
+            g = runs.create_group(r["name"])
+            for k, v in (run_attrs(r) if run_attrs else {}).items():
+                g.attrs.create(k, v, dtype=string) if isinstance(v, str) else g.attrs.create(k, v)
+            for p in params:
+                g.attrs[p] = r[p]
+            g.attrs.create("status", r["status"], dtype=string)
+            for m in metrics:
+                g.attrs[m] = r[m]
+            table[i]["name"] = r["name"].encode()
+            table[i]["status"] = r["status"].encode()
+            for k in params + metrics:
+                table[i][k] = r[k]
+        f.create_dataset("summary", data=table)
+        f.create_group("timing")
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    # ---------------------------------------------------------------- a real small batch
+    grid = os.path.join(tmp, "grid.ini")
+    with open(grid, "w") as fh:
+        fh.write(GRID)
+    h5 = os.path.join(tmp, "small.h5")
+    r = subprocess.run([batch, "--grid", grid, "-o", h5, "--quiet"], capture_output=True, text=True, cwd=tmp)
+    check(r.returncode == 0, f"lwr-batch ran ({r.returncode}: {r.stderr})")
+    out = os.path.join(tmp, "figs")
+    hm = "peak_contact_force_N:obstacle.stiffness:strategy"
+    r = run_report(h5, "--out", out, "--heatmap", hm, "--heatmap", "max_position_error_m:strategy:obstacle.stiffness")
+    check(r.returncode == 0, f"lwr-report exits 0 ({r.stderr})")
+    for i in range(4):
+        for fig in RUN_FIGURES:
+            check(figure_written(out, f"case-{i:04d}_{fig}"), f"per-run figure case-{i:04d}_{fig} (4 runs: drawn)")
+    for fig in ("comparison", "tradeoff_force_vs_position_error", "heatmap_peak_contact_force_N__obstacle.stiffness__strategy",
+                "heatmap_max_position_error_m__strategy__obstacle.stiffness"):
+        check(figure_written(out, fig), f"{fig}.png/.pdf written")
+    check(not os.path.exists(os.path.join(out, "histograms.png")), "no histograms without a [sample] section")
+    check(not os.path.exists(os.path.join(out, "detection_roc.png")), "no ROC without monitor.r_low_scale")
+    check_csv_round_trip(h5, os.path.join(out, "summary.csv"), "2x2 batch")
+    # The Pareto front in pareto_front.csv is the brute-force one.
+    with h5py.File(h5, "r") as f:
+        s = f["summary"][:]
+        strategies = [f["runs"][n.decode()].attrs["strategy"] for n in s["name"]]
+    pts = list(zip(s["max_position_error_m"], s["peak_contact_force_N"]))
+    expected = sorted(s["name"][i].decode() for i in pareto(pts))
+    with open(os.path.join(out, "pareto_front.csv")) as fh:
+        front = list(csv.DictReader(fh))
+    check(sorted(row["name"] for row in front) == expected, f"Pareto front {[r['name'] for r in front]} vs {expected}")
+    check(all(row["strategy"] == strategies[[n.decode() for n in s["name"]].index(row["name"])] for row in front),
+          "Pareto table names each case's strategy (a run attribute)")
+    # --run-figures none, --formats png: only the analysis figures, PNG only.
+    out2 = os.path.join(tmp, "figs2")
+    r = run_report(h5, "--out", out2, "--run-figures", "none", "--formats", "png", "--analysis", "on")
+    check(r.returncode == 0, f"--run-figures none exits 0 ({r.stderr})")
+    listing = os.listdir(out2) if os.path.isdir(out2) else []
+    check(not any(x.startswith("case-") for x in listing), f"--run-figures none: no per-run figure ({listing})")
+    check(os.path.isfile(os.path.join(out2, "tradeoff_force_vs_position_error.png"))
+          and not any(x.endswith(".pdf") for x in listing), f"--formats png respected ({listing})")
+    # --heatmap: unknown metric, unknown or unvaried parameter, malformed spec, same axis: exit 2, nothing drawn.
+    for spec, needle in [("peak_force:obstacle.stiffness:strategy", "no metric 'peak_force'"),
+                         ("peak_contact_force_N:obstacle.stiff:strategy", "'obstacle.stiff' is not a varied parameter"),
+                         ("peak_contact_force_N:obstacle.radius:strategy", "'obstacle.radius' is not a varied parameter"),
+                         ("peak_contact_force_N:strategy", "METRIC:PARAM_X:PARAM_Y"),
+                         ("peak_contact_force_N:strategy:strategy", "must differ")]:
+        bad = os.path.join(tmp, "bad")
+        r = run_report(h5, "--out", bad, "--heatmap", spec)
+        check(r.returncode == 2 and needle in r.stderr, f"--heatmap {spec}: exit 2 naming {needle!r} ({r.returncode}: {r.stderr})")
+        check(not os.path.exists(bad), f"--heatmap {spec}: nothing written")
+    r = run_report(h5, "--out", os.path.join(tmp, "bad"), "--histogram-metrics", "nope")
+    check(r.returncode == 2 and "nope" in r.stderr, f"--histogram-metrics nope: exit 2 ({r.stderr})")
+
+    # ------------------------------------------------- synthetic detection study (ROC)
+    scales, noises, seeds = [0.5, 1.0, 2.0], [0.0, 0.5], [1, 2]
+    rows = []
+    for noise in noises:
+        for scale in scales:
+            for seed in seeds:
+                i = len(rows)
+                fa = 0.0 if noise == 0 else round(6 / scale) + seed  # more false alarms at low thresholds
+                delay = math.nan if (noise == 0 and scale == 2.0) else 0.001 * (2 + 4 * scale + seed)
+                rows.append({"name": f"case-{i:04d}", "monitor.r_low_scale": scale, "sensors.tau_noise": noise,
+                             "sensors.seed": float(seed), "status": "ok", "false_alarm_count": fa,
+                             "detection_delay_s": delay - 0.05 if fa else delay, "contact_detection_delay_s": delay,
+                             "first_contact_s": 0.274, "peak_contact_force_N": 90 - 5 * scale + noise + 0.1 * i,
+                             "max_position_error_m": 0.02 + 0.001 * ((7 * i) % 5), "task_completed": 1.0})
+    rows[5]["status"] = 'failed: state not finite, "NaN" at t = 0.1'  # excluded everywhere
+    roc_h5 = os.path.join(tmp, "detection.h5")
+    grid_text = ("strategy = none\n[monitor]\nr_low_scale = 0.5, 1, 2\n[sensors]\ntau_noise = 0, 0.5\nseed = 1, 2\n")
+    write_synthetic(roc_h5, ["monitor.r_low_scale", "sensors.tau_noise", "sensors.seed"], rows, grid_text,
+                    run_attrs=lambda r: {"strategy": "none", "monitor.r_low": np.array([2, 2, 1, 1, 1, 0.4, 0.4])})
+    out3 = os.path.join(tmp, "roc")
+    r = run_report(roc_h5, "--out", out3)
+    check(r.returncode == 0, f"lwr-report on the synthetic detection study exits 0 ({r.stderr})")
+    check(figure_written(out3, "detection_roc"), "detection_roc.png/.pdf written")
+    check(figure_written(out3, "tradeoff_force_vs_position_error"), "trade-off of the synthetic study")
+    check(figure_written(out3, "heatmap_peak_contact_force_N__monitor.r_low_scale__sensors.tau_noise"),
+          f"default heat map over the first two numeric parameters ({os.listdir(out3) if os.path.isdir(out3) else []})")
+    check_csv_round_trip(roc_h5, os.path.join(out3, "summary.csv"), "synthetic (NaN, failed status with quotes)")
+    with open(os.path.join(out3, "detection_roc.csv")) as fh:
+        roc = list(csv.DictReader(fh))
+    check(len(roc) == len(scales) * len(noises), f"one ROC point per (noise, scale): {len(roc)}")
+    check(roc and "contact_detection_delay_s_ms_mean" in roc[0], "ROC uses contact_detection_delay_s when present")
+    for p in roc:
+        noise = float(p["curve"].split("=")[1].split()[0])
+        scale = float(p["monitor.r_low_scale"])
+        sel = [x for x in rows if x["sensors.tau_noise"] == noise and x["monitor.r_low_scale"] == scale and x["status"] == "ok"]
+        d = [1e3 * x["contact_detection_delay_s"] for x in sel if not math.isnan(x["contact_detection_delay_s"])]
+        check(int(p["cases"]) == len(sel), f"ROC {p['curve']} x{scale}: {p['cases']} cases, expected {len(sel)} (failed excluded)")
+        check(math.isclose(float(p["false_alarms_per_run"]), np.mean([x["false_alarm_count"] for x in sel])),
+              f"ROC {p['curve']} x{scale}: false alarms {p['false_alarms_per_run']}")
+        dm = float(p["contact_detection_delay_s_ms_mean"])
+        check((not d and math.isnan(dm)) or (d and math.isclose(dm, np.mean(d))), f"ROC {p['curve']} x{scale}: delay {dm} vs {d}")
+        check(math.isclose(float(p["detected_fraction"]), len(d) / len(sel)), f"ROC detected fraction {p}")
+    check({p["curve"] for p in roc} == {"sensors.tau_noise = 0 N*m", "sensors.tau_noise = 0.5 N*m"},
+          f"curves = noise levels (seed averaged, not a family): {sorted({p['curve'] for p in roc})}")
+    with open(os.path.join(out3, "pareto_front.csv")) as fh:
+        front = sorted(row["name"] for row in csv.DictReader(fh))
+    ok_rows = [x for x in rows if x["status"] == "ok"]
+    expected = sorted(ok_rows[i]["name"] for i in pareto([(x["max_position_error_m"], x["peak_contact_force_N"]) for x in ok_rows]))
+    check(front == expected, f"synthetic Pareto front {front} vs {expected} (failed case excluded)")
+
+    # ---------------------------------------- synthetic Monte-Carlo file: histograms
+    rng = np.random.default_rng(3)
+    mc_rows = [{"name": f"case-{i:04d}", "obstacle.stiffness": float(rng.uniform(5e3, 3e4)), "status": "ok",
+                "peak_contact_force_N": float(rng.normal(80, 10)), "max_position_error_m": float(rng.uniform(0.01, 0.03)),
+                "detection_delay_s": float(rng.uniform(0.002, 0.006)) if i % 7 else math.nan}
+               for i in range(40)]
+    mc_h5 = os.path.join(tmp, "mc.h5")
+    write_synthetic(mc_h5, ["obstacle.stiffness"], mc_rows, "[sample]\nn = 40\nseed = 1\nobstacle.stiffness = uniform(5e3, 3e4)\n",
+                    run_attrs=lambda r: {"strategy": "relax"})
+    out4 = os.path.join(tmp, "mc")
+    r = run_report(mc_h5, "--out", out4)
+    check(r.returncode == 0, f"lwr-report on the Monte-Carlo file exits 0 ({r.stderr})")
+    check(figure_written(out4, "histograms"), "histograms.png/.pdf for a [sample] grid")
+    r = run_report(mc_h5, "--out", os.path.join(tmp, "mc2"), "--histograms", "off")
+    check(r.returncode == 0 and not os.path.exists(os.path.join(tmp, "mc2", "histograms.png")), "--histograms off")
+
+if failures:
+    print("\n".join("FAIL: " + f for f in failures))
+    sys.exit(1)
+print("lwr-report batch: all checks passed")
