@@ -518,74 +518,111 @@ def histogram_figure(data, metrics, out, formats):
 
 
 # ------------------------------------------------------------------- ROC
+FA_COUNT, FA_FRACTION = "false_alarm_count", "false_alarm_tick_fraction"
+
+
 def roc_delay_metric(data):
+    """The delay of detecting the real collision: contact_detection_delay_s (not
+    fooled by false alarms before the contact) when the file has it."""
     for m in ("contact_detection_delay_s", "detection_delay_s"):
         if m in data.metric_columns:
             return m
     return None
 
 
+def roc_x_metric(data, choice="auto"):
+    """The ROC's false-alarm axis. auto: the tick fraction when present (it is
+    monotone in the thresholds; the count of rising edges is not: far below the
+    noise floor |r| stays above r_low and the edges merge), else the count."""
+    if choice == "count" or (choice == "auto" and FA_FRACTION not in data.metric_columns):
+        return FA_COUNT
+    return FA_FRACTION
+
+
 def roc_points(data):
-    """Per curve (family label) the points (scale, n, false alarms mean, delay mean ms, detected fraction)."""
+    """Per curve (family label): points (scale, cases, false alarms per run,
+    false-alarm tick fraction, mean delay in ms, detected fraction), over the
+    cases that did not fail; repetitions (sensors.seed, [sample] draws) averaged."""
     scale = np.asarray(data.summary[SCALE], dtype=float)
     delay_metric = roc_delay_metric(data)
-    fa = data.metric("false_alarm_count") if "false_alarm_count" in data.metric_columns else np.full(data.n, np.nan)
-    delay = 1e3 * data.metric(delay_metric) if delay_metric else np.full(data.n, np.nan)
+    nan = np.full(data.n, np.nan)
+    fa = data.metric(FA_COUNT) if FA_COUNT in data.metric_columns else nan
+    frac = data.metric(FA_FRACTION) if FA_FRACTION in data.metric_columns else nan
+    delay = 1e3 * data.metric(delay_metric) if delay_metric else nan
     family = [p for p in data.varied.values()
               if p.name != SCALE and p.name not in REPEAT_PARAMETERS and p.name not in data.sampled]
     labels = [", ".join(f"{p.name} = {fmt_value(p.values[i])}" + (f" {p.unit}" if p.unit not in ("", "-") else "")
                         for p in family) or "all cases" for i in range(data.n)]
-    # Curves in the order of the family's sorted values (numeric ascending).
-    def key(i):
+
+    def key(i):  # curves in the order of the family's values (numeric ascending)
         return tuple((p.values[i] if p.numeric else 0, str(p.values[i])) for p in family)
-    order = sorted(range(data.n), key=key)
+
+    def mean(v):
+        return float(np.mean(v[np.isfinite(v)])) if np.isfinite(v).any() else math.nan
+
     curves = {}
-    for i in order:
+    for i in sorted(range(data.n), key=key):
         curves.setdefault(labels[i], [])
     for lab in curves:
-        pts = []
         members = [i for i in range(data.n) if labels[i] == lab and data.ok[i] and np.isfinite(scale[i])]
-        for s in sorted({scale[i] for i in members}):
-            sel = [i for i in members if scale[i] == s]
+        for sc in sorted({scale[i] for i in members}):
+            sel = [i for i in members if scale[i] == sc]
             d = delay[sel]
-            fin = d[np.isfinite(d)]
-            f = fa[sel]
-            pts.append((s, len(sel), float(np.nanmean(f)) if np.isfinite(f).any() else math.nan,
-                        float(fin.mean()) if fin.size else math.nan, fin.size / len(sel)))
-        curves[lab] = pts
+            curves[lab].append((sc, len(sel), mean(fa[sel]), mean(frac[sel]), mean(d),
+                                np.isfinite(d).sum() / len(sel)))
     return curves, delay_metric, family
 
 
-def roc_figure(data, out, formats):
+def roc_figure(data, out, formats, x_choice="auto"):
     if data.summary is None or SCALE not in data.param_columns:
         return []
     curves, delay_metric, family = roc_points(data)
-    fig = plt.figure(figsize=(12, 5.2))
-    gs = fig.add_gridspec(2, 2, width_ratios=[1.25, 1])
+    x_metric = roc_x_metric(data, x_choice)
+    xi, xfactor = (2, 1.0) if x_metric == FA_COUNT else (3, 100.0)
+    xlabel = ("false alarms per run (false_alarm_count)" if x_metric == FA_COUNT
+              else "free-motion ticks in false alarm (%, false_alarm_tick_fraction)")
+    has_fraction = FA_FRACTION in data.metric_columns
+    fig = plt.figure(figsize=(13, 6.2))
+    rows = 3 if has_fraction else 2
+    gs = fig.add_gridspec(rows, 2, width_ratios=[1.3, 1])
     ax = fig.add_subplot(gs[:, 0])
     ax_d = fig.add_subplot(gs[0, 1])
     ax_f = fig.add_subplot(gs[1, 1], sharex=ax_d)
+    ax_p = fig.add_subplot(gs[2, 1], sharex=ax_d) if has_fraction else None
     colors = plt.cm.viridis(np.linspace(0, 0.9, max(1, len(curves))))
-    finite_delays = [p[3] for pts in curves.values() for p in pts if np.isfinite(p[3])]
-    top = (max(finite_delays) if finite_delays else 1.0)
+    finite_delays = [p[4] for pts in curves.values() for p in pts if np.isfinite(p[4])]
+    top = max(finite_delays) if finite_delays else 1.0
     missed_y = top * 1.15 + 1.0
     any_missed = False
+    xs = [xfactor * p[xi] for pts in curves.values() for p in pts if np.isfinite(p[xi])]
+    xspan = (max(xs) - min(xs)) if xs else 1.0
+    yspan = (missed_y - min(finite_delays + [0.0])) or 1.0
+    placed = []
     for c, (lab, pts) in zip(colors, curves.items()):
-        s = np.array([p[0] for p in pts])
-        fa = np.array([p[2] for p in pts])
-        d = np.array([p[3] for p in pts])
+        sc = np.array([p[0] for p in pts])
+        x = xfactor * np.array([p[xi] for p in pts])
+        d = np.array([p[4] for p in pts])
         det = np.isfinite(d)
-        ax.plot(fa[det], d[det], "o-", color=c, label=lab, ms=5)
+        ax.plot(x[det], d[det], "o-", color=c, label=lab, ms=5)
         if (~det).any():
             any_missed = True
-            ax.plot(fa[~det], np.full((~det).sum(), missed_y), "v", color=c, ms=7)
+            ax.plot(x[~det], np.full((~det).sum(), missed_y), "v", color=c, ms=7)
         for k in range(len(pts)):
-            ax.annotate(f"×{s[k]:g}", (fa[k], d[k] if det[k] else missed_y), textcoords="offset points",
-                        xytext=(4, 4), fontsize=6.5, color=c)
-        ax_d.plot(s[det], d[det], "o-", color=c, ms=4, label=lab)
+            y = d[k] if det[k] else missed_y
+            if not np.isfinite(x[k]):
+                continue
+            # Skip a label that would sit on top of one already drawn.
+            u, v = x[k] / (xspan or 1.0), y / yspan
+            if any(abs(u - a) < 0.035 and abs(v - b) < 0.035 for a, b in placed):
+                continue
+            placed.append((u, v))
+            ax.annotate(f"×{sc[k]:g}", (x[k], y), textcoords="offset points", xytext=(4, 4), fontsize=6.5, color=c)
+        ax_d.plot(sc[det], d[det], "o-", color=c, ms=4, label=lab)
         if (~det).any():
-            ax_d.plot(s[~det], np.full((~det).sum(), missed_y), "v", color=c, ms=6)
-        ax_f.plot(s, fa, "o-", color=c, ms=4)
+            ax_d.plot(sc[~det], np.full((~det).sum(), missed_y), "v", color=c, ms=6)
+        ax_f.plot(sc, [p[2] for p in pts], "o-", color=c, ms=4)
+        if ax_p is not None:
+            ax_p.plot(sc, [100.0 * p[3] for p in pts], "o-", color=c, ms=4)
     if any_missed:
         for a in (ax, ax_d):
             a.axhline(missed_y, color="0.6", ls=":", lw=0.8)
@@ -596,23 +633,35 @@ def roc_figure(data, out, formats):
     dlabel = metric_display(delay_metric)[0] if delay_metric else "detection delay"
     repeats = max((p[1] for pts in curves.values() for p in pts), default=1)
     per = " (mean per point)" if repeats > 1 else ""
-    ax.set(xlabel="false alarms per run (false_alarm_count)" + per, ylabel=f"{dlabel} (ms)",
-           title="detection: delay vs false alarms, labels = r_low scale")
+    ax.set(xlabel=xlabel + per, ylabel=f"{dlabel} (ms)",
+           title="detection: delay vs false alarms (labels: r_low scale; better: lower left)")
+    positive = [v for v in xs if v > 0]
+    if positive and max(positive) > 20 * min(positive):
+        # Symmetric log: the knee (few false alarms) and the noise floor (all ticks) both readable.
+        ax.set_xscale("symlog", linthresh=1.0, linscale=0.5)
+        ax.set_xlabel(ax.get_xlabel() + ", symlog")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, title=", ".join(p.name for p in family) or None, title_fontsize=7)
+    ax.legend(fontsize=7)
     ax_d.set(ylabel=f"{dlabel} (ms)", title="against the threshold scale")
-    ax_d.grid(alpha=0.3)
-    ax_f.set(xlabel="monitor.r_low_scale (-), thresholds = scale × r_low", ylabel="false alarms per run")
-    ax_f.grid(alpha=0.3)
+    ax_f.set(ylabel="false alarms per run")
+    last = ax_p if ax_p is not None else ax_f
+    if ax_p is not None:
+        ax_p.set(ylabel="ticks in false alarm (%)")
+    last.set_xlabel("monitor.r_low_scale (-): thresholds = scale × r_low")
+    for a in (ax_d, ax_f, ax_p):
+        if a is not None:
+            a.grid(alpha=0.3)
+            if a is not last:
+                a.tick_params(labelbottom=False)
     n_failed = int((~data.ok).sum())
     if n_failed:
         fig.suptitle(f"{n_failed} failed case(s) excluded", fontsize=9)
     written = [save(fig, out, "detection_roc", formats)]
     with open(os.path.join(out, "detection_roc.csv"), "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["curve", SCALE, "cases", "false_alarms_per_run", f"{delay_metric or 'detection_delay'}_ms_mean",
-                    "detected_fraction"])
+        w.writerow(["curve", SCALE, "cases", "false_alarms_per_run", "false_alarm_tick_fraction",
+                    f"{delay_metric or 'detection_delay'}_ms_mean", "detected_fraction"])
         for lab, pts in curves.items():
             for p in pts:
-                w.writerow([lab, repr(p[0]), p[1], repr(p[2]), repr(p[3]), repr(p[4])])
+                w.writerow([lab] + [repr(float(p[0])), p[1]] + [repr(float(v)) for v in p[2:]])
     return written

@@ -20,7 +20,7 @@ are drawn for at most 20 runs unless --run-figures all (or --runs).
 Usage: lwr-report FILE.h5 [--out DIR] [--runs test1,test2] [--formats png,pdf]
        [--run-figures auto|all|none] [--analysis auto|on|off]
        [--heatmap METRIC:PARAM_X:PARAM_Y]... [--histograms auto|on|off]
-       [--histogram-metrics m1,m2]
+       [--histogram-metrics m1,m2] [--roc-x auto|count|fraction]
 Exit codes: 0 success, 2 bad input (missing or unreadable file, unknown run,
 unknown metric or parameter).
 """
@@ -263,6 +263,10 @@ def main():
     ap.add_argument("--histograms", default="auto", choices=["auto", "on", "off"],
                     help="histograms of metrics: auto = when the grid has a [sample] section "
                          "(or, without a grid, at least 20 runs)")
+    ap.add_argument("--roc-x", default="auto", choices=["auto", "count", "fraction"],
+                    help="false-alarm axis of the ROC figure: count = false alarms per run (false_alarm_count), "
+                         "fraction = false_alarm_tick_fraction; auto = fraction when the file has it "
+                         "(monotone in the thresholds)")
     ap.add_argument("--histogram-metrics", default=None, help="comma-separated /summary metrics for the histograms")
     args = ap.parse_args()
     if not os.path.isfile(args.file):
@@ -327,7 +331,7 @@ def main():
             written += batch.heatmap_figure(data, metric, px, py, out, formats)
         if args.histograms == "on" or (args.histograms == "auto" and batch.histograms_wanted(data)):
             written += batch.histogram_figure(data, hist_metrics, out, formats)
-        written += batch.roc_figure(data, out, formats)
+        written += batch.roc_figure(data, out, formats, args.roc_x)
     has_csv = write_summary_csv(f, out)
     print(f"lwr-report: wrote figures for {drawn} run(s)" + (f", {len(written)} analysis figure(s)" if analysis else "")
           + (", summary.csv" if has_csv else "") + f" to {out}")

@@ -171,6 +171,7 @@ with tempfile.TemporaryDirectory() as tmp:
                 delay = math.nan if (noise == 0 and scale == 2.0) else 0.001 * (2 + 4 * scale + seed)
                 rows.append({"name": f"case-{i:04d}", "monitor.r_low_scale": scale, "sensors.tau_noise": noise,
                              "sensors.seed": float(seed), "status": "ok", "false_alarm_count": fa,
+                             "false_alarm_tick_fraction": fa / 100.0,
                              "detection_delay_s": delay - 0.05 if fa else delay, "contact_detection_delay_s": delay,
                              "first_contact_s": 0.274, "peak_contact_force_N": 90 - 5 * scale + noise + 0.1 * i,
                              "max_position_error_m": 0.02 + 0.001 * ((7 * i) % 5), "task_completed": 1.0})
@@ -201,6 +202,8 @@ with tempfile.TemporaryDirectory() as tmp:
               f"ROC {p['curve']} x{scale}: false alarms {p['false_alarms_per_run']}")
         dm = float(p["contact_detection_delay_s_ms_mean"])
         check((not d and math.isnan(dm)) or (d and math.isclose(dm, np.mean(d))), f"ROC {p['curve']} x{scale}: delay {dm} vs {d}")
+        check(math.isclose(float(p["false_alarm_tick_fraction"]), np.mean([x["false_alarm_tick_fraction"] for x in sel])),
+              f"ROC {p['curve']} x{scale}: tick fraction {p['false_alarm_tick_fraction']}")
         check(math.isclose(float(p["detected_fraction"]), len(d) / len(sel)), f"ROC detected fraction {p}")
     check({p["curve"] for p in roc} == {"sensors.tau_noise = 0 N*m", "sensors.tau_noise = 0.5 N*m"},
           f"curves = noise levels (seed averaged, not a family): {sorted({p['curve'] for p in roc})}")
@@ -209,6 +212,31 @@ with tempfile.TemporaryDirectory() as tmp:
     ok_rows = [x for x in rows if x["status"] == "ok"]
     expected = sorted(ok_rows[i]["name"] for i in pareto([(x["max_position_error_m"], x["peak_contact_force_N"]) for x in ok_rows]))
     check(front == expected, f"synthetic Pareto front {front} vs {expected} (failed case excluded)")
+
+    r = run_report(roc_h5, "--out", os.path.join(tmp, "roc_count"), "--roc-x", "count", "--formats", "png")
+    check(r.returncode == 0 and os.path.isfile(os.path.join(tmp, "roc_count", "detection_roc.png")), f"--roc-x count ({r.stderr})")
+
+    # ------------------------------ a real small detection batch (threshold scale x torque noise)
+    det_grid = os.path.join(tmp, "detection.ini")
+    with open(det_grid, "w") as fh:
+        fh.write("strategy = none\n" + SHORT + "[monitor]\nr_low_scale = 0.5, 1, 2\n[sensors]\ntau_noise = 0, 1\n")
+    det_h5 = os.path.join(tmp, "det_real.h5")
+    r = subprocess.run([batch, "--grid", det_grid, "-o", det_h5, "--quiet", "--save", "summary"], capture_output=True,
+                       text=True, cwd=tmp)
+    check(r.returncode == 0, f"lwr-batch detection grid ran ({r.returncode}: {r.stderr})")
+    out5 = os.path.join(tmp, "det_real")
+    r = run_report(det_h5, "--out", out5)
+    check(r.returncode == 0, f"lwr-report on a real detection batch exits 0 ({r.stderr})")
+    check(figure_written(out5, "detection_roc"), "detection_roc.png/.pdf of the real batch")
+    with open(os.path.join(out5, "detection_roc.csv")) as fh:
+        roc = list(csv.DictReader(fh))
+    check(len(roc) == 6 and {p["curve"] for p in roc} == {"sensors.tau_noise = 0 N*m", "sensors.tau_noise = 1 N*m"},
+          f"real batch: 2 curves x 3 scales ({[(p['curve'], p['monitor.r_low_scale']) for p in roc]})")
+    quiet = [p for p in roc if p["curve"] == "sensors.tau_noise = 0 N*m"]
+    delays = [float(p[[k for k in p if k.endswith("_ms_mean")][0]]) for p in quiet]
+    check(all(float(p["false_alarms_per_run"]) == 0 for p in quiet), f"no false alarms without noise: {quiet}")
+    check(all(np.isfinite(delays)) and delays == sorted(delays) and delays[0] < delays[-1],
+          f"without noise the delay grows with the threshold scale: {delays}")
 
     # ---------------------------------------- synthetic Monte-Carlo file: histograms
     rng = np.random.default_rng(3)
