@@ -27,10 +27,21 @@ target_include_directories(lwr_options PUBLIC ${PROJECT_SOURCE_DIR}
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(lwr_options PUBLIC Eigen3::Eigen Boost::program_options PRIVATE lwr_warnings)
 
+# SUNDIALS 6 CVODE (issue 10). Build-notes item 2: Simbody's libSimTKmath
+# exports ~100 symbols of its bundled SUNDIALS 2.3, so SUNDIALS is linked
+# statically and its archive symbols are kept out of every binary's dynamic
+# symbol table (--exclude-libs,ALL, passed on to whatever links this), and no
+# other file includes a SUNDIALS header.
+find_package(SUNDIALS 6 REQUIRED CONFIG COMPONENTS cvode)
+add_library(lwr_cvode cvode_solver.cpp)
+target_include_directories(lwr_cvode PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lwr_cvode PRIVATE SUNDIALS::cvode_static lwr_warnings)
+target_link_options(lwr_cvode INTERFACE "LINKER:--exclude-libs,ALL")
+
 # One run: Simbody plant + contact + events + digital controller.
 add_library(lwr_simulator simulator.cpp inverse_kinematics.cpp sensors.cpp)
 target_include_directories(lwr_simulator PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lwr_simulator PUBLIC lwr_contact lwr_strategies lwr_trajectory PRIVATE lwr_warnings)
+target_link_libraries(lwr_simulator PUBLIC lwr_cvode lwr_contact lwr_strategies lwr_trajectory PRIVATE lwr_warnings)
 
 # A scenario end to end (simulate + attributes + metrics) and the paper's tests.
 add_library(lwr_runner runner.cpp)

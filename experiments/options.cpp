@@ -164,6 +164,7 @@ const std::vector<Binding>& bindings() {
       bind("sensors.seed", &Scenario::sensors_seed),
       bind("integrator", &Scenario::integrator),
       bind("integrator.accuracy", &Scenario::accuracy),
+      bind("integrator.abs_tolerance", &Scenario::abs_tolerance),
       bind("integrator.max_step", &Scenario::max_step_s),
       bind("integrator.event_localization", &Scenario::event_localization_s),
   };
@@ -527,6 +528,11 @@ void validateScenario(Scenario& s) {
     throw OptionError("integrator.max_step: " + formatNumber(s.max_step_s) +
                       " s is longer than one control period (1/control.rate = " + formatNumber(period) +
                       " s); allowed: 0 (one period) or <= " + formatNumber(period) + " s");
+  // CVODE integrates y = (q, q̇) of the joints; it cannot project the rotor
+  // constraints. The implicit armature is the same ODE, q̈ = (M + B)⁻¹(...).
+  if ((s.integrator == "cvode" || s.integrator == "cvode-adams") && s.rotor_model != "implicit")
+    throw OptionError("integrator: " + s.integrator + " cannot project the constraints of plant.rotor_model " +
+                      quoted(s.rotor_model) + "; allowed with cvode: plant.rotor_model implicit (the same ODE)");
   // The paper's ordering of the thresholds (sec. V): r_relax > max r_low, r_abort > r_relax.
   const double low = s.detectionThresholds().maxCoeff();
   if (s.r_relax_Nm > 0.0 && !(s.r_relax_Nm > low))

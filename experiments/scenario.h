@@ -107,8 +107,9 @@ struct Scenario {
   int sensors_seed = 1;
 
   // --- integration -------------------------------------------------------
-  std::string integrator = "rk-merson";  // rk-merson | rk3 | verlet | cpodes
+  std::string integrator = "rk-merson";  // rk-merson | rk3 | verlet | cpodes | cvode | cvode-adams
   double accuracy = 1e-5;                // integrator relative accuracy
+  double abs_tolerance = 0.0;            // CVODE's absolute tolerance (rad, rad/s); 0: = accuracy
   double max_step_s = 0.0;               // 0: one control period
   double event_localization_s = 1e-5;    // contact onset/loss located to this window
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "contact/obstacle_contact.h"
+#include "experiments/cvode_solver.h"
 #include "experiments/sensors.h"
 #include "experiments/trajectory.h"
 #include "model/kinematics.h"
@@ -235,6 +236,96 @@ std::unique_ptr<SimTK::Integrator> makeIntegrator(const Scenario& sc, const SimT
   return integ;
 }
 
+// The plant integrated by SUNDIALS CVODE instead of a Simbody integrator:
+// y = (q, q̇) of the joints, y' from Simbody's realize(Acceleration) (the
+// implicit-armature plant, so q̈ = (M + B)⁻¹(τ + τ_K − Cq̇ − g − f) with every
+// term from Simbody), contact onset and loss as root functions (the links'
+// signed gaps), and a re-initialisation at every controller tick, where the
+// held torque jumps. The ticks themselves run controllerTick() as the
+// periodic handler does on the Simbody path, so the record is the same.
+void integrateWithCvode(RunContext& c, SimTK::State& s, long& contact_events, SimulationStats* stats) {
+  const SimTK::MultibodySystem& sys = c.plant.system();
+  const int nq = s.getNQ(), nu = s.getNU();
+  if (s.getNY() != nq + nu || nq != kNumJoints)
+    throw std::logic_error("cvode: the plant's state is not (q, u) of the 7 joints (rotor bodies?)");
+  const int n = nq + nu;
+  const int num_roots = c.contact ? kNumJoints : 0;
+  std::string callback_error;
+
+  auto load = [&](double t, const double* y) {
+    s.setTime(t);
+    SimTK::Vector& q = s.updQ();
+    for (int i = 0; i < nq; ++i) q[i] = y[i];
+    SimTK::Vector& u = s.updU();
+    for (int i = 0; i < nu; ++i) u[i] = y[nq + i];
+  };
+  auto rhs = [&](double t, const double* y, double* ydot) -> int {
+    try {
+      load(t, y);
+      sys.realize(s, SimTK::Stage::Acceleration);
+    } catch (const std::exception& e) {
+      callback_error = e.what();
+      return -1;
+    }
+    const SimTK::Vector& qdot = s.getQDot();
+    const SimTK::Vector& udot = s.getUDot();
+    for (int i = 0; i < nq; ++i) ydot[i] = qdot[i];
+    for (int i = 0; i < nu; ++i) ydot[nq + i] = udot[i];
+    return 0;
+  };
+  auto roots = [&](double t, const double* y, double* g) -> int {
+    try {
+      load(t, y);
+      sys.realize(s, SimTK::Stage::Position);
+      for (int j = 0; j < num_roots; ++j) g[j] = c.contact->gap(s, j);
+    } catch (const std::exception& e) {
+      callback_error = e.what();
+      return -1;
+    }
+    return 0;
+  };
+
+  const Scenario& sc = c.sc;
+  const double dt = sc.controlPeriod();
+  CvodeOptions options;
+  options.method = parseCvodeMethod(sc.integrator);
+  options.rel_tol = sc.accuracy;
+  options.abs_tol = sc.abs_tolerance > 0.0 ? sc.abs_tolerance : sc.accuracy;
+  options.max_step = sc.max_step_s > 0.0 ? std::min(sc.max_step_s, dt) : dt;
+  CvodeSolver solver(n, num_roots, options, rhs, roots);
+
+  std::vector<double> y(static_cast<std::size_t>(n));
+  const long last_tick = std::lround(sc.duration() / dt);
+  try {
+    for (long k = c.last_tick; k < last_tick && c.failure.empty(); ++k) {
+      for (int i = 0; i < nq; ++i) y[i] = s.getQ()[i];
+      for (int i = 0; i < nu; ++i) y[nq + i] = s.getU()[i];
+      const double t1 = static_cast<double>(k + 1) * dt;
+      solver.reinitialize(static_cast<double>(k) * dt, y.data());  // the held torque jumped at t_k
+      for (;;) {
+        const CvodeSolver::Result r = solver.advance(t1, y.data());
+        if (!r.root) break;
+        // g = gap: falling through zero is an onset, rising a loss.
+        for (int j = 0; j < num_roots; ++j) {
+          if (r.roots_found[j] == 0) continue;
+          c.out.events.push_back({r.t, r.roots_found[j] < 0 ? "contact_onset" : "contact_loss", j + 1, 0.0});
+          ++contact_events;
+        }
+      }
+      load(t1, y.data());
+      controllerTick(c, s);
+    }
+  } catch (const std::exception& e) {
+    c.failure = std::string("integrator: ") + e.what() + (callback_error.empty() ? "" : " (" + callback_error + ")");
+  }
+  if (stats) {
+    const CvodeCounters counters = solver.counters();
+    stats->steps = counters.steps;
+    stats->realizations = counters.rhs_evaluations;
+    stats->contact_events = contact_events;
+  }
+}
+
 }  // namespace
 
 LwrParameters scaledParameters(const LwrParameters& params, const Scenario& scenario) {
@@ -309,7 +400,8 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
   controller.strategy = makeStrategy(sc.strategy, controller.task, gains);
 
   RunContext ctx{sc, plant, contact.get(), trajectory, controller, pp.tau_max_Nm, out, -1, ""};
-  plant.system().addEventHandler(new ControllerHandler(ctx));
+  const bool cvode = isCvodeIntegrator(sc.integrator);  // drives the ticks and roots itself
+  if (!cvode) plant.system().addEventHandler(new ControllerHandler(ctx));
   long contact_events = 0;
   // Localisation window = accuracy × time scale × fraction (build-notes item 6).
   const double window_fraction =
@@ -318,7 +410,7 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
   SimTK::State s = plant.initialize();
   plant.setJointState(s, sc.q_initial_rad, Vec7::Zero());
   plant.system().realize(s, SimTK::Stage::Position);
-  if (contact) {
+  if (contact && !cvode) {
     for (int k = 0; k < kNumJoints; ++k)
       plant.system().addEventHandler(
           new ContactHandler(*contact, k, out.events, contact_events, contact->gap(s, k) < 0.0, window_fraction));
@@ -328,6 +420,11 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
     s = s2;
   }
   controllerTick(ctx, s);  // tick 0
+  if (cvode) {
+    integrateWithCvode(ctx, s, contact_events, stats);
+    if (!ctx.failure.empty()) out.status = "failed: " + ctx.failure;
+    return out;
+  }
 
   std::unique_ptr<SimTK::Integrator> integ = makeIntegrator(sc, plant.system());
   SimTK::TimeStepper ts(plant.system(), *integ);

@@ -58,3 +58,4 @@ target_link_libraries(lwr-bench-simbody PRIVATE lwr_simulator benchmark::benchma
 target_include_directories(lwr-bench-simbody PRIVATE ${PROJECT_SOURCE_DIR})
 lwr_gtest(test_model_error SOURCES experiments/test_model_error.cpp LIBS lwr_runner)
 lwr_gtest(test_sensors SOURCES experiments/test_sensors.cpp LIBS lwr_runner)
+lwr_gtest(test_cvode_integrator SOURCES experiments/test_cvode_integrator.cpp LIBS lwr_simulator)

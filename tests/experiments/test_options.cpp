@@ -335,6 +335,10 @@ TEST(OptionErrors, CrossFieldRules) {
                     {"monitor.r_relax", "monitor.r_low_scale", "4"});
   EXPECT_EQ(argsError({"--monitor.r_relax", "3", "--monitor.r_low_scale", "1.4"}), "");
   expectContainsAll(argsError({"--monitor.r_low_scale", "0"}), {"monitor.r_low_scale", "> 0"});
+  // CVODE cannot project the rotor constraints.
+  expectContainsAll(argsError({"--integrator", "cvode", "--plant.rotor_model", "constrained"}),
+                    {"integrator", "cvode", "plant.rotor_model", "implicit"});
+  EXPECT_EQ(argsError({"--integrator", "cvode-adams"}), "");
   lwr::Scenario s;
   s.rest_after_s = -1.0;  // set in code: still checked
   expectContainsAll(errorOf([&] { lwr::validateScenario(s); }), {"trajectory.rest_after", "-1", ">= 0"});

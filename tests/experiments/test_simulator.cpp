@@ -11,6 +11,7 @@
 
 #include "model/jacobian.h"
 #include "model/kinematics.h"
+#include "tests/experiments/contact_bisection.h"
 #include "tests/test_util.h"
 
 namespace lwr {
@@ -147,7 +148,7 @@ TEST_F(SceneWithContact, ContactForcesConvergedAtDefaultAccuracy) {
 // Every selectable integrator runs the scene and agrees on the peak force.
 TEST_F(SceneWithContact, EveryIntegratorAgreesOnThePeakForce) {
   const double peak = peakForce(*run);
-  for (const char* method : {"rk3", "verlet", "cpodes"}) {
+  for (const char* method : {"rk3", "verlet", "cpodes", "cvode", "cvode-adams"}) {
     Scenario sc = *scenario;
     sc.integrator = method;
     const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
@@ -157,40 +158,6 @@ TEST_F(SceneWithContact, EveryIntegratorAgreesOnThePeakForce) {
   Scenario sc = *scenario;
   sc.integrator = "euler";
   EXPECT_THROW(simulateRun(sc, test::defaultParams(), test::defaultParams()), std::invalid_argument);
-}
-
-// Re-integrates one control interval from the recorded row k (state and held
-// torque) with a tight integrator and bisects link j's gap on it.
-double bisectContactTime(const Scenario& sc, const RunResult& run, std::size_t k, int j) {
-  const LwrParameters& p = test::defaultParams();
-  SimbodyPlant plant(p);
-  const SphereObstacle sphere{sc.obstacle_center_m, sc.obstacle_radius_m, sc.obstacle_stiffness_N_per_mn,
-                              sc.obstacle_exponent, sc.obstacle_damping_s_per_m};
-  ObstacleContact contact(plant, p, sphere);
-  plant.addBodyForceSource(&contact);
-  const SimTK::State s0 = plant.initialize();
-  auto gapAt = [&](double dt) {
-    SimTK::State s = s0;
-    s.setTime(run.t[k]);
-    plant.setJointState(s, run.q[k], run.qd[k]);
-    plant.setJointTorques(s, run.tau[k]);
-    SimTK::RungeKuttaMersonIntegrator integ(plant.system());
-    integ.setAccuracy(1e-12);
-    integ.initialize(s);
-    // stepTo returns at the start of the interval and at other significant
-    // points: loop until the target time.
-    while (integ.getTime() < run.t[k] + dt) integ.stepTo(run.t[k] + dt);
-    plant.system().realize(integ.getState(), SimTK::Stage::Position);
-    return contact.gap(integ.getState(), j);
-  };
-  double lo = 0.0, hi = run.t[k + 1] - run.t[k];
-  const bool neg_lo = gapAt(lo) < 0.0;
-  EXPECT_NE(neg_lo, gapAt(hi) < 0.0) << "no sign change of link " << j + 1 << "'s gap in interval " << k;
-  while (hi - lo > 1e-8) {
-    const double mid = 0.5 * (lo + hi);
-    ((gapAt(mid) < 0.0) == neg_lo ? lo : hi) = mid;
-  }
-  return run.t[k] + 0.5 * (lo + hi);
 }
 
 TEST_F(SceneWithContact, EventTimesMatchBisection) {
