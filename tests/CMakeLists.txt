@@ -44,7 +44,17 @@ lwr_pytest(apps.lwr_dynamics apps/test_lwr_dynamics.py $<TARGET_FILE:lwr-dynamic
 lwr_pytest(apps.lwr_sim apps/test_lwr_sim.py $<TARGET_FILE:lwr-sim>)
 lwr_pytest(apps.lwr_report apps/test_lwr_report.py $<TARGET_FILE:lwr-sim> ${CMAKE_BINARY_DIR}/bin/lwr-report)
 lwr_pytest(apps.lwr_report_batch apps/test_lwr_report_batch.py $<TARGET_FILE:lwr-batch> ${CMAKE_BINARY_DIR}/bin/lwr-report)
+# Reading the files without this program: docs/schema.md names everything written; the readers.
+lwr_pytest(apps.schema_doc apps/test_schema_doc.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch> ${PROJECT_SOURCE_DIR})
+lwr_pytest(apps.read_results apps/test_read_results.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch> ${PROJECT_SOURCE_DIR})
+lwr_pytest(apps.read_results_m apps/test_read_results_m.py $<TARGET_FILE:lwr-sim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(apps.read_results_m PROPERTIES SKIP_RETURN_CODE 77)  # without Octave
 lwr_pytest(apps.lwr_batch apps/test_lwr_batch.py $<TARGET_FILE:lwr-batch>)
+lwr_pytest(apps.lwr_batch_shards apps/test_lwr_batch_shards.py $<TARGET_FILE:lwr-batch>)
+# A real single-node Slurm cluster runs a sharded study (sbatch --array): exit 77,
+# reported as skipped with the reason, without slurm-wlm/munge, root or a daemon.
+lwr_pytest(apps.slurm apps/test_slurm.py $<TARGET_FILE:lwr-batch> ${PROJECT_SOURCE_DIR}/scripts/slurm_array.sh)
+set_tests_properties(apps.slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 
 # Benchmarks (Google Benchmark): not tests, run by scripts/bench.sh.
 find_package(benchmark REQUIRED)

@@ -1,0 +1,94 @@
+function read_results(file, run)
+% READ_RESULTS  Read an lwr-sim / lwr-batch result file (docs/schema.md).
+%
+%   read_results('results.h5')           % provenance, runs, first run, summary
+%   read_results('results.h5', 'test2')  % load that run's time series
+%
+% Uses only h5info, h5read and h5readatt (MATLAB R2011a or later; in
+% Octave these functions must be available, core Octave 7 lacks them).
+% Units are SI; joints and links are 1..7. MATLAB reverses the dimension
+% order of HDF5 datasets: a dataset documented as [N x 7] (row k = tick k)
+% is read as 7 x N, hence the transposes below.
+
+  % --- provenance: root attributes (strings)
+  version = attr(file, '/', 'schema_version');
+  if ~strcmp(version, '1')
+    warning('schema_version %s; this reader knows 1', version);
+  end
+  fprintf('file: %s\n', file);
+  fprintf('schema_version: %s, software %s (%s), created %s\n', version, ...
+          attr(file, '/', 'software_version'), attr(file, '/', 'git_commit'), attr(file, '/', 'created_utc'));
+
+  % --- the runs: groups under /runs
+  info = h5info(file, '/runs');
+  names = cell(1, numel(info.Groups));
+  for i = 1:numel(info.Groups)
+    full = info.Groups(i).Name;                 % '/runs/test1'
+    names{i} = full(numel('/runs/') + 1:end);
+  end
+  % h5info lists alphabetically; case names (case-0000 ...) sort in case order.
+  fprintf('runs: %d\n', numel(names));
+  for i = 1:min(10, numel(names))
+    fprintf('  %s  status=%s\n', names{i}, attr(file, ['/runs/' names{i}], 'status'));
+  end
+
+  % --- one run's time series
+  if nargin < 2
+    run = '';
+    for i = 1:numel(info.Groups)
+      if ~isempty(info.Groups(i).Datasets)
+        run = names{i};
+        break;
+      end
+    end
+  end
+  if ~isempty(run)
+    g = ['/runs/' run];
+    t = h5read(file, [g '/t']);                       % N x 1, s
+    r = h5read(file, [g '/r']).';                     % N x 7, N*m, column j = joint j
+    F = h5read(file, [g '/contact_force_total']).';   % N x 3, N, world frame
+    Fn = sqrt(sum(F .^ 2, 2));
+    [Fmax, k] = max(Fn);
+    fprintf('run %s: %d ticks, t = %g .. %g s\n', run, numel(t), t(1), t(end));
+    fprintf('  max |r_j| (N*m), joints 1..7: %s\n', sprintf('%.3f ', max(abs(r), [], 1)));
+    fprintf('  peak |contact_force_total| = %.3f N at t = %.3f s\n', Fmax, t(k));
+    fprintf('  attribute peak_contact_force_N = %.17g\n', h5readatt(file, g, 'peak_contact_force_N'));
+  end
+
+  % --- the summary: its fields from h5info; the varied parameters are the
+  % fields between 'name' and 'status'. The values are read from the run
+  % attributes (each /summary value is also an attribute of its run), which
+  % avoids compound fields whose names (monitor.r_relax) are not valid
+  % MATLAB identifiers.
+  sinfo = h5info(file, '/summary');
+  members = {sinfo.Datatype.Type.Member.Name};
+  iname = find(strcmp(members, 'name'));
+  istatus = find(strcmp(members, 'status'));
+  params = members(iname + 1:istatus - 1);
+  shown = params;
+  wanted = {'peak_contact_force_N', 'max_position_error_m', 'task_completed'};
+  for c = 1:numel(wanted)
+    if any(strcmp(members, wanted{c}))
+      shown{end + 1} = wanted{c};
+    end
+  end
+  fprintf('summary: %d rows, %d fields; parameters: %s\n', sinfo.Dataspace.Size, numel(members), strjoin(params, ', '));
+  fprintf('  name  status  %s\n', strjoin(shown, '  '));
+  for i = 1:min(20, numel(names))
+    g = ['/runs/' names{i}];
+    values = zeros(1, numel(shown));
+    for c = 1:numel(shown)
+      values(c) = h5readatt(file, g, shown{c});
+    end
+    fprintf('  %s  %s  %s\n', names{i}, attr(file, g, 'status'), sprintf('%.6g  ', values));
+  end
+end
+
+function v = attr(file, location, name)
+  % String attributes are variable-length UTF-8; some versions return a cell.
+  v = h5readatt(file, location, name);
+  if iscell(v)
+    v = v{1};
+  end
+  v = deblank(char(v(:).'));
+end

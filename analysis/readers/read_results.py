@@ -1,0 +1,105 @@
+#!/usr/bin/python3
+"""Read an lwr-sim / lwr-batch result file with h5py alone (no project code).
+
+    read_results.py FILE.h5 [RUN] [--plot OUT.png]
+
+Prints the file's provenance, its runs, one run's time series (t, r,
+contact_force_total: the first run with time series unless RUN is given) and
+the /summary table. The layout is docs/schema.md: SI units, joints and links
+1..7, one row per controller tick, /summary one row per run.
+"""
+import argparse
+import sys
+
+import h5py
+import numpy as np
+
+SUPPORTED_SCHEMA = "1"
+# A few /summary metrics to print (every field is in the file; see docs/schema.md).
+SHOWN = ["peak_contact_force_N", "max_position_error_m", "max_orientation_error_rad", "detection_delay_s",
+         "task_completed"]
+
+
+def text(v):
+    """Strings in tables are fixed-length bytes; attributes are str already."""
+    return v.decode("utf-8") if isinstance(v, bytes) else str(v)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("file")
+    ap.add_argument("run", nargs="?", help="run to load (default: the first with time series)")
+    ap.add_argument("--plot", metavar="OUT.png", help="also plot r and |F_total| of that run into OUT.png")
+    args = ap.parse_args()
+
+    with h5py.File(args.file, "r") as f:
+        # --- provenance (root attributes, all strings)
+        version = f.attrs["schema_version"]
+        if version != SUPPORTED_SCHEMA:
+            print(f"warning: schema_version {version}, this reader knows {SUPPORTED_SCHEMA}", file=sys.stderr)
+        print(f"file: {args.file}")
+        print(f"schema_version: {version}, software {f.attrs['software_version']} ({f.attrs['git_commit']}), "
+              f"created {f.attrs['created_utc']}")
+        print(f"command_line: {f.attrs['command_line']}")
+        if "grid_file" in f.attrs:
+            print(f"batch: {f.attrs['batch_assembled']} of {f.attrs['batch_cases']} cases")
+
+        # --- the runs (groups under /runs, in the order written)
+        runs = list(f["runs"].keys())
+        print(f"runs: {len(runs)}")
+        for name in runs[:10]:
+            g = f["runs"][name]
+            rows = g["t"].shape[0] if "t" in g else 0
+            print(f"  {name}  status={g.attrs['status']}  strategy={g.attrs.get('strategy', '?')}  ticks={rows}")
+        if len(runs) > 10:
+            print(f"  ... ({len(runs) - 10} more)")
+
+        # --- one run's time series
+        name = args.run or next((n for n in runs if "t" in f["runs"][n]), None)
+        if name is not None and name not in f["runs"]:
+            print(f"no run '{name}'; runs: {', '.join(runs)}", file=sys.stderr)
+            return 2
+        if name is not None and "t" in f["runs"][name]:
+            g = f["runs"][name]
+            t = g["t"][:]                                # [N] s, tick k
+            r = g["r"][:]                                # [N x 7] N*m, column j-1 = joint j
+            F = g["contact_force_total"][:]              # [N x 3] N, world frame
+            Fn = np.linalg.norm(F, axis=1)
+            k = int(np.argmax(Fn))
+            print(f"run {name}: {t.size} ticks, t = {t[0]:g} .. {t[-1]:g} s")
+            print("  max |r_j| (N*m), joints 1..7: " + " ".join(f"{v:.3f}" for v in np.abs(r).max(axis=0)))
+            print(f"  peak |contact_force_total| = {Fn[k]:.3f} N at t = {t[k]:.3f} s")
+            print(f"  attribute peak_contact_force_N = {g.attrs['peak_contact_force_N']!r}")
+            if args.plot:
+                import matplotlib
+                matplotlib.use("Agg")
+                import matplotlib.pyplot as plt
+                fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(7, 5))
+                for j in range(7):
+                    a1.plot(t, r[:, j], label=f"r_{j + 1}")
+                a1.set(ylabel="residual r (N*m)", title=name)
+                a1.legend(ncol=7, fontsize=7)
+                a2.plot(t, Fn)
+                a2.set(xlabel="t (s)", ylabel="|total contact force| (N)")
+                fig.tight_layout()
+                fig.savefig(args.plot, dpi=100)
+                print(f"  plot: {args.plot}")
+
+        # --- the summary table (compound dataset, one row per run)
+        s = f["summary"][:]
+        fields = list(s.dtype.names)
+        params = fields[fields.index("name") + 1:fields.index("status")]   # the varied parameters
+        shown = params + [m for m in SHOWN if m in fields]
+        print(f"summary: {len(s)} rows, {len(fields)} fields; parameters: {', '.join(params) or 'none'}")
+        print("  " + "  ".join(["name", "status"] + shown))
+        for row in s[:20]:
+            print("  " + "  ".join([text(row["name"]), text(row["status"])] + [f"{row[c]:.6g}" for c in shown]))
+        if len(s) > 20:
+            print(f"  ... ({len(s) - 20} more rows)")
+        if "peak_contact_force_N" in fields:
+            print(f"summary {text(s[0]['name'])} peak_contact_force_N = {float(s[0]['peak_contact_force_N'])!r}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,145 @@
+#!/usr/bin/python3
+"""docs/schema.md cannot fall behind the writer: files generated here with
+lwr-sim (sensor model on, so q_meas/qd_meas exist) and lwr-batch (series and
+summary-only, paper_test, and a shard and its merge when lwr-batch has
+--shard) are walked with h5py, and every root attribute, group, dataset,
+dataset attribute, events field, /summary field, /timing attribute and run
+attribute must be named in docs/schema.md (run parameters: a row of
+docs/options.md). The per-tick table's shapes, dtypes and units are compared
+with the datasets' own.
+
+Usage: test_schema_doc.py LWR-SIM LWR-BATCH SOURCE-DIR"""
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+import h5py
+
+sim, batch, src = sys.argv[1], sys.argv[2], sys.argv[3]
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+
+
+with open(os.path.join(src, "docs", "schema.md"), encoding="utf-8") as fh:
+    schema = fh.read()
+with open(os.path.join(src, "docs", "options.md"), encoding="utf-8") as fh:
+    options = {m.group(1) for m in re.finditer(r"^\|\s*`([^`]+)`\s*\|", fh.read(), re.M)}
+documented = set(re.findall(r"`([^`]+)`", schema))
+check(len(options) > 50, f"options.md table parsed ({len(options)} rows)")
+
+# The per-tick table: | `name` | [N×7] (int32) | unit | ... |
+TICK_ROW = re.compile(r"^\|\s*`(\w+)`\s*\|\s*\[([^\]]+)\]\s*(int32)?\s*\|\s*([^|]*?)\s*\|", re.M)
+tick_table = {m.group(1): (m.group(2), m.group(3), m.group(4)) for m in TICK_ROW.finditer(schema)}
+check(len(tick_table) >= 20, f"per-tick table parsed ({sorted(tick_table)})")
+
+
+def norm_unit(u):
+    u = u.replace("·", "*").replace(" ", "")
+    return "1" if u in ("-", "") else u
+
+
+def doc(name, where):
+    check(name in documented, f"{where}: '{name}' is not named in docs/schema.md")
+
+
+def walk(path):
+    with h5py.File(path, "r") as f:
+        where = os.path.basename(path)
+        for k in f.attrs:
+            doc(k, f"{where} root attribute")
+        for k in f:
+            doc(f"/{k}" if f"/{k}" in documented else k, f"{where} top-level object")
+        summary = f["summary"]
+        for k in summary.attrs:
+            doc(k, f"{where} /summary attribute")
+        names = list(summary.dtype.names)
+        params = names[names.index("name") + 1:names.index("status")]
+        for field in names:
+            if field in params:
+                check(field in options or field in documented, f"{where} /summary parameter field '{field}' unknown")
+            else:
+                doc(field, f"{where} /summary field")
+        metrics = set(names[names.index("status") + 1:])
+        for k in f["timing"].attrs:
+            doc(k, f"{where} /timing attribute")
+        for case, g in f["timing"].items():
+            check(case in f["runs"], f"{where} /timing/{case} names a run")
+            for k in g.attrs:
+                doc(k, f"{where} /timing/<case> attribute")
+        for run, g in f["runs"].items():
+            for k in g.attrs:
+                if k in metrics or k == "status":
+                    doc(k, f"{where} run attribute")
+                else:
+                    check(k in options or k in documented, f"{where} run attribute '{k}': not in options.md or schema.md")
+            n = g["t"].shape[0] if "t" in g else None
+            for ds_name, ds in g.items():
+                doc(ds_name, f"{where} run dataset")
+                for k in ds.attrs:
+                    doc(k, f"{where} dataset attribute ({ds_name})")
+                if ds.dtype.names:  # events
+                    for field in ds.dtype.names:
+                        doc(field, f"{where} events field")
+                    for kind in {x.decode() for x in ds["kind"]}:
+                        doc(kind, f"{where} event kind")
+                    continue
+                if ds_name not in tick_table:
+                    failures.append(f"{where}: dataset '{ds_name}' is not a row of the per-tick table")
+                    continue
+                shape, is_int, unit = tick_table[ds_name]
+                want = tuple(n if d == "N" else int(d) for d in shape.split("×"))
+                check(ds.shape == want, f"{where} {run}/{ds_name}: shape {ds.shape}, schema.md says [{shape}]")
+                check((ds.dtype == "<i4") if is_int else (ds.dtype == "<f8"), f"{where} {run}/{ds_name}: dtype {ds.dtype}")
+                check(norm_unit(ds.attrs["unit"]) == norm_unit(unit),
+                      f"{where} {run}/{ds_name}: unit '{ds.attrs['unit']}', schema.md says '{unit}'")
+            if "status" in g.attrs:
+                check(g.attrs["status"] == "ok" or g.attrs["status"].startswith("failed: "), f"{where} {run} status")
+        check(f.attrs["schema_version"] == "1", f"{where}: schema_version 1 (the version schema.md describes)")
+
+
+SHORT = "[trajectory]\nduration = 0.3\nrest_before = 0.05\nrest_after = 0.05\nlength = 0.4\n"
+with tempfile.TemporaryDirectory() as tmp:
+    def run(*cmd):
+        r = subprocess.run(list(cmd), capture_output=True, text=True, cwd=tmp)
+        check(r.returncode == 0, f"{' '.join(cmd)}: exit {r.returncode} ({r.stderr[-500:]})")
+        return r
+
+    files = []
+    sim_h5 = os.path.join(tmp, "sim.h5")
+    run(sim, "--test", "2", "--sensors.tau_noise", "0.05", "--sensors.encoder_bits", "20", "-o", sim_h5)
+    files.append(sim_h5)
+    grid = os.path.join(tmp, "grid.ini")
+    with open(grid, "w") as fh:
+        fh.write("paper_test = 1, 3\n" + SHORT + "[obstacle]\nstiffness = 1e4, 2e4\n")
+    for mode in ("series", "summary"):
+        out = os.path.join(tmp, f"batch_{mode}.h5")
+        run(batch, "--grid", grid, "-o", out, "--save", mode, "--quiet")
+        files.append(out)
+    help_text = subprocess.run([batch, "--help"], capture_output=True, text=True).stdout
+    if "--shard" in help_text:
+        shards = [os.path.join(tmp, f"shard{k}.h5") for k in range(2)]
+        for k, path in enumerate(shards):
+            run(batch, "--grid", grid, "-o", path, "--shard", f"{k}/2", "--quiet")
+        merged = os.path.join(tmp, "merged.h5")
+        run(batch, "merge", merged, *shards)
+        files += shards + [merged]
+    for path in files:
+        if os.path.isfile(path):
+            walk(path)
+        else:
+            failures.append(f"{path} not written")
+    with h5py.File(sim_h5, "r") as f:
+        check("q_meas" in f["runs/test2"], "the sensor model adds q_meas (so the walk saw it)")
+    with h5py.File(files[1], "r") as f:
+        check("paper_test" in f["summary"].dtype.names, "the grid's paper_test column was seen")
+
+if failures:
+    print("\n".join("FAIL: " + f for f in dict.fromkeys(failures)))  # each once
+    sys.exit(1)
+print(f"schema.md names everything in {len(files)} generated files")
