@@ -286,12 +286,16 @@ def save(fig, out, name, formats):
     return name
 
 
-def failed_note(data, mask_excluded_failed, n_nan):
+def cases(n):
+    return f"{n} case" if n == 1 else f"{n} cases"
+
+
+def failed_note(data, n_failed, n_nan):
     parts = []
-    if mask_excluded_failed:
-        parts.append(f"{mask_excluded_failed} failed case(s) excluded")
+    if n_failed:
+        parts.append(f"{cases(n_failed)} failed, excluded")
     if n_nan:
-        parts.append(f"{n_nan} case(s) without a value excluded")
+        parts.append(f"{cases(n_nan)} without a value, excluded")
     return "; ".join(parts)
 
 
@@ -339,7 +343,7 @@ def tradeoff_figure(data, out, formats):
     if front:
         ax.plot(err_mm[front], force[front], "k-", lw=1.2, drawstyle="steps-post", zorder=2)
         ax.scatter(err_mm[front], force[front], s=120, facecolors="none", edgecolors="k", lw=1.5, zorder=4,
-                   label=f"Pareto front ({len(front)} case(s))")
+                   label=f"Pareto front ({cases(len(front))})")
         for i in front:
             rows.append(i)
             if len(front) <= 8:
@@ -452,13 +456,16 @@ def heatmap_figure(data, metric, px, py, out, formats):
                             color="white" if grid[a, b] < mid else "black")
     title = f"{label} ({unit})"
     several = max(count.max(), 0) > 1
+    filled = count[count > 0]
+    per_cell = (f"{filled.min()}" if filled.min() == filled.max() else f"{filled.min()}-{filled.max()}") if filled.size else "0"
     if others:
         title += "\nmean over " + ", ".join(f"{p.name} ({len(p.levels())} values)" for p in others)
+        title += f", {per_cell} cases per cell"
     elif several:
-        title += "\nmean per cell"
+        title += f"\nmean per cell ({per_cell} cases)"
     n_failed = int((~data.ok).sum())
     if n_failed:
-        title += f"; {n_failed} failed case(s) excluded"
+        title += f"; {cases(n_failed)} failed, excluded"
     ax.set_title(title, fontsize=9)
     name = f"heatmap_{metric}__{px}__{py}"
     return [save(fig, out, name, formats)]
@@ -655,7 +662,7 @@ def roc_figure(data, out, formats, x_choice="auto"):
                 a.tick_params(labelbottom=False)
     n_failed = int((~data.ok).sum())
     if n_failed:
-        fig.suptitle(f"{n_failed} failed case(s) excluded", fontsize=9)
+        fig.suptitle(f"{cases(n_failed)} failed, excluded", fontsize=9)
     written = [save(fig, out, "detection_roc", formats)]
     with open(os.path.join(out, "detection_roc.csv"), "w", newline="") as fh:
         w = csv.writer(fh)
