@@ -1,7 +1,10 @@
 // lwr-batch: a grid of scenarios (--grid FILE or a built-in --study) run on
 // all cores into one HDF5 file, with part files so that nothing is lost and
-// --resume finishes an interrupted batch. Grid syntax: docs/batch.md and
-// experiments/grid.h; the file layout and exit codes: design.md sec. 7-8.
+// --resume finishes an interrupted batch; --shard K/N runs one shard of the
+// grid (one job of a cluster array) and `lwr-batch merge OUT.h5 SHARD.h5...`
+// puts the shards back together (experiments/batch_merge.h). Grid syntax:
+// docs/batch.md and experiments/grid.h; the file layout and exit codes:
+// design.md sec. 7-8.
 #include <boost/program_options.hpp>
 
 #include <unistd.h>
@@ -9,8 +12,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <string>
+#include <vector>
 
+#include "experiments/batch_merge.h"
 #include "experiments/batch_runner.h"
 #include "experiments/grid.h"
 #include "experiments/options.h"
@@ -28,92 +34,60 @@ std::string commandLine(int argc, char** argv) {
   return s;
 }
 
-void printDryRun(const lwr::Grid& grid, lwr::SaveMode save) {
-  std::printf("%zu cases (%s), save: %s\n", grid.cases.size(), grid.source.c_str(),
-              lwr::savesSeries(grid, save) ? "series" : "summary");
-  const std::size_t shown = std::min<std::size_t>(grid.cases.size(), 10);
-  for (std::size_t i = 0; i < shown; ++i) {
-    const lwr::GridCase& c = grid.cases[i];
+void printDryRun(const lwr::Grid& grid, lwr::SaveMode save, const std::optional<lwr::Shard>& shard) {
+  const std::vector<std::size_t> cases = lwr::selectedCases(grid, shard);
+  if (shard)
+    std::printf("shard %s: %zu of %zu cases (%s), save: %s\n", shard->text().c_str(), cases.size(),
+                grid.cases.size(), grid.source.c_str(), lwr::savesSeries(grid, save) ? "series" : "summary");
+  else
+    std::printf("%zu cases (%s), save: %s\n", grid.cases.size(), grid.source.c_str(),
+                lwr::savesSeries(grid, save) ? "series" : "summary");
+  const std::size_t shown = std::min<std::size_t>(cases.size(), 10);
+  for (std::size_t k = 0; k < shown; ++k) {
+    const lwr::GridCase& c = grid.cases[cases[k]];
     std::printf("%s", c.name.c_str());
-    for (const auto& [k, v] : c.varied) std::printf("  %s=%s", k.c_str(), v.c_str());
+    for (const auto& [name, v] : c.varied) std::printf("  %s=%s", name.c_str(), v.c_str());
     std::printf("\n");
   }
-  if (shown < grid.cases.size()) std::printf("... (%zu more)\n", grid.cases.size() - shown);
+  if (shown < cases.size()) std::printf("... (%zu more)\n", cases.size() - shown);
 }
 
-}  // namespace
+constexpr const char* kMergeUsage =
+    "usage: lwr-batch merge OUT.h5 SHARD.h5...\n"
+    "Merges the files of lwr-batch --shard K/N (K = 0 .. N-1, any order) into OUT.h5, the file one\n"
+    "unsharded lwr-batch run would have written (outside command_line, created_utc and /timing).\n"
+    "Refused (exit 2, OUT not written): files that are not complete lwr-batch shards, shards of\n"
+    "different grids, software versions, --save or N, a K given twice or missing.\n"
+    "Exit codes: 0 merged, 1 merged but some cases failed (status in the file), 2 refused.\n";
 
-int main(int argc, char** argv) {
-  po::options_description desc("lwr-batch options");
-  desc.add_options()("help,h", "print this help")(
-      "grid", po::value<std::string>()->value_name("FILE"),
-      "INI grid file: options with lists, start:step:stop ranges, linspace(a, b, n), [sample] uniform() draws")(
-      "study", po::value<std::string>()->value_name("NAME"),
-      "a built-in grid instead of --grid: thresholds (r_relax x r_abort) or rotor (rotor inertia x the paper's tests)")(
-      "output,o", po::value<std::string>()->value_name("FILE.h5"),
-      "HDF5 file to write (default results.h5); parts go to FILE.h5.parts/")(
-      "jobs,j", po::value<int>()->value_name("N"), "worker threads (default: the number of cores)")(
-      "save", po::value<std::string>()->value_name("MODE"),
-      "summary (run attributes and /summary only) or series (also the time series); "
-      "default: series up to 100 cases, summary above")(
-      "checkpoint-every", po::value<int>()->value_name("N"),
-      "assemble FILE.h5 from the parts every N finished cases (default 50; 0: only at the end)")(
-      "resume", "run only the cases without an ok part in FILE.h5.parts/ (same grid required)")(
-      "keep-parts", "keep FILE.h5.parts/ after a complete, successful batch")(
-      "quiet,q", "no progress bar (it is also off when stderr is not a terminal)")(
-      "dry-run", "print the number of cases and the first ones, run nothing");
+// lwr-batch merge OUT.h5 SHARD.h5...: no options besides --help, so any
+// other word starting with '-' is a mistake (a stray lwr-batch option).
+int mergeMain(int argc, char** argv) {
+  std::vector<std::string> files;
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      std::cout << kMergeUsage;
+      return kOk;
+    }
+    if (arg.size() > 1 && arg[0] == '-')
+      throw lwr::OptionError("merge: unknown option '" + arg + "'; " + kMergeUsage);
+    files.push_back(arg);
+  }
+  if (files.size() < 2)
+    throw lwr::OptionError(std::string("merge: give the output file and at least one shard; ") + kMergeUsage);
+  const std::vector<std::string> shards(files.begin() + 1, files.end());
+  const lwr::MergeReport r = lwr::mergeShards(files[0], shards, commandLine(argc, argv));
+  std::printf("merged %zu shards: %zu cases, %zu failed\nwrote %s\n", r.shards, r.cases, r.failed,
+              files[0].c_str());
+  return r.failed ? kRunFailed : kOk;
+}
+
+// Exit codes as design.md sec. 8: OptionError (bad input) is 2.
+template <class Main>
+int guarded(Main main, int argc, char** argv) {
   try {
-    const po::variables_map vm = lwr::parseCommandLine(argc, argv, desc);
-    if (vm.count("help")) {
-      std::cout << "lwr-batch " << LWR_SOFTWARE_VERSION
-                << ": a grid of lwr-sim scenarios on all cores, into one HDF5 file.\n"
-                   "Exit codes: 0 every case ok, 1 a case failed (recorded with its reason), 2 bad input.\n"
-                   "Grid syntax: docs/batch.md. Option names: lwr-sim --help.\n\n"
-                << desc << "\n";
-      return kOk;
-    }
-    if (vm.count("grid") == vm.count("study"))
-      throw lwr::OptionError("give exactly one of --grid FILE and --study NAME (see --help)");
-    const lwr::Grid grid = vm.count("grid")
-                               ? lwr::loadGridFile(vm["grid"].as<std::string>())
-                               : lwr::parseGridText(lwr::builtinStudyText(vm["study"].as<std::string>()),
-                                                    "study " + vm["study"].as<std::string>());
-    lwr::BatchOptions options;
-    if (vm.count("output")) options.output = vm["output"].as<std::string>();
-    if (vm.count("jobs")) {
-      const int jobs = vm["jobs"].as<int>();
-      if (jobs < 1) throw lwr::OptionError("--jobs: " + std::to_string(jobs) + " is out of range; allowed: >= 1");
-      options.jobs = static_cast<unsigned>(jobs);
-    }
-    if (vm.count("save")) {
-      const std::string save = vm["save"].as<std::string>();
-      if (save == "summary") options.save = lwr::SaveMode::Summary;
-      else if (save == "series") options.save = lwr::SaveMode::Series;
-      else throw lwr::OptionError("--save: '" + save + "' is not allowed; allowed: summary, series");
-    }
-    if (vm.count("checkpoint-every")) {
-      const int every = vm["checkpoint-every"].as<int>();
-      if (every < 0)
-        throw lwr::OptionError("--checkpoint-every: " + std::to_string(every) + " is out of range; allowed: >= 0");
-      options.checkpoint_every = static_cast<std::size_t>(every);
-    }
-    options.resume = vm.count("resume") > 0;
-    options.keep_parts = vm.count("keep-parts") > 0;
-    options.progress = !vm.count("quiet") && ::isatty(STDERR_FILENO);
-    options.command_line = commandLine(argc, argv);
-
-    if (vm.count("dry-run")) {
-      printDryRun(grid, options.save);
-      return kOk;
-    }
-    const lwr::BatchReport r = lwr::runBatch(grid, options);
-    std::printf("%zu cases: %zu run, %zu from parts, %zu failed; %.1f s with %u jobs (%.2f cases/s); "
-                "HDF5 writing and assembly %.2f s (%.1f %% of the wall time)\nwrote %s\n",
-                r.cases, r.ran, r.reused, r.failed, r.wall_s, r.jobs,
-                r.wall_s > 0 ? static_cast<double>(r.ran) / r.wall_s : 0.0, r.io_s,
-                r.wall_s > 0 ? 100.0 * r.io_s / r.wall_s : 0.0, options.output.c_str());
-    if (r.parts_kept) std::printf("parts kept in %s%s\n", r.parts_dir.c_str(), r.failed ? " (--resume reruns the failed cases)" : "");
-    return r.failed ? kRunFailed : kOk;
+    return main(argc, argv);
   } catch (const lwr::OptionError& e) {
     std::cerr << "lwr-batch: " << e.what() << "\n";
     return kBadInput;
@@ -124,4 +98,93 @@ int main(int argc, char** argv) {
     std::cerr << "lwr-batch: " << e.what() << "\n";
     return kRunFailed;
   }
+}
+
+int batchMain(int argc, char** argv) {
+  po::options_description desc("lwr-batch options");
+  desc.add_options()("help,h", "print this help")(
+      "grid", po::value<std::string>()->value_name("FILE"),
+      "INI grid file: options with lists, start:step:stop ranges, linspace(a, b, n), [sample] uniform() draws")(
+      "study", po::value<std::string>()->value_name("NAME"),
+      "a built-in grid instead of --grid: thresholds (r_relax x r_abort x K_R0), rotor (rotor inertia x the paper's "
+      "tests) or detection (threshold scale x torque noise, strategy none)")(
+      "output,o", po::value<std::string>()->value_name("FILE.h5"),
+      "HDF5 file to write (default results.h5); parts go to FILE.h5.parts/")(
+      "jobs,j", po::value<int>()->value_name("N"), "worker threads (default: the number of cores)")(
+      "save", po::value<std::string>()->value_name("MODE"),
+      "summary (run attributes and /summary only) or series (also the time series); "
+      "default: series up to 100 cases, summary above")(
+      "checkpoint-every", po::value<int>()->value_name("N"),
+      "assemble FILE.h5 from the parts every N finished cases (default 50; 0: only at the end)")(
+      "resume", "run only the cases without an ok part in FILE.h5.parts/ (same grid required)")(
+      "keep-parts", "keep FILE.h5.parts/ after a complete, successful batch")(
+      "shard", po::value<std::string>()->value_name("K/N"),
+      "run only the cases i with i mod N = K (0 <= K <= N-1, e.g. ${SLURM_ARRAY_TASK_ID}/N under "
+      "sbatch --array=0-(N-1)) into a shard file; join the shards with lwr-batch merge")(
+      "quiet,q", "no progress bar (it is also off when stderr is not a terminal)")(
+      "dry-run", "print the number of cases and the first ones, run nothing");
+  const po::variables_map vm = lwr::parseCommandLine(argc, argv, desc);
+  if (vm.count("help")) {
+    std::cout << "lwr-batch " << LWR_SOFTWARE_VERSION
+              << ": a grid of lwr-sim scenarios on all cores, into one HDF5 file.\n"
+                 "Exit codes: 0 every case ok, 1 a case failed (recorded with its reason), 2 bad input.\n"
+                 "Grid syntax: docs/batch.md. Option names: lwr-sim --help.\n\n"
+                 "  lwr-batch --grid FILE|--study NAME [options]\n"
+                 "  lwr-batch merge OUT.h5 SHARD.h5...   join the files of --shard 0/N .. N-1/N (merge --help)\n\n"
+              << desc << "\n";
+    return kOk;
+  }
+  if (vm.count("grid") == vm.count("study"))
+    throw lwr::OptionError("give exactly one of --grid FILE and --study NAME (see --help)");
+  std::optional<lwr::Shard> shard;
+  if (vm.count("shard")) shard = lwr::parseShard(vm["shard"].as<std::string>());
+  const lwr::Grid grid = vm.count("grid")
+                             ? lwr::loadGridFile(vm["grid"].as<std::string>())
+                             : lwr::parseGridText(lwr::builtinStudyText(vm["study"].as<std::string>()),
+                                                  "study " + vm["study"].as<std::string>());
+  lwr::BatchOptions options;
+  if (vm.count("output")) options.output = vm["output"].as<std::string>();
+  if (vm.count("jobs")) {
+    const int jobs = vm["jobs"].as<int>();
+    if (jobs < 1) throw lwr::OptionError("--jobs: " + std::to_string(jobs) + " is out of range; allowed: >= 1");
+    options.jobs = static_cast<unsigned>(jobs);
+  }
+  if (vm.count("save")) {
+    const std::string save = vm["save"].as<std::string>();
+    if (save == "summary") options.save = lwr::SaveMode::Summary;
+    else if (save == "series") options.save = lwr::SaveMode::Series;
+    else throw lwr::OptionError("--save: '" + save + "' is not allowed; allowed: summary, series");
+  }
+  if (vm.count("checkpoint-every")) {
+    const int every = vm["checkpoint-every"].as<int>();
+    if (every < 0)
+      throw lwr::OptionError("--checkpoint-every: " + std::to_string(every) + " is out of range; allowed: >= 0");
+    options.checkpoint_every = static_cast<std::size_t>(every);
+  }
+  options.resume = vm.count("resume") > 0;
+  options.keep_parts = vm.count("keep-parts") > 0;
+  options.progress = !vm.count("quiet") && ::isatty(STDERR_FILENO);
+  options.command_line = commandLine(argc, argv);
+  options.shard = shard;
+
+  if (vm.count("dry-run")) {
+    printDryRun(grid, options.save, options.shard);
+    return kOk;
+  }
+  const lwr::BatchReport r = lwr::runBatch(grid, options);
+  if (shard) std::printf("shard %s: %zu of the grid's ", shard->text().c_str(), r.selected);
+  std::printf("%zu cases: %zu run, %zu from parts, %zu failed; %.1f s with %u jobs (%.2f cases/s); "
+              "HDF5 writing and assembly %.2f s (%.1f %% of the wall time)\nwrote %s\n",
+              r.cases, r.ran, r.reused, r.failed, r.wall_s, r.jobs,
+              r.wall_s > 0 ? static_cast<double>(r.ran) / r.wall_s : 0.0, r.io_s,
+              r.wall_s > 0 ? 100.0 * r.io_s / r.wall_s : 0.0, options.output.c_str());
+  if (r.parts_kept) std::printf("parts kept in %s%s\n", r.parts_dir.c_str(), r.failed ? " (--resume reruns the failed cases)" : "");
+  return r.failed ? kRunFailed : kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc >= 2 && std::string(argv[1]) == "merge") return guarded(mergeMain, argc, argv);
+  return guarded(batchMain, argc, argv);
 }

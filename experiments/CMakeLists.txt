@@ -49,7 +49,7 @@ target_include_directories(lwr_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_runner PUBLIC lwr_simulator lwr_options lwr_metrics PRIVATE lwr_warnings)
 
 # Parameter grids and the batch runner behind lwr-batch (design.md sec. 8).
-add_library(lwr_batch grid.cpp batch_runner.cpp)
+add_library(lwr_batch grid.cpp batch_runner.cpp batch_merge.cpp)
 target_include_directories(lwr_batch PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
 target_link_libraries(lwr_batch PUBLIC lwr_runner lwr_options lwr_hdf5 lwr_version Threads::Threads PRIVATE lwr_warnings)

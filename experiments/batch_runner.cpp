@@ -69,11 +69,21 @@ std::string readText(const std::string& path) {
   return buf.str();
 }
 
-// What makes parts interchangeable: the same grid, software and save mode.
-std::string manifestText(const Grid& grid, bool series) {
+// What makes parts interchangeable: the same grid, software, save mode and
+// shard. (No shard line without a shard: parts of unsharded batches written
+// before shards existed still resume.)
+std::string manifestText(const Grid& grid, bool series, const std::optional<Shard>& shard) {
   return "lwr-batch parts manifest 1\nsoftware_version: " + std::string(LWR_SOFTWARE_VERSION) +
          "\nsave: " + (series ? "series" : "summary") + "\ncases: " + std::to_string(grid.cases.size()) +
-         "\ngrid:\n" + grid.text;
+         (shard ? "\nshard: " + shard->text() : std::string()) + "\ngrid:\n" + grid.text;
+}
+
+// A non-negative decimal integer of at most 9 digits (no sign, no spaces):
+// shard numbers come from scripts, so anything else is a mistake to report.
+std::optional<std::size_t> parseCount(const std::string& s) {
+  if (s.empty() || s.size() > 9 || !std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return std::nullopt;
+  return static_cast<std::size_t>(std::stoul(s));
 }
 
 // A part counts as done when it opens and its one run has status "ok"; a
@@ -159,6 +169,36 @@ class Progress {
 
 }  // namespace
 
+Shard parseShard(const std::string& text) {
+  const std::string allowed = "allowed: K/N with integers N >= 1 and 0 <= K <= N-1 (e.g. --shard "
+                              "${SLURM_ARRAY_TASK_ID}/N with sbatch --array=0-(N-1))";
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos)
+    throw OptionError("--shard: '" + text + "' is not of the form K/N; " + allowed);
+  const std::string k_text = text.substr(0, slash), n_text = text.substr(slash + 1);
+  const std::optional<std::size_t> n = parseCount(n_text);
+  if (!n && !n_text.empty() && n_text[0] == '-' && parseCount(n_text.substr(1)))
+    throw OptionError("--shard: N = " + n_text + " in '" + text + "' is out of range; " + allowed);
+  if (!n) throw OptionError("--shard: N = '" + n_text + "' in '" + text + "' is not a number; " + allowed);
+  if (*n < 1) throw OptionError("--shard: N = 0 in '" + text + "' is out of range; " + allowed);
+  const std::string k_range = "allowed: 0 <= K <= " + std::to_string(*n - 1) + " for N = " + std::to_string(*n);
+  const std::optional<std::size_t> k = parseCount(k_text);
+  if (!k && !k_text.empty() && k_text[0] == '-' && parseCount(k_text.substr(1)))
+    throw OptionError("--shard: K = " + k_text + " in '" + text + "' is out of range; " + k_range);
+  if (!k) throw OptionError("--shard: K = '" + k_text + "' in '" + text + "' is not a number; " + allowed);
+  if (*k >= *n)
+    throw OptionError("--shard: K = " + k_text + " in '" + text + "' is out of range; " + k_range +
+                      " (sbatch --array=0-" + std::to_string(*n - 1) + ")");
+  return Shard{*k, *n};
+}
+
+std::vector<std::size_t> selectedCases(const Grid& grid, const std::optional<Shard>& shard) {
+  std::vector<std::size_t> cases;
+  for (std::size_t i = 0; i < grid.cases.size(); ++i)
+    if (!shard || shard->holds(i)) cases.push_back(i);
+  return cases;
+}
+
 bool savesSeries(const Grid& grid, SaveMode mode) {
   if (mode == SaveMode::Auto) return grid.cases.size() <= kSeriesCaseLimit;
   return mode == SaveMode::Series;
@@ -171,7 +211,7 @@ BatchReport runBatch(const Grid& grid, const BatchOptions& options) {
   const bool series = savesSeries(grid, options.save);
   const std::string dir = partsDirectory(options.output);
   const std::string manifest_path = (fs::path(dir) / "manifest.txt").string();
-  const std::string manifest = manifestText(grid, series);
+  const std::string manifest = manifestText(grid, series, options.shard);
   const std::vector<std::string> summary_parameters = summaryParameters(grid);
   const std::string host = hostName();
 
@@ -185,8 +225,8 @@ BatchReport runBatch(const Grid& grid, const BatchOptions& options) {
       throw OptionError("'" + dir + "' exists (an interrupted batch?): use --resume to finish it, or remove it");
     if (readText(manifest_path) != manifest)
       throw OptionError("--resume: '" + dir +
-                        "' belongs to a different batch (grid text, software version or --save differ from its "
-                        "manifest.txt); remove it or choose another --output");
+                        "' belongs to a different batch (grid text, software version, --save or --shard differ "
+                        "from its manifest.txt); remove it or choose another --output");
     for (const auto& entry : fs::directory_iterator(dir))  // leftovers of writes cut short
       if (entry.path().extension() == ".tmp") fs::remove(entry.path(), ec);
   } else {
@@ -195,13 +235,15 @@ BatchReport runBatch(const Grid& grid, const BatchOptions& options) {
   }
 
   const std::size_t n = grid.cases.size();
+  const std::vector<std::size_t> selected = selectedCases(grid, options.shard);
   std::vector<std::string> part_paths(n);
   std::vector<char> done(n, 0);
   std::vector<std::size_t> todo;
   BatchReport report;
   report.cases = n;
+  report.selected = selected.size();
   report.parts_dir = dir;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (const std::size_t i : selected) {
     part_paths[i] = (fs::path(dir) / (grid.cases[i].name + ".h5")).string();
     if (options.resume && partIsOk(part_paths[i], grid.cases[i].name)) {
       done[i] = 1;
@@ -219,10 +261,15 @@ BatchReport runBatch(const Grid& grid, const BatchOptions& options) {
   root_options.root_attributes = {{"grid_file", grid.text}, {"batch_cases", std::to_string(n)}};
   auto assemble = [&]() {
     std::vector<std::string> parts;
-    for (std::size_t i = 0; i < n; ++i)
+    for (const std::size_t i : selected)
       if (done[i]) parts.push_back(part_paths[i]);
     WriteOptions o = root_options;
     o.root_attributes.emplace_back("batch_assembled", std::to_string(parts.size()));
+    if (options.shard) {  // what lwr-batch merge checks (batch_merge.h)
+      o.root_attributes.emplace_back(kShardAttribute, options.shard->text());
+      o.root_attributes.emplace_back(kShardCasesAttribute, std::to_string(selected.size()));
+      o.root_attributes.emplace_back(kSaveAttribute, series ? "series" : "summary");
+    }
     o.timing_attributes = {{"host", host},
                            {"jobs", static_cast<double>(jobs)},
                            {"wall_time_s", secondsSince(t0)},
@@ -266,7 +313,7 @@ BatchReport runBatch(const Grid& grid, const BatchOptions& options) {
   } joiner{workers, stop};
   for (unsigned w = 0; w < threads && !todo.empty(); ++w) workers.emplace_back(work, w);
 
-  Progress progress(options.progress, n, report.reused);
+  Progress progress(options.progress, selected.size(), report.reused);
   progress.update(0, true);
   std::size_t since_checkpoint = 0;
   for (std::size_t received = 0; received < todo.size(); ++received) {

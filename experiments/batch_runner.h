@@ -18,14 +18,41 @@
 // Results do not depend on scheduling: cases are independent and
 // deterministic, parts are assembled in case order, and everything that
 // depends on the machine (times, host, workers) goes to /timing only.
+//
+// A shard (`shard`, lwr-batch --shard K/N) runs only the cases i with
+// i mod N = K (case names and numbers stay those of the whole grid) into a
+// file of the same layout, with root attributes that let lwr-batch merge
+// (experiments/batch_merge.h) check and interleave the shards back into the
+// file one unsharded run would have written.
 #include <cstddef>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "experiments/grid.h"
 
 namespace lwr {
 
 enum class SaveMode { Auto, Summary, Series };
+
+// Shard K of N: the cases i of the grid with i mod N == index (round robin,
+// so every shard gets a similar mix of the grid's slow and fast cases).
+struct Shard {
+  std::size_t index = 0;  // K, 0 <= K < N (SLURM_ARRAY_TASK_ID of sbatch --array=0-(N-1))
+  std::size_t count = 1;  // N >= 1
+  bool holds(std::size_t case_index) const { return case_index % count == index; }
+  std::string text() const { return std::to_string(index) + "/" + std::to_string(count); }
+};
+
+// Parses "K/N" (decimal digits only). Anything else, N < 1, K < 0 or K >= N
+// throws OptionError naming --shard and the allowed range.
+Shard parseShard(const std::string& text);
+
+// Root attributes of a shard file, besides grid_file, batch_cases (cases in
+// the whole grid) and batch_assembled (cases in this file): all strings.
+inline constexpr const char* kShardAttribute = "batch_shard";              // "K/N"
+inline constexpr const char* kShardCasesAttribute = "batch_shard_cases";  // cases of this shard
+inline constexpr const char* kSaveAttribute = "batch_save";               // "series" or "summary"
 
 struct BatchOptions {
   std::string output = "results.h5";
@@ -35,11 +62,13 @@ struct BatchOptions {
   bool resume = false;
   bool keep_parts = false;           // keep OUT.parts after a complete, successful batch
   bool progress = false;             // progress line on stderr
+  std::optional<Shard> shard;        // run and write only this shard's cases
   std::string command_line;          // root attribute command_line
 };
 
 struct BatchReport {
   std::size_t cases = 0;   // in the grid
+  std::size_t selected = 0;  // this call's cases: the shard's, or all of them
   std::size_t reused = 0;  // taken from existing parts (resume)
   std::size_t ran = 0;     // run by this call
   std::size_t failed = 0;  // cases whose status is not "ok" (ran by this call)
@@ -50,8 +79,12 @@ struct BatchReport {
   std::string parts_dir;
 };
 
-// Whether the run groups hold time series under `mode` for this grid.
+// Whether the run groups hold time series under `mode` for this grid (the
+// whole grid's size decides Auto, so that every shard of it agrees).
 bool savesSeries(const Grid& grid, SaveMode mode);
+
+// The case indices a batch with `shard` runs (all of them without one).
+std::vector<std::size_t> selectedCases(const Grid& grid, const std::optional<Shard>& shard);
 
 std::string partsDirectory(const std::string& output);
 

@@ -14,6 +14,8 @@
 #include <ctime>
 #include <filesystem>
 #include <limits>
+#include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <system_error>
@@ -489,8 +491,9 @@ std::string utcNow() {
 }
 
 void writeRootAttributes(hid_t file, const FileInfo& info, const WriteOptions& options) {
-  writeStringAttribute(file, "software_version", LWR_SOFTWARE_VERSION);
-  writeStringAttribute(file, "git_commit", LWR_GIT_COMMIT);
+  writeStringAttribute(file, "software_version",
+                       options.software_version.empty() ? LWR_SOFTWARE_VERSION : options.software_version);
+  writeStringAttribute(file, "git_commit", options.git_commit.empty() ? LWR_GIT_COMMIT : options.git_commit);
   writeStringAttribute(file, "created_utc", info.created_utc.empty() ? utcNow() : info.created_utc);
   writeStringAttribute(file, "command_line", info.command_line);
   writeStringAttribute(file, "schema_version", kSchemaVersion);
@@ -528,34 +531,49 @@ void writeFile(const std::string& file_path, const std::vector<RunResult>& runs,
   check(file.close(), "cannot close (flush) '" + file_path + "'");
 }
 
-// The /summary rows of the parts as attribute-only runs, so that the
+// The /summary rows of the sources as attribute-only runs, so that the
 // assembled /summary is built by the same writeSummary (same column order
-// and NaN/"" rules) as a file written in one go.
-std::vector<RunResult> summaryRowsOf(const std::vector<std::string>& parts, std::vector<std::string>& parameters,
-                                     std::vector<std::vector<std::string>>& run_names) {
+// and NaN/"" rules) as a file written in one go. Each file's /summary is read
+// once.
+std::vector<RunResult> summaryRowsOf(const std::vector<RunSource>& sources, std::vector<std::string>& parameters) {
   std::vector<RunResult> rows;
   std::set<std::string> seen;
-  for (std::size_t k = 0; k < parts.size(); ++k) {
-    const H5Summary summary = readSummary(parts[k]);
-    if (k == 0) {
-      parameters = summary.parameter_names;
-    } else if (summary.parameter_names != parameters) {
-      throw std::invalid_argument("assembleRunFiles: '" + parts[k] + "' has other summary parameters than '" + parts[0] + "'");
+  struct Indexed {
+    H5Summary summary;
+    std::map<std::string, std::size_t> row_of;  // run name -> row: shards hold thousands
+  };
+  std::map<std::string, Indexed> summaries;
+  std::string first_file;
+  for (const RunSource& source : sources) {
+    auto it = summaries.find(source.file);
+    if (it == summaries.end()) {
+      Indexed loaded{readSummary(source.file), {}};
+      for (std::size_t i = 0; i < loaded.summary.rows.size(); ++i) loaded.row_of.emplace(loaded.summary.rows[i].name, i);
+      it = summaries.emplace(source.file, std::move(loaded)).first;
+      if (first_file.empty()) {
+        first_file = source.file;
+        parameters = it->second.summary.parameter_names;
+      } else if (it->second.summary.parameter_names != parameters) {
+        throw std::invalid_argument("assembleRunFiles: '" + source.file + "' has other summary parameters than '" +
+                                    first_file + "'");
+      }
     }
-    run_names.emplace_back();
-    for (const H5SummaryRow& row : summary.rows) {
-      if (!seen.insert(row.name).second) throw std::invalid_argument("assembleRunFiles: run name '" + row.name + "' used twice");
-      RunResult r;
-      r.name = row.name;
-      r.status = row.status;
-      for (std::size_t i = 0; i < parameters.size(); ++i) r.parameters.emplace_back(parameters[i], row.parameters[i]);
-      for (std::size_t i = 0; i < summary.metric_names.size(); ++i)
-        r.metrics.emplace_back(summary.metric_names[i], row.metrics[i]);
-      for (std::size_t i = 0; i < summary.text_metric_names.size(); ++i)
-        r.text_metrics.emplace_back(summary.text_metric_names[i], row.text_metrics[i]);
-      run_names.back().push_back(row.name);
-      rows.push_back(std::move(r));
-    }
+    const H5Summary& summary = it->second.summary;
+    if (!seen.insert(source.run).second)
+      throw std::invalid_argument("assembleRunFiles: run name '" + source.run + "' used twice");
+    const auto found = it->second.row_of.find(source.run);
+    if (found == it->second.row_of.end())
+      throw std::invalid_argument("assembleRunFiles: '" + source.file + "' has no /summary row '" + source.run + "'");
+    const H5SummaryRow* row = &summary.rows[found->second];
+    RunResult r;
+    r.name = row->name;
+    r.status = row->status;
+    for (std::size_t i = 0; i < parameters.size(); ++i) r.parameters.emplace_back(parameters[i], row->parameters[i]);
+    for (std::size_t i = 0; i < summary.metric_names.size(); ++i)
+      r.metrics.emplace_back(summary.metric_names[i], row->metrics[i]);
+    for (std::size_t i = 0; i < summary.text_metric_names.size(); ++i)
+      r.text_metrics.emplace_back(summary.text_metric_names[i], row->text_metrics[i]);
+    rows.push_back(std::move(r));
   }
   return rows;
 }
@@ -614,22 +632,42 @@ void copyGroup(hid_t src_file, const std::string& src_path, hid_t dst_parent, co
   }
 }
 
-void assembleFile(const std::string& file_path, const std::vector<std::string>& parts, const FileInfo& info,
+// Whether every component of `path` (a/b/c) exists in `file`: H5Lexists
+// fails, rather than answering no, when an intermediate group is missing.
+bool pathExists(hid_t file, const std::string& path) {
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t slash = path.find('/', pos);
+    const std::string prefix = path.substr(0, slash);
+    if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (slash == std::string::npos) return true;
+    pos = slash + 1;
+  }
+}
+
+void assembleFile(const std::string& file_path, const std::vector<RunSource>& sources, const FileInfo& info,
                   const WriteOptions& options) {
   std::vector<std::string> parameters;
-  std::vector<std::vector<std::string>> run_names;
-  const std::vector<RunResult> rows = summaryRowsOf(parts, parameters, run_names);
+  const std::vector<RunResult> rows = summaryRowsOf(sources, parameters);
   Handle file = createFile(file_path);
   writeRootAttributes(file.id(), info, options);
   {
     const Handle runs_group = createGroup(file.id(), "runs");
     const Handle timing = createTimingGroup(file.id(), options);
-    for (std::size_t k = 0; k < parts.size(); ++k) {
-      const Handle part(H5Fopen(parts[k].c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
-                        "cannot open '" + parts[k] + "'");
-      for (const std::string& name : run_names[k]) copyGroup(part.id(), "runs/" + name, runs_group.id(), name);
-      if (!run_names[k].empty() && H5Lexists(part.id(), "timing", H5P_DEFAULT) > 0)
-        copyGroup(part.id(), "timing", timing.id(), run_names[k].front());
+    // Consecutive runs of one file share its open handle (one part per run
+    // for lwr-batch, but shards hold many).
+    std::string open_name;
+    std::optional<Handle> part;
+    for (const RunSource& source : sources) {
+      if (!part || source.file != open_name) {
+        part.reset();
+        part.emplace(H5Fopen(source.file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+                     "cannot open '" + source.file + "'");
+        open_name = source.file;
+      }
+      copyGroup(part->id(), "runs/" + source.run, runs_group.id(), source.run);
+      if (!source.timing.empty() && pathExists(part->id(), source.timing))
+        copyGroup(part->id(), source.timing, timing.id(), source.run);
     }
   }
   writeSummary(file.id(), rows, parameters);
@@ -661,12 +699,12 @@ void writeRunsToHdf5(const std::string& path, const std::vector<RunResult>& runs
   writeRunsToHdf5(path, runs, info, summary_parameters, WriteOptions{});
 }
 
-void assembleRunFiles(const std::string& path, const std::vector<std::string>& parts, const FileInfo& info,
-                      const WriteOptions& options) {
+void assembleRuns(const std::string& path, const std::vector<RunSource>& runs, const FileInfo& info,
+                  const WriteOptions& options) {
   const std::string tmp = path + ".tmp";
   const ErrorCapture capture;
   try {
-    assembleFile(tmp, parts, info, options);
+    assembleFile(tmp, runs, info, options);
     syncToDisk(tmp);
     std::filesystem::rename(tmp, path);
   } catch (const std::invalid_argument&) {
@@ -678,6 +716,26 @@ void assembleRunFiles(const std::string& path, const std::vector<std::string>& p
     if (!capture.firstError().empty()) message += " [HDF5: " + capture.firstError() + "]";
     throw std::runtime_error(message);
   }
+}
+
+// Each part's runs in its /summary order; the part's /timing goes with its
+// first run.
+void assembleRunFiles(const std::string& path, const std::vector<std::string>& parts, const FileInfo& info,
+                      const WriteOptions& options) {
+  std::vector<RunSource> sources;
+  const ErrorCapture capture;
+  try {
+    for (const std::string& part : parts) {
+      const H5Summary summary = readSummary(part);
+      for (std::size_t i = 0; i < summary.rows.size(); ++i)
+        sources.push_back(RunSource{part, summary.rows[i].name, i == 0 ? "timing" : ""});
+    }
+  } catch (const std::exception& e) {
+    std::string message = "assembleRunFiles: cannot write '" + path + "': " + e.what();
+    if (!capture.firstError().empty()) message += " [HDF5: " + capture.firstError() + "]";
+    throw std::runtime_error(message);
+  }
+  assembleRuns(path, sources, info, options);
 }
 
 void writeRunsToHdf5(const std::string& path, const std::vector<RunResult>& runs, const FileInfo& info,

@@ -71,6 +71,11 @@ struct WriteOptions {
   std::vector<std::pair<std::string, std::string>> root_attributes;
   // Attributes of /timing (wall times, host, worker ids): never compared.
   std::vector<std::pair<std::string, AttributeValue>> timing_attributes;
+  // Root software_version and git_commit; empty: this build's. Set when runs
+  // are re-assembled by another build (lwr-batch merge), so that the file
+  // names the software that ran them.
+  std::string software_version;
+  std::string git_commit;
 };
 
 void writeRunsToHdf5(const std::string& path, const std::vector<RunResult>& runs, const FileInfo& info,
@@ -89,5 +94,22 @@ void writeRunsToHdf5(const std::string& path, const std::vector<RunResult>& runs
 // when reading or writing fails (`path` is then left untouched).
 void assembleRunFiles(const std::string& path, const std::vector<std::string>& parts, const FileInfo& info,
                       const WriteOptions& options);
+
+// One run to assemble: /runs/<run> of `file` and its /summary row there;
+// `timing` is a group of `file` (e.g. "timing/case-0003"; empty or absent:
+// none) copied to /timing/<run>.
+struct RunSource {
+  std::string file;
+  std::string run;
+  std::string timing;
+};
+
+// As assembleRunFiles, one run at a time in the order given, so that runs
+// spread over files with several runs each (lwr-batch shards) are
+// interleaved back into one order. Throws std::invalid_argument for a
+// duplicate run, a run without a /summary row in its file, or files whose
+// summary parameters differ.
+void assembleRuns(const std::string& path, const std::vector<RunSource>& runs, const FileInfo& info,
+                  const WriteOptions& options);
 
 }  // namespace lwr

@@ -13,6 +13,9 @@ import time
 import h5py
 import numpy as np
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from h5compare import differences  # noqa: E402 (this script's folder is on sys.path)
+
 exe = sys.argv[1]
 failures = []
 
@@ -26,7 +29,6 @@ length = 0.4
 GRID = SHORT + "[obstacle]\nstiffness = 1e4, 2e4\nradius = 0.03:0.01:0.05\n"
 # 24 cases for the kill test: long enough to be interrupted part-way.
 LONG_GRID = SHORT + "[obstacle]\nstiffness = 1e4, 1.5e4, 2e4, 2.5e4\nradius = linspace(0.03, 0.05, 6)\n"
-IGNORED_ROOT = {"created_utc", "command_line"}
 
 
 def check(cond, what):
@@ -36,49 +38,6 @@ def check(cond, what):
 
 def run(*args, cwd):
     return subprocess.run([exe, *args], capture_output=True, text=True, cwd=cwd)
-
-
-def attrs_equal(a, b):
-    if set(a.keys()) != set(b.keys()):
-        return False
-    for k in a.keys():
-        x, y = a[k], b[k]
-        if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
-            if not np.array_equal(np.asarray(x), np.asarray(y), equal_nan=True):
-                return False
-        elif isinstance(x, float) and np.isnan(x):
-            if not (isinstance(y, float) and np.isnan(y)):
-                return False
-        elif x != y:
-            return False
-    return True
-
-
-def differences(path_a, path_b, skip_root=IGNORED_ROOT):
-    """Every dataset and attribute outside /timing, bit for bit (NaN == NaN)."""
-    out = []
-    with h5py.File(path_a, "r") as a, h5py.File(path_b, "r") as b:
-        ra = {k: v for k, v in a.attrs.items() if k not in skip_root}
-        rb = {k: v for k, v in b.attrs.items() if k not in skip_root}
-        if not attrs_equal(ra, rb):
-            out.append("root attributes")
-        if list(a["runs"].keys()) != list(b["runs"].keys()):
-            out.append(f"run lists {list(a['runs'].keys())} != {list(b['runs'].keys())}")
-            return out
-        sa, sb = a["summary"][:], b["summary"][:]
-        if sa.dtype != sb.dtype or sa.tobytes() != sb.tobytes():
-            out.append("/summary")
-        for name in a["runs"]:
-            ga, gb = a["runs"][name], b["runs"][name]
-            if not attrs_equal(dict(ga.attrs), dict(gb.attrs)):
-                out.append(f"{name} attributes")
-            if sorted(ga.keys()) != sorted(gb.keys()):
-                out.append(f"{name} datasets")
-                continue
-            for ds in ga:
-                if ga[ds][()].tobytes() != gb[ds][()].tobytes() or ga[ds].dtype != gb[ds].dtype:
-                    out.append(f"{name}/{ds}")
-    return out
 
 
 with tempfile.TemporaryDirectory() as tmp:
