@@ -165,6 +165,12 @@ double CvodeSolver::lastStep() const {
   return h;
 }
 
+double CvodeSolver::nextStep() const {
+  realtype h = 0.0;
+  CVodeGetCurrentStep(impl_->mem, &h);
+  return h;
+}
+
 CvodeCounters CvodeSolver::counters() const {
   const Impl& d = *impl_;
   CvodeCounters c = d.current();

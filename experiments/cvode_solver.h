@@ -72,7 +72,8 @@ class CvodeSolver {
   // with CVODE's flag name when the solver fails.
   Result advance(double t_stop, double* y);
 
-  double lastStep() const;
+  double lastStep() const;  // the last step taken (often cut short by the stop time)
+  double nextStep() const;  // the step CVODE would try next
   // Totals over every interval since construction (CVODE's own counters are
   // reset by each re-initialisation; these are not).
   CvodeCounters counters() const;
