@@ -433,7 +433,7 @@ Grid loadGridFile(const std::string& path) {
   return parseGridText(buf.str(), path);
 }
 
-std::vector<std::string> builtinStudies() { return {"thresholds", "rotor", "detection"}; }
+std::vector<std::string> builtinStudies() { return {"thresholds", "rotor", "detection", "integrators"}; }
 
 std::string builtinStudyText(const std::string& name) {
   if (name == "thresholds")
@@ -464,6 +464,18 @@ std::string builtinStudyText(const std::string& name) {
            "r_low_scale = 0.1, 0.2, 0.3, 0.5, 0.75, 1, 1.5, 2, 3\n"
            "[sensors]\n"
            "tau_noise = 0, 0.25, 0.5, 1, 2\n";
+  if (name == "integrators")
+    return "# lwr-batch --study integrators: the paper's test 1 for contact stiffness 1e4..1e7 N/m with\n"
+           "# every integrator over its accuracy (tolerance) range. Per stiffness, the rk-merson run at\n"
+           "# accuracy 1e-10 is the reference peak force; lwr-report draws the peak-force error against\n"
+           "# wall time (/timing) and names the fastest integrator to 1 %. Run it with --jobs 1 for\n"
+           "# wall times that other processes do not disturb.\n"
+           "paper_test = 1\n"
+           "integrator = rk-merson, rk3, verlet, cpodes, cvode, cvode-adams\n"
+           "[obstacle]\n"
+           "stiffness = 1e4, 1e5, 1e6, 1e7\n"
+           "[integrator]\n"
+           "accuracy = 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-10\n";
   std::string allowed;
   for (const std::string& s : builtinStudies()) allowed += (allowed.empty() ? "" : ", ") + s;
   throw OptionError("--study: '" + name + "' is not a built-in study; allowed: " + allowed);

@@ -39,6 +39,7 @@ import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
 import batch_analysis as batch  # noqa: E402  (same directory)
+import integrator_study as integrators  # noqa: E402  (same directory)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_MODEL = os.path.normpath(os.path.join(HERE, "..", "..", "model", "lwr4_params.yaml"))
@@ -332,6 +333,8 @@ def main():
         if args.histograms == "on" or (args.histograms == "auto" and batch.histograms_wanted(data)):
             written += batch.histogram_figure(data, hist_metrics, out, formats)
         written += batch.roc_figure(data, out, formats, args.roc_x)
+        if integrators.is_integrator_study(f):
+            written += integrators.integrator_figure(f, out, formats)
     has_csv = write_summary_csv(f, out)
     print(f"lwr-report: wrote figures for {drawn} run(s)" + (f", {len(written)} analysis figure(s)" if analysis else "")
           + (", summary.csv" if has_csv else "") + f" to {out}")

@@ -137,6 +137,12 @@ TEST(Grid, PaperTestAndStudies) {
   ASSERT_EQ(detection.cases.size(), 45u);
   EXPECT_EQ(detection.cases[0].scenario.strategy, "none");
   EXPECT_EQ(summaryParameters(detection), (std::vector<std::string>{"monitor.r_low_scale", "sensors.tau_noise"}));
+  const Grid integrators = parseGridText(builtinStudyText("integrators"), "study integrators");
+  ASSERT_EQ(integrators.cases.size(), 6u * 4u * 7u);
+  EXPECT_EQ(integrators.cases[0].scenario.integrator, "rk-merson");
+  EXPECT_EQ(integrators.cases.back().scenario.integrator, "cvode-adams");
+  EXPECT_EQ(integrators.cases.back().scenario.obstacle_stiffness_N_per_mn, 1e7);
+  EXPECT_EQ(integrators.cases[6].scenario.accuracy, 1e-10);
   EXPECT_THROW(builtinStudyText("nope"), OptionError);
 }
 
