@@ -8,6 +8,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace lwr {
@@ -33,6 +34,13 @@ struct CvodeSolver::Impl {
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
   SUNNonlinearSolver NLS = nullptr;
+  // reuse_jacobian: the last Jacobian built, its age in restarts, and whether
+  // it was already handed out in the current interval.
+  std::vector<double> jac_cache;
+  bool jac_valid = false, jac_used_this_interval = false;
+  int jac_age = 0;
+  long jac_builds = 0;
+  std::vector<double> jac_y, jac_f;
   CvodeCounters done;  // totals of the intervals before the last re-initialisation
   long rhs_calls = 0;  // counted here: CVODE's count misses the Jacobian's quotients
 
@@ -41,6 +49,38 @@ struct CvodeSolver::Impl {
     ++self->rhs_calls;
     return self->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
   }
+  // Forward-difference Jacobian, column j from f(y + h_j e_j), h_j =
+  // sqrt(eps)·max(|y_j|, 1) (states are O(1) rad and rad/s); or the cached one.
+  static int jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector, N_Vector, N_Vector) {
+    Impl* self = static_cast<Impl*>(user);
+    const int n = self->n;
+    const bool reuse = self->options.reuse_jacobian && self->jac_valid && !self->jac_used_this_interval &&
+                       self->jac_age < self->options.jacobian_max_age;
+    self->jac_used_this_interval = true;
+    if (!reuse) {
+      const double* yv = N_VGetArrayPointer(y);
+      const double* f0 = N_VGetArrayPointer(fy);
+      self->jac_y.assign(yv, yv + n);
+      self->jac_f.resize(static_cast<std::size_t>(n));
+      self->jac_cache.resize(static_cast<std::size_t>(n) * n);
+      const double srur = std::sqrt(2.220446049250313e-16);
+      for (int j = 0; j < n; ++j) {
+        const double h = srur * std::max(std::abs(yv[j]), 1.0);
+        self->jac_y[j] = yv[j] + h;
+        ++self->rhs_calls;
+        const int flag = self->rhs(t, self->jac_y.data(), self->jac_f.data());
+        if (flag != 0) return flag;
+        self->jac_y[j] = yv[j];
+        for (int i = 0; i < n; ++i) self->jac_cache[static_cast<std::size_t>(j) * n + i] = (self->jac_f[i] - f0[i]) / h;
+      }
+      self->jac_valid = true;
+      self->jac_age = 0;
+      ++self->jac_builds;
+    }
+    for (int j = 0; j < n; ++j) std::copy_n(&self->jac_cache[static_cast<std::size_t>(j) * n], n, SM_COLUMN_D(J, j));
+    return 0;
+  }
+
   static int g(realtype t, N_Vector y, realtype* gout, void* user) {
     return static_cast<Impl*>(user)->roots(t, N_VGetArrayPointer(y), gout);
   }
@@ -115,6 +155,7 @@ CvodeSolver::CvodeSolver(int n, int num_roots, const CvodeOptions& options, Rhs 
     d.LS = SUNLinSol_Dense(d.y, d.A, d.ctx);
     d.checkPointer(d.LS, "SUNLinSol_Dense");
     d.check(CVodeSetLinearSolver(d.mem, d.LS, d.A), "CVodeSetLinearSolver");
+    d.check(CVodeSetJacFn(d.mem, &Impl::jac), "CVodeSetJacFn");
   } else {
     // Non-stiff: fixed-point (functional) iteration, no Jacobian.
     d.NLS = SUNNonlinSol_FixedPoint(d.y, 0, d.ctx);
@@ -139,6 +180,8 @@ void CvodeSolver::reinitialize(double t, const double* y, double initial_step) {
   d.bank();
   std::copy(y, y + d.n, N_VGetArrayPointer(d.y));
   d.check(CVodeReInit(d.mem, t, d.y), "CVodeReInit");
+  d.jac_used_this_interval = false;
+  ++d.jac_age;
   d.check(CVodeSetInitStep(d.mem, initial_step > 0.0 ? initial_step : 0.0), "CVodeSetInitStep");
 }
 
@@ -158,6 +201,8 @@ CvodeSolver::Result CvodeSolver::advance(double t_stop, double* y) {
   }
   return r;
 }
+
+void CvodeSolver::invalidateJacobian() { impl_->jac_valid = false; }
 
 double CvodeSolver::lastStep() const {
   realtype h = 0.0;
@@ -180,6 +225,7 @@ CvodeCounters CvodeSolver::counters() const {
   c.error_test_failures += d.done.error_test_failures;
   c.nonlinear_failures += d.done.nonlinear_failures;
   c.rhs_evaluations = d.rhs_calls;
+  c.jacobian_evaluations = d.jac_builds;  // built, not handed out from the cache
   return c;
 }
 

@@ -34,6 +34,12 @@ struct CvodeOptions {
   double rel_tol = 1e-5;
   double abs_tol = 1e-5;
   double max_step = 0.0;  // 0: unbounded (the stop time bounds each interval anyway)
+  // BDF: keep the difference-quotient Jacobian across re-initialisations
+  // (CVODE would rebuild it, n right-hand sides, after every restart). It is
+  // rebuilt when the caller invalidates it, on any second request within
+  // one interval (Newton struggled) and after `jacobian_max_age` restarts.
+  bool reuse_jacobian = true;
+  int jacobian_max_age = 50;
 };
 
 struct CvodeCounters {
@@ -71,6 +77,9 @@ class CvodeSolver {
   // before it; y (n values) holds the state there. Throws std::runtime_error
   // with CVODE's flag name when the solver fails.
   Result advance(double t_stop, double* y);
+
+  // The Jacobian cached for reuse_jacobian is stale (e.g. a contact began).
+  void invalidateJacobian();
 
   double lastStep() const;  // the last step taken (often cut short by the stop time)
   double nextStep() const;  // the step CVODE would try next

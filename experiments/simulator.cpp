@@ -308,6 +308,7 @@ void integrateWithCvode(RunContext& c, SimTK::State& s, long& contact_events, Si
       for (;;) {
         const CvodeSolver::Result r = solver.advance(t1, y.data());
         if (!r.root) break;
+        solver.invalidateJacobian();  // the contact stiffness entered or left the Jacobian
         // g = gap: falling through zero is an onset, rising a loss.
         for (int j = 0; j < num_roots; ++j) {
           if (r.roots_found[j] == 0) continue;
