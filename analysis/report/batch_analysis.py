@@ -26,7 +26,8 @@ OPTIONS_MD = os.path.normpath(os.path.join(HERE, "..", "..", "docs", "options.md
 
 # Default metric lists (each used when present in /summary).
 HEATMAP_METRICS = ["peak_contact_force_N", "max_position_error_m", "max_orientation_error_rad",
-                   "impact_speed_m_per_s", "task_completed", "detection_delay_s", "false_alarm_count"]
+                   "impact_speed_m_per_s", "task_completed", "detection_delay_s", "contact_detection_delay_s",
+                   "false_alarm_count", "false_alarm_tick_fraction"]
 HISTOGRAM_METRICS = ["peak_contact_force_N", "max_position_error_m", "max_orientation_error_rad",
                      "impact_speed_m_per_s", "first_contact_s", "detection_delay_s", "num_impacts",
                      "false_alarm_count", "rest_time_s"]
@@ -64,6 +65,7 @@ METRICS = {
     "peak_contact_link": ("link of the peak force", 1.0, "1..7"),
     "peak_contact_time_s": ("time of the peak force", 1.0, "s"),
     "false_alarm_count": ("false alarms", 1.0, "count"),
+    "false_alarm_tick_fraction": ("free-motion ticks in false alarm", 100.0, "%"),
     "integrator_steps": ("integrator steps", 1.0, "count"),
     "integrator_realizations": ("integrator realizations", 1.0, "count"),
 }
