@@ -212,9 +212,14 @@ def main(tmp):
                 if q.returncode != 0 or not q.stdout.strip():
                     break
                 time.sleep(0.2)
+        # SIGTERM lets slurmctld stop its slurmscriptd helper; SIGKILL if it hangs.
         for name, p in reversed(procs):
             if p.poll() is None:
-                p.kill()
+                p.terminate()
+                try:
+                    p.wait(timeout=5)
+                except subprocess.TimeoutExpired:
+                    p.kill()
             p.wait()
 
 
