@@ -52,32 +52,40 @@ TEST(CvodeSolver, HarmonicOscillatorAndItsRoot) {
 
 // A stiff linear system, y1' = −1e6 (y1 − cos t), y2' = −y2: BDF follows the
 // slow manifold y1 ≈ cos t + 1e-6 sin t with few steps; counters survive
-// re-initialisations.
+// re-initialisations; the Jacobian kept across restarts gives the same
+// answer with fewer Jacobian builds.
 TEST(CvodeSolver, StiffProblemAndRestarts) {
-  CvodeOptions o;
-  o.rel_tol = 1e-8;
-  o.abs_tol = 1e-10;
-  CvodeSolver solver(
-      2, 0, o,
-      [](double t, const double* y, double* yd) {
-        yd[0] = -1e6 * (y[0] - std::cos(t));
-        yd[1] = -y[1];
-        return 0;
-      },
-      nullptr);
-  double y[2] = {1.0, 1.0};
-  long steps_before = 0;
-  for (int k = 0; k < 10; ++k) {
-    solver.reinitialize(0.1 * k, y);
-    const CvodeSolver::Result r = solver.advance(0.1 * (k + 1), y);
-    EXPECT_FALSE(r.root);
-    EXPECT_GT(solver.counters().steps, steps_before);  // totals keep growing across restarts
-    steps_before = solver.counters().steps;
+  long builds[2] = {0, 0};
+  for (bool reuse : {false, true}) {
+    CvodeOptions o;
+    o.rel_tol = 1e-8;
+    o.abs_tol = 1e-10;
+    o.reuse_jacobian = reuse;
+    CvodeSolver solver(
+        2, 0, o,
+        [](double t, const double* y, double* yd) {
+          yd[0] = -1e6 * (y[0] - std::cos(t));
+          yd[1] = -y[1];
+          return 0;
+        },
+        nullptr);
+    double y[2] = {1.0, 1.0};
+    long steps_before = 0;
+    for (int k = 0; k < 10; ++k) {
+      solver.reinitialize(0.1 * k, y);
+      const CvodeSolver::Result r = solver.advance(0.1 * (k + 1), y);
+      EXPECT_FALSE(r.root);
+      EXPECT_GT(solver.counters().steps, steps_before);  // totals keep growing across restarts
+      steps_before = solver.counters().steps;
+    }
+    EXPECT_NEAR(y[0], std::cos(1.0) + 1e-6 * std::sin(1.0), 1e-7) << reuse;
+    EXPECT_NEAR(y[1], std::exp(-1.0), 1e-7) << reuse;
+    EXPECT_LT(solver.counters().steps, 2000);  // an explicit method would need ~5e5
+    builds[reuse] = solver.counters().jacobian_evaluations;
   }
-  EXPECT_NEAR(y[0], std::cos(1.0) + 1e-6 * std::sin(1.0), 1e-7);
-  EXPECT_NEAR(y[1], std::exp(-1.0), 1e-7);
-  EXPECT_LT(solver.counters().steps, 2000);  // an explicit method would need ~5e5
-  EXPECT_GT(solver.counters().jacobian_evaluations, 0);
+  EXPECT_GE(builds[0], 10);  // one per restart at least
+  EXPECT_GT(builds[1], 0);
+  EXPECT_LT(builds[1], builds[0]);
 }
 
 TEST(CvodeSolver, AFailingRightHandSideThrowsWithTheFlagName) {
