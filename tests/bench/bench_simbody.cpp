@@ -161,9 +161,11 @@ void BM_Simbody_Plant_LinkOnly(benchmark::State& st) {
 
 // The paper's scene (default scenario: line, sphere, Cartesian controller at
 // 1 kHz, events), one 1.1 s run per iteration.
-void scene(benchmark::State& st, const std::string& integrator, const std::string& rotors, double rotor_scale) {
+void scene(benchmark::State& st, const std::string& integrator, const std::string& rotors, double rotor_scale,
+           double stiffness_N_per_m = 1e4) {
   Scenario sc;
   sc.integrator = integrator;
+  sc.obstacle_stiffness_N_per_mn = stiffness_N_per_m;
   sc.rotor_model = rotors;
   sc.rotor_inertia_scale = rotor_scale;
   SimulationStats stats;
@@ -184,10 +186,19 @@ void BM_Scene_Verlet(benchmark::State& st) { scene(st, "verlet", "implicit", 1.0
 void BM_Scene_CPodes(benchmark::State& st) { scene(st, "cpodes", "implicit", 1.0); }
 void BM_Scene_RKMerson_ConstrainedRotors(benchmark::State& st) { scene(st, "rk-merson", "constrained", 1.0); }
 void BM_Scene_RKMerson_LinkOnly(benchmark::State& st) { scene(st, "rk-merson", "implicit", 0.0); }
+// SUNDIALS CVODE (BDF and Adams), on the paper's sphere and on a 1e7 N/m one.
+void BM_Scene_CVODE_BDF(benchmark::State& st) { scene(st, "cvode", "implicit", 1.0); }
+void BM_Scene_CVODE_Adams(benchmark::State& st) { scene(st, "cvode-adams", "implicit", 1.0); }
+void BM_Scene_Stiff1e7_RKMerson(benchmark::State& st) { scene(st, "rk-merson", "implicit", 1.0, 1e7); }
+void BM_Scene_Stiff1e7_CVODE_BDF(benchmark::State& st) { scene(st, "cvode", "implicit", 1.0, 1e7); }
 BENCHMARK(BM_Scene_RKMerson)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Scene_RK3)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Scene_Verlet)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Scene_CPodes)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Scene_CVODE_BDF)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Scene_CVODE_Adams)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Scene_Stiff1e7_RKMerson)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Scene_Stiff1e7_CVODE_BDF)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Scene_RKMerson_ConstrainedRotors)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Scene_RKMerson_LinkOnly)->Unit(benchmark::kMillisecond)->Iterations(3);
 
@@ -217,6 +228,10 @@ int main(int argc, char** argv) {
   rep.ratio("BM_Simbody_Plant_RotorConstraint", "BM_Simbody_Plant_ImplicitArmature", "");
   rep.ratio("BM_Scene_RKMerson_ConstrainedRotors", "BM_Scene_RKMerson", "");
   rep.ratio("BM_Scene_RKMerson", "BM_Scene_RKMerson_LinkOnly", "");
+  rep.ratio("BM_Scene_CVODE_BDF", "BM_Scene_RKMerson", "(default accuracy; not the same error: see --study integrators)");
+  rep.ratio("BM_Scene_CVODE_Adams", "BM_Scene_RKMerson", "");
+  rep.ratio("BM_Scene_CPodes", "BM_Scene_CVODE_BDF", "(two BDF codes, both restarted every tick)");
+  rep.ratio("BM_Scene_Stiff1e7_CVODE_BDF", "BM_Scene_Stiff1e7_RKMerson", "(1e7 N/m sphere)");
   if (rep.has("BM_Scene_RKMerson"))
     std::printf("  paper scene, RK-Merson, implicit rotors: %.2fx faster than real time (target >= 3)\n",
                 1100.0 / (rep.ns("BM_Scene_RKMerson") / 1e6));
