@@ -439,7 +439,9 @@ std::string builtinStudyText(const std::string& name) {
   if (name == "thresholds")
     return "# lwr-batch --study thresholds: relax/abort thresholds around the paper's 3 and 4 N*m\n"
            "# (sec. VI) and the null-space reflex gain K_R0 around its 50, on the default scene;\n"
-           "# only pairs with r_abort > r_relax (> max r_low = 2 N*m).\n"
+           "# r_abort from 0 (never abort: relax only) to above the residual's peak (7.7-12 N*m),\n"
+           "# so that the grid holds both sides of the trade-off: abandon the task or keep it.\n"
+           "# Only pairs with r_abort > r_relax (> max r_low = 2 N*m) or r_abort = 0.\n"
            "strategy = relax\n"
            "[grid]\n"
            "invalid = skip\n"
@@ -447,7 +449,7 @@ std::string builtinStudyText(const std::string& name) {
            "K_R0 = 25; 50; 100\n"  // a vector option: values split by ;
            "[monitor]\n"
            "r_relax = 2.5:0.5:4.5\n"
-           "r_abort = 3:0.5:5.5\n";
+           "r_abort = 0, 4, 6, 8, 10, 12\n";
   if (name == "rotor")
     return "# lwr-batch --study rotor: the paper's three tests with scaled reflected rotor inertias\n"
            "# (each scale's tests 1, 2, 3 are consecutive cases, for test-2/test-1 comparisons).\n"

@@ -131,8 +131,10 @@ TEST(Grid, PaperTestAndStudies) {
   EXPECT_EQ(rotor.cases[3].scenario.rotor_inertia_scale, 1.0);
   EXPECT_EQ(summaryParameters(rotor), (std::vector<std::string>{"model.rotor_inertia_scale", "paper_test"}));
   const Grid thresholds = parseGridText(builtinStudyText("thresholds"), "study thresholds");
-  EXPECT_EQ(thresholds.cases.size(), 60u);  // 3 gains x the 20 ordered threshold pairs
-  for (const GridCase& c : thresholds.cases) EXPECT_GT(c.scenario.r_abort_Nm, c.scenario.r_relax_Nm);
+  // 3 gains x (5 r_relax x 6 r_abort minus r_abort = 4 under r_relax = 4, 4.5)
+  EXPECT_EQ(thresholds.cases.size(), 84u);
+  for (const GridCase& c : thresholds.cases)
+    if (c.scenario.r_abort_Nm != 0.0) EXPECT_GT(c.scenario.r_abort_Nm, c.scenario.r_relax_Nm);
   const Grid detection = parseGridText(builtinStudyText("detection"), "study detection");
   ASSERT_EQ(detection.cases.size(), 45u);
   EXPECT_EQ(detection.cases[0].scenario.strategy, "none");
