@@ -151,6 +151,9 @@ TEST_F(SceneWithContact, EveryIntegratorAgreesOnThePeakForce) {
   for (const char* method : {"rk3", "verlet", "cpodes", "cvode", "cvode-adams"}) {
     Scenario sc = *scenario;
     sc.integrator = method;
+    // CVODE's error per tolerance is larger here (restarted at order 1 every
+    // tick; see the integrator study in the README): 1e-5 gives 2.5 %.
+    if (sc.integrator.rfind("cvode", 0) == 0) sc.accuracy = 1e-7;
     const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
     ASSERT_EQ(r.status, "ok") << method;
     EXPECT_NEAR(peakForce(r), peak, 0.02 * peak) << method;
