@@ -16,8 +16,10 @@
 //                       t [N]; q, qd, tau, tau_cmd, tau_ext, r [N×7];
 //                       CD, r_CD [N]; x, x_d [N×6]; e_pos, e_ori [N×3];
 //                       contact_force, contact_point [N×7×3];
-//                       penetration, penetration_rate [N×7];
-//                       contact_force_total [N×3]; contact_link, mode [N] int32.
+//                       penetration, penetration_rate, contact_point_speed [N×7];
+//                       contact_force_total [N×3]; contact_link, mode [N] int32;
+//                       q_meas, qd_meas [N×7] only when sensors are simulated.
+//                     docs/schema.md is the full reference (units, rows).
 //                     Chunked (up to 1024 rows) with shuffle + deflate 4 when
 //                     N ≥ 1; an empty run (N = 0) has contiguous empty datasets.
 //                     `events`: compound table (t float64 [s], kind fixed-length
