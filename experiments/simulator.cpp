@@ -273,11 +273,24 @@ void integrateWithCvode(RunContext& c, SimTK::State& s, long& contact_events, Si
     for (int i = 0; i < nu; ++i) ydot[nq + i] = udot[i];
     return 0;
   };
+  // Root j is link j's gap while the link is free (onset where it reaches
+  // 0), and the gap minus kLossHysteresis_m while it touches (loss once it
+  // has reopened by 1 nm, a few ns after the zero crossing). Each root
+  // toggles the link and restarts CVODE, so every root function starts a
+  // distance from zero: a stiff contact that chatters within roundoff of
+  // gap = 0 cannot stop CVODE ("root found at and very near t") or be found
+  // twice.
+  constexpr double kLossHysteresis_m = 1e-9;
+  std::vector<bool> touching(static_cast<std::size_t>(num_roots));
+  if (c.contact) {
+    sys.realize(s, SimTK::Stage::Position);
+    for (int j = 0; j < num_roots; ++j) touching[j] = c.contact->gap(s, j) < 0.0;
+  }
   auto roots = [&](double t, const double* y, double* g) -> int {
     try {
       load(t, y);
       sys.realize(s, SimTK::Stage::Position);
-      for (int j = 0; j < num_roots; ++j) g[j] = c.contact->gap(s, j);
+      for (int j = 0; j < num_roots; ++j) g[j] = c.contact->gap(s, j) - (touching[j] ? kLossHysteresis_m : 0.0);
     } catch (const std::exception& e) {
       callback_error = e.what();
       return -1;
@@ -309,12 +322,15 @@ void integrateWithCvode(RunContext& c, SimTK::State& s, long& contact_events, Si
         const CvodeSolver::Result r = solver.advance(t1, y.data());
         if (!r.root) break;
         solver.invalidateJacobian();  // the contact stiffness entered or left the Jacobian
-        // g = gap: falling through zero is an onset, rising a loss.
         for (int j = 0; j < num_roots; ++j) {
           if (r.roots_found[j] == 0) continue;
-          c.out.events.push_back({r.t, r.roots_found[j] < 0 ? "contact_onset" : "contact_loss", j + 1, 0.0});
+          touching[j] = !touching[j];
+          c.out.events.push_back({r.t, touching[j] ? "contact_onset" : "contact_loss", j + 1, 0.0});
           ++contact_events;
         }
+        // The root functions changed with the toggle, and the force law has
+        // a kink here: restart at the root.
+        solver.reinitialize(r.t, y.data());
       }
       load(t1, y.data());
       controllerTick(c, s);

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "experiments/cvode_solver.h"
 #include "experiments/simulator.h"
@@ -212,6 +213,24 @@ TEST_F(CvodeScene, SimbodysCPodesStillWorksInTheSameBinary) {
   const RunResult adams = simulateRun(sceneWith("cvode-adams", 1e-7), test::defaultParams(), test::defaultParams());
   ASSERT_EQ(adams.status, "ok");
   EXPECT_NEAR(peakForce(adams), peakForce(*rk), 0.01 * peakForce(*rk));
+}
+
+// A 1e9 N/m sphere makes the link chatter on it; the root functions must
+// neither stop CVODE (close roots) nor report a root twice: per link, onset
+// and loss alternate, starting with an onset.
+TEST(CvodeStiffContact, ChatterGivesAlternatingEventsAndNoFailure) {
+  Scenario sc = sceneWith("cvode", 1e-5);
+  sc.obstacle_stiffness_N_per_mn = 1e9;
+  const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
+  ASSERT_EQ(r.status, "ok");
+  const std::vector<RunEvent> events = contactEvents(r);
+  EXPECT_GT(events.size(), 10u);  // it does chatter
+  std::map<int, std::string> last;
+  for (const RunEvent& e : events) {
+    const std::string expected = last[e.index] == "contact_onset" ? "contact_loss" : "contact_onset";
+    ASSERT_EQ(e.kind, expected) << "link " << e.index << " at t = " << e.t_s;
+    last[e.index] = e.kind;
+  }
 }
 
 }  // namespace
