@@ -104,8 +104,11 @@ def _ratio(a, b):
     return b / a if a > 0 else math.nan
 
 
-def write_table(table, rows, out):
-    """integrators_table.csv (every integrator's cheapest 1 % run) and .md (the README's table)."""
+def write_table(table, rows, out, by_rhs=None):
+    """integrators_table.csv (every integrator's cheapest 1 % run) and .md (the README's table).
+
+    by_rhs: the same table ranked by right-hand-side evaluations, which do not
+    depend on the machine's load; its winner is a column of the .md table."""
     csv_path = os.path.join(out, "integrators_table.csv")
     with open(csv_path, "w", newline="") as fh:
         w = csv.writer(fh)
@@ -118,11 +121,18 @@ def write_table(table, rows, out):
     md_path = os.path.join(out, "integrators_table.md")
     with open(md_path, "w") as fh:
         fh.write("| stiffness (N/m) | reference peak (N) | fastest to 1 % | its accuracy | wall time (s) | "
-                 "runner-up, factor | rk-merson, factor | RHS evaluations (fastest / rk-merson) | never within 1 % |\n")
-        fh.write("|---|---|---|---|---|---|---|---|---|\n")
+                 "runner-up, factor | rk-merson, factor | RHS evaluations (fastest / rk-merson) | "
+                 "fewest RHS to 1 %, factor to runner-up | never within 1 % |\n")
+        fh.write("|---|---|---|---|---|---|---|---|---|---|\n")
+        rhs_winner = {}
+        for e in by_rhs or []:
+            if e["ranked"]:
+                w = e["ranked"][0]
+                f = (f", {_ratio(w['rhs'], e['ranked'][1]['rhs']):.2f}x" if len(e["ranked"]) > 1 else "")
+                rhs_winner[e["stiffness"]] = f"{w['integrator']} ({w['rhs']:.0f}){f}"
         for e in table:
             if not e["ranked"]:
-                fh.write(f"| {e['stiffness']:.0e} | {e['reference_peak_N']:.1f} | none | | | | | | "
+                fh.write(f"| {e['stiffness']:.0e} | {e['reference_peak_N']:.1f} | none | | | | | | | "
                          f"{', '.join(e['missing'])} |\n")
                 continue
             win = e["ranked"][0]
@@ -133,7 +143,7 @@ def write_table(table, rows, out):
             rhs_cell = f"{win['rhs']:.0f} / {rk['rhs']:.0f}" if rk else f"{win['rhs']:.0f} / -"
             fh.write(f"| {e['stiffness']:.0e} | {e['reference_peak_N']:.1f} | {win['integrator']} | "
                      f"{win['accuracy']:.0e} | {win['wall']:.3f} | {second} | {rk_cell} | {rhs_cell} | "
-                     f"{', '.join(e['missing']) or '-'} |\n")
+                     f"{rhs_winner.get(e['stiffness'], '-')} | {', '.join(e['missing']) or '-'} |\n")
     return [csv_path, md_path]
 
 
@@ -181,5 +191,5 @@ def integrator_figure(f, out, formats):
         fig.savefig(path, dpi=120)
         written.append(path)
     plt.close(fig)
-    written += write_table(fastest_table(rows, refs), rows, out)
+    written += write_table(fastest_table(rows, refs), rows, out, fastest_table(rows, refs, cost="rhs"))
     return written
