@@ -107,7 +107,8 @@ int batchMain(int argc, char** argv) {
       "INI grid file: options with lists, start:step:stop ranges, linspace(a, b, n), [sample] uniform() draws")(
       "study", po::value<std::string>()->value_name("NAME"),
       "a built-in grid instead of --grid: thresholds (r_relax x r_abort x K_R0), rotor (rotor inertia x the paper's "
-      "tests) or detection (threshold scale x torque noise, strategy none)")(
+      "tests), detection (threshold scale x torque noise, strategy none) or integrators (6 integrators x "
+      "contact stiffness x accuracy; run with --jobs 1); docs/batch.md")(
       "output,o", po::value<std::string>()->value_name("FILE.h5"),
       "HDF5 file to write (default results.h5); parts go to FILE.h5.parts/")(
       "jobs,j", po::value<int>()->value_name("N"), "worker threads (default: the number of cores)")(
