@@ -8,6 +8,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <ctime>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -103,8 +104,15 @@ struct Finished {
   std::size_t case_index = 0;
   RunResult run;
   double wall_s = 0.0;
+  double cpu_s = 0.0;  // the worker thread's CPU time: unlike wall time, not inflated by other processes
   unsigned worker = 0;
 };
+
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // Runs one case; any exception becomes a failed case with its reason, so the
 // batch goes on.
@@ -292,8 +300,10 @@ BatchReport runBatch(const Grid& grid, const BatchOptions& options) {
       if (k >= todo.size()) break;
       const GridCase& c = grid.cases[todo[k]];
       const auto start = Clock::now();
-      Finished f{todo[k], runCase(c, series), 0.0, worker};
+      const double cpu_start = threadCpuSeconds();
+      Finished f{todo[k], runCase(c, series), 0.0, 0.0, worker};
       f.wall_s = secondsSince(start);
+      f.cpu_s = threadCpuSeconds() - cpu_start;
       {
         std::lock_guard<std::mutex> lock(mutex);
         queue.push_back(std::move(f));
@@ -327,6 +337,7 @@ BatchReport runBatch(const Grid& grid, const BatchOptions& options) {
     WriteOptions part_options;
     part_options.time_series = series;
     part_options.timing_attributes = {{"wall_time_s", f.wall_s},
+                                      {"cpu_time_s", f.cpu_s},
                                       {"worker", static_cast<double>(f.worker)},
                                       {"host", host},
                                       {"jobs", static_cast<double>(jobs)}};

@@ -511,7 +511,7 @@ Handle createFile(const std::string& file_path) {
 Handle createTimingGroup(hid_t file, const WriteOptions& options) {
   Handle timing = createGroup(file, "timing");
   writeStringAttribute(timing.id(), "description",
-                       "wall-clock times, host and worker ids; not part of any equality check");
+                       "wall-clock and CPU times, host and worker ids; not part of any equality check");
   for (const auto& [name, value] : options.timing_attributes) writeAttribute(timing.id(), name, value);
   return timing;
 }

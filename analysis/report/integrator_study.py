@@ -3,14 +3,15 @@
 Per contact stiffness, every integrator's runs over its accuracy range:
 the relative error of the peak contact force against a reference run (the
 tightest-accuracy run of the reference integrator, rk-merson by default),
-against wall time (/timing, machine-dependent) and against right-hand-side
-evaluations (integrator_realizations, machine-independent). The table names,
+against the case's CPU time (/timing cpu_time_s, the worker thread's; wall
+time where a file has no CPU time) and against right-hand-side evaluations
+(integrator_realizations, machine-independent). The table names,
 per stiffness, the integrator that reaches 1 % peak-force accuracy fastest and
 its margin over the runner-up and over rk-merson.
 
 Read from each /runs/<name>: the attributes integrator, obstacle.stiffness,
 integrator.accuracy, status, peak_contact_force_N, integrator_steps,
-integrator_realizations; and /timing/<name> wall_time_s.
+integrator_realizations; and /timing/<name> cpu_time_s (or wall_time_s).
 """
 import csv
 import math
@@ -65,8 +66,18 @@ def load_runs(f):
             "steps": _float(a, "integrator_steps"),
             "rhs": _float(a, "integrator_realizations"),
             "wall": _float(timing, "wall_time_s"),
+            "cpu": _float(timing, "cpu_time_s"),
         })
+    # The cost axis: CPU time when every run has it (a VM's steal time and other
+    # processes inflate wall time, by up to 30 % between runs here).
+    use_cpu = all(math.isfinite(r["cpu"]) for r in rows)
+    for r in rows:
+        r["time"] = r["cpu"] if use_cpu else r["wall"]
     return rows
+
+
+def time_label(rows):
+    return "CPU time (s)" if rows and all(math.isfinite(r["cpu"]) for r in rows) else "wall time (s)"
 
 
 def attach_errors(rows):
@@ -83,7 +94,7 @@ def attach_errors(rows):
     return refs
 
 
-def fastest_table(rows, refs, cost="wall"):
+def fastest_table(rows, refs, cost="time"):
     """Per stiffness: per integrator the cheapest run within TARGET, the winner and its margins."""
     table = []
     for k in sorted(refs):
@@ -112,15 +123,15 @@ def write_table(table, rows, out, by_rhs=None):
     csv_path = os.path.join(out, "integrators_table.csv")
     with open(csv_path, "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["stiffness_N_per_m", "integrator", "accuracy", "peak_force_error", "wall_time_s",
-                    "rhs_evaluations", "steps", "rank_by_wall_time"])
+        w.writerow(["stiffness_N_per_m", "integrator", "accuracy", "peak_force_error", "time_s", "wall_time_s",
+                    "rhs_evaluations", "steps", "rank_by_time"])
         for e in table:
             for i, r in enumerate(e["ranked"]):
                 w.writerow([repr(e["stiffness"]), r["integrator"], repr(r["accuracy"]), repr(r["error"]),
-                            repr(r["wall"]), repr(r["rhs"]), repr(r["steps"]), i + 1])
+                            repr(r["time"]), repr(r["wall"]), repr(r["rhs"]), repr(r["steps"]), i + 1])
     md_path = os.path.join(out, "integrators_table.md")
     with open(md_path, "w") as fh:
-        fh.write("| stiffness (N/m) | reference peak (N) | fastest to 1 % | its accuracy | wall time (s) | "
+        fh.write(f"| stiffness (N/m) | reference peak (N) | fastest to 1 % | its accuracy | {time_label(rows)} | "
                  "runner-up, factor | rk-merson, factor | RHS evaluations (fastest / rk-merson) | "
                  "fewest RHS to 1 %, factor to runner-up | never within 1 % |\n")
         fh.write("|---|---|---|---|---|---|---|---|---|---|\n")
@@ -136,13 +147,13 @@ def write_table(table, rows, out, by_rhs=None):
                          f"{', '.join(e['missing'])} |\n")
                 continue
             win = e["ranked"][0]
-            second = (f"{e['ranked'][1]['integrator']}, {_ratio(win['wall'], e['ranked'][1]['wall']):.2f}x"
+            second = (f"{e['ranked'][1]['integrator']}, {_ratio(win['time'], e['ranked'][1]['time']):.2f}x"
                       if len(e["ranked"]) > 1 else "-")
             rk = next((r for r in e["ranked"] if r["integrator"] == REFERENCE_INTEGRATOR), None)
-            rk_cell = f"{_ratio(win['wall'], rk['wall']):.2f}x" if rk else "never within 1 %"
+            rk_cell = f"{_ratio(win['time'], rk['time']):.2f}x" if rk else "never within 1 %"
             rhs_cell = f"{win['rhs']:.0f} / {rk['rhs']:.0f}" if rk else f"{win['rhs']:.0f} / -"
             fh.write(f"| {e['stiffness']:.0e} | {e['reference_peak_N']:.1f} | {win['integrator']} | "
-                     f"{win['accuracy']:.0e} | {win['wall']:.3f} | {second} | {rk_cell} | {rhs_cell} | "
+                     f"{win['accuracy']:.0e} | {win['time']:.3f} | {second} | {rk_cell} | {rhs_cell} | "
                      f"{rhs_winner.get(e['stiffness'], '-')} | {', '.join(e['missing']) or '-'} |\n")
     return [csv_path, md_path]
 
@@ -157,7 +168,7 @@ def integrator_figure(f, out, formats):
     fig, axes = plt.subplots(2, len(stiffnesses), figsize=(4.0 * len(stiffnesses), 7.5), squeeze=False)
     floor = 1e-9  # errors below are drawn at the floor (log axis)
     for col, k in enumerate(stiffnesses):
-        for row, (cost, label) in enumerate([("wall", "wall time (s)"), ("rhs", "right-hand-side evaluations")]):
+        for row, (cost, label) in enumerate([("time", time_label(rows)), ("rhs", "right-hand-side evaluations")]):
             ax = axes[row][col]
             for integ in ORDER:
                 pts = sorted((r for r in rows if r["stiffness"] == k and r["integrator"] == integ

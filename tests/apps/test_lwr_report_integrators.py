@@ -3,8 +3,8 @@
 x two contact stiffnesses x three accuracies, short runs) gets the
 accuracy-against-cost figure and the tables; the table's fastest integrator
 to 1 % per stiffness is recomputed here from the file with h5py alone
-(reference: the tightest rk-merson run), and every CVODE case reports its
-steps and right-hand sides.
+(reference: the tightest rk-merson run; cost: the case's CPU time), and
+every case reports its steps and right-hand sides.
 
 Usage: test_lwr_report_integrators.py LWR-BATCH LWR-REPORT"""
 import csv
@@ -56,7 +56,7 @@ with tempfile.TemporaryDirectory() as tmp:
             a = g.attrs
             integ = a["integrator"].decode() if isinstance(a["integrator"], bytes) else str(a["integrator"])
             runs.append((name, integ, float(a["obstacle.stiffness"]), float(a["integrator.accuracy"]),
-                         float(a["peak_contact_force_N"]), float(f["timing"][name].attrs["wall_time_s"]),
+                         float(a["peak_contact_force_N"]), float(f["timing"][name].attrs["cpu_time_s"]),
                          float(a["integrator_steps"]), float(a["integrator_realizations"])))
     expected = {}
     for k in (1e4, 1e6):
@@ -73,7 +73,7 @@ with tempfile.TemporaryDirectory() as tmp:
         with open(table, newline="") as fh:
             rows = list(csv.DictReader(fh))
         for k, integ in expected.items():
-            first = [r for r in rows if float(r["stiffness_N_per_m"]) == k and r["rank_by_wall_time"] == "1"]
+            first = [r for r in rows if float(r["stiffness_N_per_m"]) == k and r["rank_by_time"] == "1"]
             check(len(first) == 1 and first[0]["integrator"] == integ,
                   f"k = {k}: fastest to 1 % is {integ}, table says {[r['integrator'] for r in first]}")
     md = os.path.join(out, "integrators_table.md")
