@@ -178,18 +178,15 @@ double firstContact(const RunResult& run) {
   return firstTime(run, n, [&](std::size_t k) { return inContact(run.penetration[k]); });
 }
 
-double detectionTime(const RunResult& run, const MetricsContext& ctx) {
-  const std::size_t n = run.numTicks();
-  if (!hasRows(run.r, n) || !allFinite(ctx.r_low_Nm)) return kNaN;
-  return firstTime(run, n, [&](std::size_t k) { return (run.r[k].cwiseAbs().array() > ctx.r_low_Nm.array()).any(); });
-}
+// The collision monitor's detection test, eq. (23): some |r_j| > r_low,j.
+bool detects(const Vec7& r, const Vec7& r_low) { return (r.cwiseAbs().array() > r_low.array()).any(); }
 
-double contactDetectionTime(const RunResult& run, const MetricsContext& ctx, double first_contact) {
+// t of the first tick at or after t_from that detects; NaN if none (or t_from is NaN).
+double detectionTime(const RunResult& run, const MetricsContext& ctx,
+                     double t_from = -std::numeric_limits<double>::infinity()) {
   const std::size_t n = run.numTicks();
-  if (!hasRows(run.r, n) || !allFinite(ctx.r_low_Nm) || !std::isfinite(first_contact)) return kNaN;
-  return firstTime(run, n, [&](std::size_t k) {
-    return run.t[k] >= first_contact && (run.r[k].cwiseAbs().array() > ctx.r_low_Nm.array()).any();
-  });
+  if (!hasRows(run.r, n) || !allFinite(ctx.r_low_Nm) || std::isnan(t_from)) return kNaN;
+  return firstTime(run, n, [&](std::size_t k) { return run.t[k] >= t_from && detects(run.r[k], ctx.r_low_Nm); });
 }
 
 double firstModeTime(const RunResult& run, int mode) {
@@ -344,41 +341,34 @@ std::vector<bool> contactInWindow(const RunResult& run, double window_s) {
   return out;
 }
 
-// Rising edges of "some |r_j| > r_low,j" with no contact in the window.
-double falseAlarmCount(const RunResult& run, const MetricsContext& ctx) {
+// False alarms, judged on the ticks with no contact in the window:
+// `count` rising edges of the detection test there, and `tick_fraction` the
+// share of those ticks that detect (unlike the count of rising edges, it
+// grows monotonically as the thresholds fall).
+struct FalseAlarms {
+  double count = kNaN, tick_fraction = kNaN;
+};
+FalseAlarms falseAlarms(const RunResult& run, const MetricsContext& ctx, const std::vector<bool>& contact) {
   const std::size_t n = run.numTicks();
-  if (!hasRows(run.r, n) || !hasRows(run.penetration, n) || !allFinite(ctx.r_low_Nm)) return kNaN;
-  const std::vector<bool> contact = contactInWindow(run, ctx.false_alarm_window_s);
-  int count = 0;
+  if (!hasRows(run.r, n) || !hasRows(run.penetration, n) || !allFinite(ctx.r_low_Nm)) return {};
+  std::size_t edges = 0, free = 0, above_free = 0;
   bool above_prev = false;
   for (std::size_t k = 0; k < n; ++k) {
-    const bool above = (run.r[k].cwiseAbs().array() > ctx.r_low_Nm.array()).any();
-    if (above && !above_prev && !contact[k]) ++count;
+    const bool above = detects(run.r[k], ctx.r_low_Nm);
+    if (!contact[k]) {
+      edges += above && !above_prev;
+      ++free;
+      above_free += above;
+    }
     above_prev = above;
   }
-  return count;
-}
-
-// Fraction of the free-motion ticks with some |r_j| > r_low,j: unlike the
-// count of rising edges it grows monotonically as the thresholds fall.
-double falseAlarmTickFraction(const RunResult& run, const MetricsContext& ctx) {
-  const std::size_t n = run.numTicks();
-  if (!hasRows(run.r, n) || !hasRows(run.penetration, n) || !allFinite(ctx.r_low_Nm)) return kNaN;
-  const std::vector<bool> contact = contactInWindow(run, ctx.false_alarm_window_s);
-  std::size_t free = 0, above = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (contact[k]) continue;
-    ++free;
-    if ((run.r[k].cwiseAbs().array() > ctx.r_low_Nm.array()).any()) ++above;
-  }
-  return free ? static_cast<double>(above) / static_cast<double>(free) : kNaN;
+  return {static_cast<double>(edges), free ? static_cast<double>(above_free) / static_cast<double>(free) : kNaN};
 }
 
 // RMS of r_j over the free-motion ticks (no contact in the window).
-Vec7 freeMotionResidualRms(const RunResult& run, const MetricsContext& ctx) {
+Vec7 freeMotionResidualRms(const RunResult& run, const std::vector<bool>& contact) {
   const std::size_t n = run.numTicks();
   if (!hasRows(run.r, n) || !hasRows(run.penetration, n)) return Vec7::Constant(kNaN);
-  const std::vector<bool> contact = contactInWindow(run, ctx.false_alarm_window_s);
   Vec7 sum = Vec7::Zero();
   std::size_t m = 0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -397,6 +387,9 @@ MetricList computeMetrics(const RunResult& run, const MetricsContext& ctx) {
   const bool have_penetration = hasRows(run.penetration, n);
   const double first_contact = firstContact(run);
   const double detection = detectionTime(run, ctx);
+  const std::vector<bool> contact_window =
+      hasRows(run.penetration, n) ? contactInWindow(run, ctx.false_alarm_window_s) : std::vector<bool>();
+  const FalseAlarms false_alarms = falseAlarms(run, ctx, contact_window);
   const std::vector<double> pos_err = positionErrors(run);
   const std::vector<double> ori_err = orientationErrors(run);
   const bool peak_found = peak.link != 0;
@@ -426,11 +419,11 @@ MetricList computeMetrics(const RunResult& run, const MetricsContext& ctx) {
       {"detection_time_s", detection},
       {"peak_contact_link", peak_found ? static_cast<double>(peak.link) : kNaN},
       {"peak_contact_time_s", peak_found ? run.t[peak.tick] : kNaN},
-      {"false_alarm_count", falseAlarmCount(run, ctx)},
-      {"false_alarm_tick_fraction", falseAlarmTickFraction(run, ctx)},
-      {"contact_detection_delay_s", contactDetectionTime(run, ctx, first_contact) - first_contact},
+      {"false_alarm_count", false_alarms.count},
+      {"false_alarm_tick_fraction", false_alarms.tick_fraction},
+      {"contact_detection_delay_s", detectionTime(run, ctx, first_contact) - first_contact},
   };
-  const Vec7 rms = freeMotionResidualRms(run, ctx);
+  const Vec7 rms = freeMotionResidualRms(run, contact_window);
   for (int j = 0; j < kNumJoints; ++j)
     metrics.emplace_back("free_motion_residual_rms_Nm_" + std::to_string(j + 1), rms[j]);
   return metrics;
