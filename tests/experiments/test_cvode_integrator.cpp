@@ -11,7 +11,7 @@
 
 #include "experiments/cvode_solver.h"
 #include "experiments/simulator.h"
-#include "tests/experiments/contact_bisection.h"
+#include "tests/experiments/scene_reference.h"
 #include "tests/test_util.h"
 
 namespace lwr {
@@ -111,12 +111,6 @@ Scenario sceneWith(const std::string& integrator, double accuracy) {
   return sc;
 }
 
-double peakForce(const RunResult& r) {
-  double peak = 0.0;
-  for (const Vec3& f : r.contact_force_total) peak = std::max(peak, f.norm());
-  return peak;
-}
-
 double firstContactTime(const RunResult& r) {
   for (std::size_t k = 0; k < r.numTicks(); ++k)
     if (r.penetration[k].maxCoeff() > 0.0) return r.t[k];
@@ -134,7 +128,6 @@ class CvodeScene : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     rk = new RunResult(simulateRun(sceneWith("rk-merson", 1e-10), test::defaultParams(), test::defaultParams()));
-    SimulationStats stats;
     cvode = new RunResult(simulateRun(sceneWith("cvode", 1e-12), test::defaultParams(), test::defaultParams(), &stats));
     std::printf("CVODE BDF at 1e-12: %ld steps, %ld right-hand sides\n", stats.steps, stats.realizations);
   }
@@ -144,7 +137,9 @@ class CvodeScene : public ::testing::Test {
   }
   static RunResult* rk;
   static RunResult* cvode;
+  static SimulationStats stats;  // of the CVODE run
 };
+SimulationStats CvodeScene::stats;
 RunResult* CvodeScene::rk = nullptr;
 RunResult* CvodeScene::cvode = nullptr;
 
@@ -157,6 +152,11 @@ TEST_F(CvodeScene, TheSameRecordAsTheSimbodyIntegrators) {
   EXPECT_EQ(cvode->r.size(), rk->r.size());
   EXPECT_EQ(cvode->contact_force.size(), rk->contact_force.size());
   EXPECT_EQ(contactEvents(*cvode).size(), contactEvents(*rk).size());
+  // Restarted every tick: at least one step per control interval, and the
+  // counters are totals over all of them (CVODE's own reset at each restart).
+  EXPECT_GE(stats.steps, static_cast<long>(cvode->numTicks()) - 1);
+  EXPECT_GT(stats.realizations, stats.steps);
+  EXPECT_EQ(stats.contact_events, static_cast<long>(contactEvents(*cvode).size()));
 }
 
 TEST_F(CvodeScene, StatesBeforeTheFirstContactAgreeTo1e8) {

@@ -11,7 +11,7 @@
 
 #include "model/jacobian.h"
 #include "model/kinematics.h"
-#include "tests/experiments/contact_bisection.h"
+#include "tests/experiments/scene_reference.h"
 #include "tests/test_util.h"
 
 namespace lwr {
@@ -121,12 +121,6 @@ TEST_F(SceneWithContact, ContactTorqueEqualsJacobianTransposeForce) {
     ASSERT_TRUE(test::nearNormwise(run->tau_ext[k], tau, 1e-9)) << "tick " << k;
   }
   EXPECT_GT(checked, 10);
-}
-
-double peakForce(const RunResult& r) {
-  double peak = 0.0;
-  for (const Vec3& f : r.contact_force_total) peak = std::max(peak, f.norm());
-  return peak;
 }
 
 // The default accuracy resolves the contact: forces agree with a run at 10×

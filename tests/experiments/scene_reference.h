@@ -1,8 +1,12 @@
 #pragma once
-// The reference for event localisation tests: re-integrate one control
-// interval from a recorded row with a tight Runge-Kutta-Merson and bisect a
-// link's signed gap on it. Independent of the integrator that made the run.
+// Shared references of the scene tests (test_simulator, test_cvode_integrator):
+// the peak contact force of a run, and, for event localisation, one control
+// interval re-integrated from a recorded row with a tight Runge-Kutta-Merson
+// and a link's signed gap bisected on it (independent of the integrator that
+// made the run).
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "analysis/run_result.h"
 #include "contact/obstacle_contact.h"
@@ -11,6 +15,13 @@
 #include "tests/test_util.h"
 
 namespace lwr {
+
+// Largest |total contact force| over the recorded ticks.
+inline double peakForce(const RunResult& r) {
+  double peak = 0.0;
+  for (const Vec3& f : r.contact_force_total) peak = std::max(peak, f.norm());
+  return peak;
+}
 
 // Re-integrates one control interval from the recorded row k (state and held
 // torque) with a tight integrator and bisects link j's gap on it (to 1e-8 s).
