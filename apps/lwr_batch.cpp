@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/app_main.h"
 #include "experiments/batch_merge.h"
 #include "experiments/batch_runner.h"
 #include "experiments/grid.h"
@@ -26,13 +27,9 @@ namespace po = boost::program_options;
 
 namespace {
 
-constexpr int kOk = 0, kRunFailed = 1, kBadInput = 2;
-
-std::string commandLine(int argc, char** argv) {
-  std::string s;
-  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
-  return s;
-}
+using lwr::app::commandLine;
+using lwr::app::kOk;
+using lwr::app::kRunFailed;
 
 void printDryRun(const lwr::Grid& grid, lwr::SaveMode save, const std::optional<lwr::Shard>& shard) {
   const std::vector<std::size_t> cases = lwr::selectedCases(grid, shard);
@@ -81,23 +78,6 @@ int mergeMain(int argc, char** argv) {
   std::printf("merged %zu shards: %zu cases, %zu failed\nwrote %s\n", r.shards, r.cases, r.failed,
               files[0].c_str());
   return r.failed ? kRunFailed : kOk;
-}
-
-// Exit codes as design.md sec. 8: OptionError (bad input) is 2.
-template <class Main>
-int guarded(Main main, int argc, char** argv) {
-  try {
-    return main(argc, argv);
-  } catch (const lwr::OptionError& e) {
-    std::cerr << "lwr-batch: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const po::error& e) {
-    std::cerr << "lwr-batch: " << e.what() << " (see --help)\n";
-    return kBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "lwr-batch: " << e.what() << "\n";
-    return kRunFailed;
-  }
 }
 
 int batchMain(int argc, char** argv) {
@@ -186,6 +166,6 @@ int batchMain(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && std::string(argv[1]) == "merge") return guarded(mergeMain, argc, argv);
-  return guarded(batchMain, argc, argv);
+  if (argc >= 2 && std::string(argv[1]) == "merge") return lwr::app::guarded("lwr-batch", mergeMain, argc, argv);
+  return lwr::app::guarded("lwr-batch", batchMain, argc, argv);
 }

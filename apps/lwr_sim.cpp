@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/app_main.h"
 #include "experiments/hdf5_writer.h"
 #include "experiments/options.h"
 #include "experiments/runner.h"
@@ -20,7 +21,6 @@ namespace po = boost::program_options;
 
 namespace {
 
-constexpr int kOk = 0, kRunFailed = 1, kBadInput = 2;
 
 double metric(const lwr::RunResult& r, const std::string& name) {
   for (const auto& [k, v] : r.metrics)
@@ -98,15 +98,12 @@ void printPaperComparison(const std::vector<lwr::RunResult>& runs) {
   std::printf("(paper: De Luca & Ferrajoli 2008, sec. VI; its model and scene differ, so compare trends)\n");
 }
 
-std::string commandLine(int argc, char** argv) {
-  std::string s;
-  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
-  return s;
-}
+using lwr::app::commandLine;
+using lwr::app::kBadInput;
+using lwr::app::kOk;
+using lwr::app::kRunFailed;
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int simMain(int argc, char** argv) {
   po::options_description general("lwr-sim options");
   std::string output = "results.h5", scenario_file, config_file;
   int test = 0;
@@ -119,78 +116,70 @@ int main(int argc, char** argv) {
       "config", po::value<std::string>()->value_name("FILE"), "INI file of options (the command line wins)");
   po::options_description all;
   all.add(general).add(lwr::scenarioOptions());
-  try {
-    const po::variables_map vm = lwr::parseCommandLine(argc, argv, all);
-    if (vm.count("help")) {
-      std::cout << "lwr-sim " << LWR_SOFTWARE_VERSION
-                << ": De Luca & Ferrajoli (IROS 2008), collision detection and reaction of a 7R arm.\n"
-                   "Runs the paper's three tests (test1, test2, test3) unless --test or --scenario is given;\n"
-                   "every scenario option below overrides that parameter in each run. SI units; joints 1..7.\n"
-                   "Exit codes: 0 success, 1 a run failed, 2 bad input (no output file is written).\n\n"
-                << all << "\n";
-      return kOk;
-    }
-    po::variables_map merged = vm;
-    if (vm.count("config")) {
-      config_file = vm["config"].as<std::string>();
-      lwr::storeConfigFile(config_file, all, merged);
-    }
-    if (merged.count("output")) output = merged["output"].as<std::string>();
-    if (merged.count("scenario")) scenario_file = merged["scenario"].as<std::string>();
-    if (merged.count("test") && !scenario_file.empty())
-      throw lwr::OptionError("--test and --scenario exclude each other");
-    if (merged.count("test")) {
-      test = merged["test"].as<int>();
-      if (test < 1 || test > 3) throw lwr::OptionError("--test: " + std::to_string(test) + " is not allowed; allowed: 1, 2, 3");
-    }
-    // The thresholds are what distinguishes the paper's three tests: setting
-    // them for all three at once would make them the same experiment.
-    if (scenario_file.empty() && test == 0)
-      for (const char* name : {"monitor.r_relax", "monitor.r_abort", "strategy"})
-        if (merged.count(name))
-          throw lwr::OptionError(std::string("--") + name +
-                                 " would erase the difference between the paper's three tests; "
-                                 "use it with --test N or --scenario FILE");
-    std::vector<lwr::Scenario> scenarios;
-    if (!scenario_file.empty()) {
-      scenarios.push_back(lwr::loadScenarioFile(scenario_file));
-    } else {
-      scenarios = lwr::paperTests(lwr::Scenario{});
-      if (test > 0) scenarios = {scenarios[test - 1]};
-    }
-    for (lwr::Scenario& s : scenarios) {
-      const std::string name = s.name;
-      lwr::applyOptions(merged, s);
-      if (scenario_file.empty()) s.name = name;  // the paper's runs keep their names
-      lwr::validateScenario(s);
-    }
-    const std::filesystem::path out_dir = std::filesystem::absolute(output).parent_path();
-    if (!std::filesystem::is_directory(out_dir))
-      throw lwr::OptionError("--output: directory '" + out_dir.string() + "' does not exist");
-
-    std::vector<lwr::RunResult> runs;
-    for (const lwr::Scenario& s : scenarios) {
-      std::fprintf(stderr, "lwr-sim: running %s ...\n", s.name.c_str());
-      runs.push_back(lwr::runScenario(s));
-    }
-    lwr::writeRunsToHdf5(output, runs, {commandLine(argc, argv), ""}, {});
-    printTable(runs);
-    if (scenario_file.empty() && test == 0) printPaperComparison(runs);
-    std::printf("\nwrote %s\n", output.c_str());
-    for (const lwr::RunResult& r : runs)
-      if (r.status != "ok") return kRunFailed;
+  const po::variables_map vm = lwr::parseCommandLine(argc, argv, all);
+  if (vm.count("help")) {
+    std::cout << "lwr-sim " << LWR_SOFTWARE_VERSION
+              << ": De Luca & Ferrajoli (IROS 2008), collision detection and reaction of a 7R arm.\n"
+                 "Runs the paper's three tests (test1, test2, test3) unless --test or --scenario is given;\n"
+                 "every scenario option below overrides that parameter in each run. SI units; joints 1..7.\n"
+                 "Exit codes: 0 success, 1 a run failed, 2 bad input (no output file is written).\n\n"
+              << all << "\n";
     return kOk;
-  } catch (const lwr::OptionError& e) {
-    std::cerr << "lwr-sim: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const lwr::ParameterError& e) {
-    std::cerr << "lwr-sim: --model.file: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const po::error& e) {
-    std::cerr << "lwr-sim: " << e.what() << " (see --help)\n";
-    return kBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "lwr-sim: " << e.what() << "\n";
-    return kBadInput;
   }
+  po::variables_map merged = vm;
+  if (vm.count("config")) {
+    config_file = vm["config"].as<std::string>();
+    lwr::storeConfigFile(config_file, all, merged);
+  }
+  if (merged.count("output")) output = merged["output"].as<std::string>();
+  if (merged.count("scenario")) scenario_file = merged["scenario"].as<std::string>();
+  if (merged.count("test") && !scenario_file.empty())
+    throw lwr::OptionError("--test and --scenario exclude each other");
+  if (merged.count("test")) {
+    test = merged["test"].as<int>();
+    if (test < 1 || test > 3) throw lwr::OptionError("--test: " + std::to_string(test) + " is not allowed; allowed: 1, 2, 3");
+  }
+  // The thresholds are what distinguishes the paper's three tests: setting
+  // them for all three at once would make them the same experiment.
+  if (scenario_file.empty() && merged.count("name"))
+    throw lwr::OptionError("--name: the paper's runs are named test1, test2, test3; allowed with --scenario FILE");
+  if (scenario_file.empty() && test == 0)
+    for (const char* name : {"monitor.r_relax", "monitor.r_abort", "strategy"})
+      if (merged.count(name))
+        throw lwr::OptionError(std::string("--") + name +
+                               " would erase the difference between the paper's three tests; "
+                               "use it with --test N or --scenario FILE");
+  std::vector<lwr::Scenario> scenarios;
+  if (!scenario_file.empty()) {
+    scenarios.push_back(lwr::loadScenarioFile(scenario_file));
+  } else {
+    scenarios = lwr::paperTests(lwr::Scenario{});
+    if (test > 0) scenarios = {scenarios[test - 1]};
+  }
+  for (lwr::Scenario& s : scenarios) {
+    const std::string name = s.name;
+    lwr::applyOptions(merged, s);
+    if (scenario_file.empty()) s.name = name;  // the paper's runs keep their names
+    lwr::validateScenario(s);
+  }
+  const std::filesystem::path out_dir = std::filesystem::absolute(output).parent_path();
+  if (!std::filesystem::is_directory(out_dir))
+    throw lwr::OptionError("--output: directory '" + out_dir.string() + "' does not exist");
+
+  std::vector<lwr::RunResult> runs;
+  for (const lwr::Scenario& s : scenarios) {
+    std::fprintf(stderr, "lwr-sim: running %s ...\n", s.name.c_str());
+    runs.push_back(lwr::runScenario(s));
+  }
+  lwr::writeRunsToHdf5(output, runs, {commandLine(argc, argv), ""}, {});
+  printTable(runs);
+  if (scenario_file.empty() && test == 0) printPaperComparison(runs);
+  std::printf("\nwrote %s\n", output.c_str());
+  for (const lwr::RunResult& r : runs)
+    if (r.status != "ok") return kRunFailed;
+  return kOk;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return lwr::app::guarded("lwr-sim", simMain, argc, argv); }
