@@ -78,7 +78,8 @@ class PlantForces : public SimTK::Force::Custom::Implementation {
       }
       return;
     }
-    // Q = τ + Jᵀ(F_gravity + F_actuation + F_sources) - C q̇.
+    // Q = τ + f_sources + Jᵀ(F_gravity + F_actuation + F_sources) − C q̇, in one
+    // pass: the residual with q̈ = 0 is C q̇ minus every applied force.
     SimTK::Vector_<SimTK::SpatialVec> F = gravity_.getBodyForces(s);
     const SimTK::Vector_<SimTK::SpatialVec>& Fa = actuation_.getAllBodyForces(s);
     if (Fa.size() == F.size()) F += Fa;
@@ -86,17 +87,15 @@ class PlantForces : public SimTK::Force::Custom::Implementation {
     for (const BodyForceSource* src : sources_) src->addBodyForces(s, Fs);
     bodyForces += Fs;
     F += Fs;
-    SimTK::Vector Q, bias;
-    matter_.multiplyBySystemJacobianTranspose(s, F, Q);
-    const SimTK::Vector& tau = actuation_.getAllMobilityForces(s);
-    if (tau.size() == Q.size()) Q += tau;
-    SimTK::Vector fs(Q.size(), 0.0);
+    SimTK::Vector applied(s.getNU(), 0.0), fs(s.getNU(), 0.0);
     for (const BodyForceSource* src : sources_) src->addMobilityForces(s, fs);
     mobilityForces += fs;
-    Q += fs;
-    matter_.calcResidualForceIgnoringConstraints(s, SimTK::Vector(), SimTK::Vector_<SimTK::SpatialVec>(),
-                                                 SimTK::Vector(), bias);
-    Q -= bias;
+    applied += fs;
+    const SimTK::Vector& tau = actuation_.getAllMobilityForces(s);
+    if (tau.size() == applied.size()) applied += tau;
+    SimTK::Vector residual;
+    matter_.calcResidualForceIgnoringConstraints(s, applied, F, SimTK::Vector(), residual);
+    const SimTK::Vector Q = -residual;
     SimTK::Matrix Ms;
     matter_.calcM(s, Ms);
     Mat7 A;
