@@ -138,8 +138,20 @@ TEST_F(StrategiesVsSimbody, CartesianStrategiesImposeTheClosedLoop) {
       CollisionMonitor monitor(th);
       const Vec7 r = 3.0 * sampler.next().x;
       monitor.update(0.0, r);  // CD > 1: nullspace reacts with K_R0 r
+      ASSERT_GT(monitor.CD(), 1.0);
       auto strategy = makeStrategy(name, task, StrategyGains{});
       const Vec7 tau = strategy->torque({0.0, s.q, s.qd, r, monitor, data});
+      // The task check below cannot see a null-space term: the reaction itself
+      // must be N K_R0 r (eq. 24), N from null_space.h on the task's J_A.
+      const Vec7 reaction = tau - makeStrategy("none", task, StrategyGains{})->torque({0.0, s.q, s.qd, r, monitor, data});
+      const Vec7 expected_reaction = std::string(name) == "none"
+                                         ? Vec7::Zero()
+                                         : Vec7(dynamicallyConsistentProjector<6>(data.M, task.analyticalJacobian()) *
+                                                StrategyGains{}.K_R0.cwiseProduct(r));
+      ASSERT_TRUE(test::nearNormwise(reaction, expected_reaction, 1e-9)) << name << ", state " << n;
+      if (std::string(name) == "nullspace") {
+        ASSERT_GT(reaction.norm(), 1.0);
+      }
       const Vec6 xdd = arm.taskAcceleration(arm.accelerations(tau), R0);
       Vec6 xdd_d;
       xdd_d << ref.pdd_m_per_s2, Vec3::Zero();
