@@ -24,6 +24,7 @@ lwr_gtest(test_simbody_agreement SOURCES model/test_simbody_agreement.cpp LIBS l
 lwr_gtest(test_contact SOURCES contact/test_sphere_capsule.cpp LIBS lwr_contact)
 lwr_gtest(test_collision_monitor SOURCES strategies/test_collision_monitor.cpp LIBS lwr_strategies)
 lwr_gtest(test_strategies_simbody SOURCES strategies/test_strategies_simbody.cpp LIBS lwr_strategies lwr_plant)
+lwr_gtest(test_tick_allocations SOURCES strategies/test_tick_allocations.cpp LIBS lwr_strategies)
 lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp LIBS lwr_metrics)
 
 # experiments/

@@ -17,18 +17,8 @@
 #include <new>
 #include <random>
 
-// Counts heap allocations, to show that a controller tick makes none. (The
-// replacement operator new/delete pair is malloc/free on purpose; gcc cannot
-// see that they match.)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// Counts heap allocations, to show that a controller tick makes none.
+#include "tests/alloc_counter.h"
 
 #include "model/all_terms.h"
 #include "model/coriolis.h"

@@ -1,0 +1,54 @@
+// The controller tick makes no heap allocation (README, "Detection and
+// reaction"): model terms, task update, observer (eq. 7), monitor (eqs. 23,
+// 25) and each strategy's torque, over states in and out of collision. The
+// benchmark reports the same count; this test fails if it is ever nonzero.
+#include <gtest/gtest.h>
+
+#include "model/all_terms.h"
+#include "strategies/collision_monitor.h"
+#include "strategies/momentum_observer.h"
+#include "strategies/strategy.h"
+#include "tests/alloc_counter.h"
+#include "tests/test_util.h"
+
+namespace lwr {
+namespace {
+
+TEST(ControllerTick, MakesNoHeapAllocation) {
+  const Model model = buildModel(test::defaultParams());
+  test::StateSampler sampler(test::defaultParams(), 11);
+  struct Case {
+    const char* strategy;
+    double r_relax, r_abort;
+  };
+  for (const Case& c : {Case{"none", 0, 0}, Case{"nullspace", 0, 0}, Case{"relax", 3.0, 0}, Case{"relax", 3.0, 4.0},
+                        Case{"reflex", 0, 0}, Case{"stop", 0, 0}}) {
+    CartesianInverseDynamics task(model, Mat3::Identity(), 170.0, 20.0);
+    MomentumObserver observer(Vec7::Constant(100.0), 1e-3);
+    MonitorThresholds th;
+    th.r_low_Nm << 2, 2, 1, 1, 1, 0.4, 0.4;
+    th.r_relax_Nm = c.r_relax;
+    th.r_abort_Nm = c.r_abort;
+    CollisionMonitor monitor(th);
+    auto strategy = makeStrategy(c.strategy, task, StrategyGains{});
+    Data d;
+    std::vector<test::RandomState> states;
+    for (int i = 0; i < 64; ++i) states.push_back(sampler.next());
+    Vec7 tau = Vec7::Zero();
+    const long before = g_allocations.load();
+    for (int i = 0; i < 64; ++i) {
+      const test::RandomState& s = states[i];
+      computeAllTerms(model, d, s.q, s.qd);
+      task.updateTask(d, s.qd, TaskReference{});
+      // Every other tick "in collision", with a residual growing past r_relax and r_abort.
+      const Vec7 r = observer.update(d.M, d.CTqd, d.g, s.qd, tau) + ((i & 1) ? Vec7(0.2 * i * s.x) : Vec7::Zero());
+      monitor.update(0.0, r);
+      tau = strategy->torque({0.0, s.q, s.qd, r, monitor, d});
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0) << c.strategy << " " << c.r_relax << " " << c.r_abort;
+    EXPECT_TRUE(tau.allFinite());
+  }
+}
+
+}  // namespace
+}  // namespace lwr
