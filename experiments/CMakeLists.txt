@@ -7,7 +7,7 @@ target_include_directories(lwr_trajectory PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_trajectory PUBLIC Eigen3::Eigen PRIVATE lwr_warnings)
 
 # HDF5 output of run results (design.md sec. 7).
-add_library(lwr_hdf5 hdf5_writer.cpp ${PROJECT_SOURCE_DIR}/analysis/hdf5_reader.cpp)
+add_library(lwr_hdf5 hdf5_writer.cpp atomic_file.cpp ${PROJECT_SOURCE_DIR}/analysis/hdf5_reader.cpp)
 target_include_directories(lwr_hdf5 PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_hdf5 PUBLIC Eigen3::Eigen hdf5::hdf5 hdf5::hdf5_cpp lwr_version PRIVATE lwr_warnings)
 

@@ -1,6 +1,5 @@
 #include "experiments/batch_runner.h"
 
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,10 +13,10 @@
 #include <fstream>
 #include <mutex>
 #include <sstream>
-#include <system_error>
 #include <thread>
 
 #include "analysis/hdf5_reader.h"
+#include "experiments/atomic_file.h"
 #include "experiments/hdf5_writer.h"
 #include "experiments/options.h"
 #include "experiments/runner.h"
@@ -37,29 +36,6 @@ std::string hostName() {
   char buf[256] = {};
   if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
   return buf;
-}
-
-void syncPath(const std::string& path, int flags) {
-  const int fd = ::open(path.c_str(), flags);
-  if (fd < 0) throw std::system_error(errno, std::generic_category(), "cannot open '" + path + "' to sync");
-  const int rc = ::fsync(fd);
-  const int err = errno;
-  ::close(fd);
-  if (rc != 0) throw std::system_error(err, std::generic_category(), "cannot sync '" + path + "'");
-}
-
-// Written like the HDF5 files: temporary name, fsync, rename.
-void writeTextAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
-  }
-  syncPath(tmp, O_RDONLY);
-  fs::rename(tmp, path);
-  syncPath(fs::path(path).parent_path().string(), O_RDONLY | O_DIRECTORY);
 }
 
 std::string readText(const std::string& path) {
@@ -239,7 +215,7 @@ BatchReport runBatch(const Grid& grid, const BatchOptions& options) {
       if (entry.path().extension() == ".tmp") fs::remove(entry.path(), ec);
   } else {
     fs::create_directory(dir);
-    writeTextAtomically(manifest_path, manifest);
+    writeTextDurably(manifest_path, manifest);
   }
 
   const std::size_t n = grid.cases.size();

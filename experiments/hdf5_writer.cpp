@@ -5,9 +5,7 @@
 // The HDF5 C API with a small RAII handle: it gives return codes instead of
 // the C++ API's non-std exceptions, and creation-order properties that the
 // 1.10 C++ API cannot pass to createGroup.
-#include <fcntl.h>
 #include <hdf5.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstring>
@@ -18,10 +16,10 @@
 #include <optional>
 #include <set>
 #include <stdexcept>
-#include <system_error>
 #include <utility>
 
 #include "analysis/hdf5_reader.h"
+#include "experiments/atomic_file.h"
 #include "lwr_version.h"
 
 namespace lwr {
@@ -674,22 +672,33 @@ void assembleFile(const std::string& file_path, const std::vector<RunSource>& so
   check(file.close(), "cannot close (flush) '" + file_path + "'");
 }
 
-// The rename must not become visible before the data are on disk, or a crash
-// could leave a complete-looking name over an empty file.
-void syncToDisk(const std::string& file_path) {
-  const int fd = ::open(file_path.c_str(), O_RDONLY);
-  if (fd < 0) throw std::system_error(errno, std::generic_category(), "cannot open '" + file_path + "' to sync");
-  const int rc = ::fsync(fd);
-  const int fsync_errno = errno;
-  ::close(fd);
-  if (rc != 0) throw std::system_error(fsync_errno, std::generic_category(), "cannot sync '" + file_path + "'");
-}
-
 // Removes a temporary file left by a failed write. Only a regular file: if
 // something else (say a directory) holds the name, it is not ours.
 void removeTemporary(const std::string& tmp) {
   std::error_code ec;
   if (std::filesystem::is_regular_file(tmp, ec)) std::filesystem::remove(tmp, ec);
+}
+
+// `write(tmp)` into path + ".tmp", then replaceDurably. Any failure removes
+// the temporary; bad input (invalid_argument) passes through as it is, every
+// other error becomes "<who>: cannot write '<path>': ..." with HDF5's first
+// message.
+template <class Write>
+void writeDurably(const std::string& path, const char* who, Write write) {
+  const std::string tmp = path + ".tmp";
+  const ErrorCapture capture;
+  try {
+    write(tmp);
+    replaceDurably(tmp, path);
+  } catch (const std::invalid_argument&) {
+    removeTemporary(tmp);
+    throw;
+  } catch (const std::exception& e) {
+    removeTemporary(tmp);
+    std::string message = std::string(who) + ": cannot write '" + path + "': " + e.what();
+    if (!capture.firstError().empty()) message += " [HDF5: " + capture.firstError() + "]";
+    throw std::runtime_error(message);
+  }
 }
 
 }  // namespace
@@ -701,21 +710,7 @@ void writeRunsToHdf5(const std::string& path, const std::vector<RunResult>& runs
 
 void assembleRuns(const std::string& path, const std::vector<RunSource>& runs, const FileInfo& info,
                   const WriteOptions& options) {
-  const std::string tmp = path + ".tmp";
-  const ErrorCapture capture;
-  try {
-    assembleFile(tmp, runs, info, options);
-    syncToDisk(tmp);
-    std::filesystem::rename(tmp, path);
-  } catch (const std::invalid_argument&) {
-    removeTemporary(tmp);
-    throw;
-  } catch (const std::exception& e) {
-    removeTemporary(tmp);
-    std::string message = "assembleRunFiles: cannot write '" + path + "': " + e.what();
-    if (!capture.firstError().empty()) message += " [HDF5: " + capture.firstError() + "]";
-    throw std::runtime_error(message);
-  }
+  writeDurably(path, "assembleRuns", [&](const std::string& tmp) { assembleFile(tmp, runs, info, options); });
 }
 
 // Each part's runs in its /summary order; the part's /timing goes with its
@@ -731,7 +726,7 @@ void assembleRunFiles(const std::string& path, const std::vector<std::string>& p
         sources.push_back(RunSource{part, summary.rows[i].name, i == 0 ? "timing" : ""});
     }
   } catch (const std::exception& e) {
-    std::string message = "assembleRunFiles: cannot write '" + path + "': " + e.what();
+    std::string message = "assembleRunFiles: cannot read the parts of '" + path + "': " + e.what();
     if (!capture.firstError().empty()) message += " [HDF5: " + capture.firstError() + "]";
     throw std::runtime_error(message);
   }
@@ -741,18 +736,8 @@ void assembleRunFiles(const std::string& path, const std::vector<std::string>& p
 void writeRunsToHdf5(const std::string& path, const std::vector<RunResult>& runs, const FileInfo& info,
                      const std::vector<std::string>& summary_parameters, const WriteOptions& options) {
   validate(runs, summary_parameters);
-  const std::string tmp = path + ".tmp";
-  const ErrorCapture capture;
-  try {
-    writeFile(tmp, runs, info, summary_parameters, options);
-    syncToDisk(tmp);
-    std::filesystem::rename(tmp, path);
-  } catch (const std::exception& e) {
-    removeTemporary(tmp);
-    std::string message = "writeRunsToHdf5: cannot write '" + path + "': " + e.what();
-    if (!capture.firstError().empty()) message += " [HDF5: " + capture.firstError() + "]";
-    throw std::runtime_error(message);
-  }
+  writeDurably(path, "writeRunsToHdf5",
+               [&](const std::string& tmp) { writeFile(tmp, runs, info, summary_parameters, options); });
 }
 
 }  // namespace lwr
