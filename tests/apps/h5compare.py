@@ -48,4 +48,6 @@ def differences(path_a, path_b, skip_root=IGNORED_ROOT):
             for ds in ga:
                 if ga[ds][()].tobytes() != gb[ds][()].tobytes() or ga[ds].dtype != gb[ds].dtype:
                     out.append(f"{name}/{ds}")
+                elif not attrs_equal(dict(ga[ds].attrs), dict(gb[ds].attrs)):  # unit, description
+                    out.append(f"{name}/{ds} attributes")
     return out

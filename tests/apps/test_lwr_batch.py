@@ -131,7 +131,11 @@ with tempfile.TemporaryDirectory() as tmp:
             os.kill(p.pid, signal.SIGKILL)
         p.wait()
         check(killed, f"batch still running after {kill_after} parts (test too slow to interrupt it)")
-        if os.path.exists(out):  # the last assembly before the kill opens and holds whole cases
+        # The writer assembles OUT right after every 4th part, before writing the
+        # next: with 9 parts on disk OUT exists and holds 8 whole cases (or 4
+        # if the kill came while the 8th assembly ran); with 1 part, none yet.
+        check(kill_after < 5 or os.path.exists(out), f"checkpoint file exists after {kill_after} parts")
+        if os.path.exists(out):
             with h5py.File(out, "r") as f:
                 n = len(f["runs"])
                 check(f["summary"].shape == (n,) and int(f.attrs["batch_assembled"]) == n and n % 4 == 0,

@@ -121,14 +121,13 @@ with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, f"batch_{mode}.h5")
         run(batch, "--grid", grid, "-o", out, "--save", mode, "--quiet")
         files.append(out)
-    help_text = subprocess.run([batch, "--help"], capture_output=True, text=True).stdout
-    if "--shard" in help_text:
-        shards = [os.path.join(tmp, f"shard{k}.h5") for k in range(2)]
-        for k, path in enumerate(shards):
-            run(batch, "--grid", grid, "-o", path, "--shard", f"{k}/2", "--quiet")
-        merged = os.path.join(tmp, "merged.h5")
-        run(batch, "merge", merged, *shards)
-        files += shards + [merged]
+    # Shards and their merge hold attributes of their own: always checked.
+    shards = [os.path.join(tmp, f"shard{k}.h5") for k in range(2)]
+    for k, path in enumerate(shards):
+        run(batch, "--grid", grid, "-o", path, "--shard", f"{k}/2", "--quiet")
+    merged = os.path.join(tmp, "merged.h5")
+    run(batch, "merge", merged, *shards)
+    files += shards + [merged]
     for path in files:
         if os.path.isfile(path):
             walk(path)
