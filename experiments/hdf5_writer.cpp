@@ -293,6 +293,9 @@ void validateTickCounts(const RunResult& run) {
     if (size != 0 && size != n)
       invalid("run '" + run.name + "': " + field + " has " + std::to_string(size) + " rows but t has " +
               std::to_string(n) + " (one row per tick, or none)");
+  if (run.q_meas.size() != run.qd_meas.size())
+    invalid("run '" + run.name + "': q_meas has " + std::to_string(run.q_meas.size()) + " rows but qd_meas " +
+            std::to_string(run.qd_meas.size()) + " (both or neither)");
   for (const auto& [field, size] : sizes) {
     if (size != n) {
       invalid("run '" + run.name + "': " + field + " has " + std::to_string(size) + " rows but t has " +

@@ -275,6 +275,9 @@ void checkNumber(const OptionSpec& spec, double v, const std::string& shown, con
   if (!std::isfinite(v)) fail(spec, where, what + " is not a finite number");
   if (!inRange(spec, v)) fail(spec, where, what + " is out of range");
   if (spec.type == OptionType::Int && v != std::trunc(v)) fail(spec, where, what + " is not an integer");
+  // Held in an int field: an unbounded range (e.g. sensors.seed >= 0) still stops at INT_MAX.
+  if (spec.type == OptionType::Int && std::abs(v) > std::numeric_limits<int>::max())
+    fail(spec, where, what + " does not fit an int (|value| <= " + std::to_string(std::numeric_limits<int>::max()) + ")");
 }
 
 void checkString(const OptionSpec& spec, const std::string& v, const std::string& where) {
@@ -291,7 +294,7 @@ void checkNonzero(const OptionSpec& spec, const std::vector<double>& v, const st
     fail(spec, where, shown + " is zero");
 }
 
-// Integers are held in a double: every int the table can bound fits exactly.
+// Integers are held in a double (exact up to 2^53) and range-checked to fit an int.
 double parseScalar(const OptionSpec& spec, const std::string& text, const std::string& where, int element) {
   double v = 0.0;
   const NumberSyntax syntax = parseNumber(text, v);

@@ -452,6 +452,10 @@ TEST_F(Hdf5Writer, InvalidInputRejectedBeforeWriting) {
   short_q.q.pop_back();
   expectRejected({short_q}, {});
 
+  RunResult q_meas_only = makeFullRun();  // measured q without measured q̇ would write zeros
+  q_meas_only.q_meas = q_meas_only.q;
+  expectRejected({q_meas_only}, {});
+
   RunResult status_parameter = makeEmptyRun();
   status_parameter.parameters.push_back({"status", 1.0});
   expectRejected({status_parameter}, {});

@@ -206,7 +206,7 @@ TEST(Options, DirectionIsNormalised) {
 }
 
 TEST(Options, AnIntOptionParsesIntegersOnly) {
-  // No int option yet (issue 5 may add some); the parser is ready for them.
+  // A synthetic spec, so the rules are checked apart from the table's own int options.
   const lwr::OptionSpec spec{"test.count", lwr::OptionType::Int, 0, false, "-", "3", "[1, 10]", 1.0, 10.0,
                              true, true, false, "", "test"};
   EXPECT_EQ(std::get<double>(lwr::parseOptionValue(spec, "7", "--test.count")), 7.0);
@@ -335,6 +335,8 @@ TEST(OptionErrors, CrossFieldRules) {
                     {"monitor.r_relax", "monitor.r_low_scale", "4"});
   EXPECT_EQ(argsError({"--monitor.r_relax", "3", "--monitor.r_low_scale", "1.4"}), "");
   expectContainsAll(argsError({"--monitor.r_low_scale", "0"}), {"monitor.r_low_scale", "> 0"});
+  expectContainsAll(argsError({"--sensors.seed", "3e9"}), {"sensors.seed", "int"});
+  EXPECT_EQ(argsError({"--sensors.seed", "2147483647"}), "");
   // CVODE cannot project the rotor constraints.
   expectContainsAll(argsError({"--integrator", "cvode", "--plant.rotor_model", "constrained"}),
                     {"integrator", "cvode", "plant.rotor_model", "implicit"});
