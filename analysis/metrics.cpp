@@ -178,7 +178,8 @@ double firstContact(const RunResult& run) {
   return firstTime(run, n, [&](std::size_t k) { return inContact(run.penetration[k]); });
 }
 
-// The collision monitor's detection test, eq. (23): some |r_j| > r_low,j.
+// Some |r_j| > r_low,j: the collision monitor's detection test, eq. (23)
+// (and, with the torque limits, a saturated command).
 bool detects(const Vec7& r, const Vec7& r_low) { return (r.cwiseAbs().array() > r_low.array()).any(); }
 
 // t of the first tick at or after t_from that detects; NaN if none (or t_from is NaN).
@@ -236,9 +237,8 @@ double maxAbs(const RunResult& run, const std::vector<Vec7>& series) {
 
 double saturatedTicks(const RunResult& run, const MetricsContext& ctx) {
   if (!hasRows(run.tau_cmd, run.numTicks()) || !allFinite(ctx.tau_max_Nm)) return kNaN;
-  const auto count = std::count_if(run.tau_cmd.begin(), run.tau_cmd.end(), [&](const Vec7& tau) {
-    return (tau.cwiseAbs().array() > ctx.tau_max_Nm.array()).any();
-  });
+  const auto count = std::count_if(run.tau_cmd.begin(), run.tau_cmd.end(),
+                                   [&](const Vec7& tau) { return detects(tau, ctx.tau_max_Nm); });
   return static_cast<double>(count);
 }
 
@@ -335,7 +335,7 @@ std::vector<bool> contactInWindow(const RunResult& run, double window_s) {
   std::vector<bool> out(n, false);
   double last_contact = -std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < n; ++k) {
-    if (run.penetration[k].maxCoeff() > 0.0) last_contact = run.t[k];
+    if (inContact(run.penetration[k])) last_contact = run.t[k];
     out[k] = run.t[k] - last_contact <= window_s + 1e-9;  // tick times are rounded
   }
   return out;

@@ -120,9 +120,11 @@ void checkSameStudy(const ShardFile& f, const ShardFile& first) {
     throw OptionError("merge: " + quoted(f.path) + " is a shard of a different grid than " + quoted(first.path) +
                       " (root attribute grid_file differs)");
   if (!same("software_version") || !same("git_commit"))
-    throw OptionError("merge: " + quoted(f.path) + " was written by lwr-batch " + f.root.at("software_version") +
-                      " (git " + f.root.at("git_commit") + "), " + quoted(first.path) + " by " +
-                      first.root.at("software_version") + " (git " + first.root.at("git_commit") +
+    throw OptionError("merge: " + quoted(f.path) + " was written by lwr-batch " +
+                      rootAttribute(f.root, f.path, "software_version") + " (git " +
+                      rootAttribute(f.root, f.path, "git_commit") + "), " + quoted(first.path) + " by " +
+                      rootAttribute(first.root, first.path, "software_version") + " (git " +
+                      rootAttribute(first.root, first.path, "git_commit") +
                       "): every shard must come from the same software");
   if (!same("schema_version"))
     throw OptionError("merge: " + quoted(f.path) + " has another schema_version than " + quoted(first.path));
