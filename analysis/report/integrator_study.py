@@ -21,17 +21,18 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+
+from batch_analysis import decode  # noqa: E402  (same directory)
+
+
+def _str(v):
+    return str(decode(v))
 
 REFERENCE_INTEGRATOR = "rk-merson"
 TARGET = 0.01  # 1 % peak-force accuracy
 ORDER = ["rk-merson", "rk3", "verlet", "cpodes", "cvode", "cvode-adams"]
 STYLE = {"rk-merson": ("C0", "o"), "rk3": ("C1", "s"), "verlet": ("C2", "^"), "cpodes": ("C3", "v"),
          "cvode": ("C4", "D"), "cvode-adams": ("C5", "P")}
-
-
-def _text(v):
-    return v.decode() if isinstance(v, bytes) else str(v)
 
 
 def _float(attrs, key):
@@ -46,7 +47,7 @@ def is_integrator_study(f):
     runs = f.get("runs")
     if runs is None or len(runs) < 4:
         return False
-    integrators = {_text(g.attrs.get("integrator", "")) for g in runs.values()}
+    integrators = {_str(g.attrs.get("integrator", "")) for g in runs.values()}
     accuracies = {_float(g.attrs, "integrator.accuracy") for g in runs.values()}
     return len(integrators) >= 2 and len(accuracies) >= 2 and REFERENCE_INTEGRATOR in integrators
 
@@ -58,10 +59,10 @@ def load_runs(f):
         timing = f["timing"][name].attrs if "timing" in f and name in f["timing"] else {}
         rows.append({
             "name": name,
-            "integrator": _text(a.get("integrator", "")),
+            "integrator": _str(a.get("integrator", "")),
             "stiffness": _float(a, "obstacle.stiffness"),
             "accuracy": _float(a, "integrator.accuracy"),
-            "ok": _text(a.get("status", "")) == "ok",
+            "ok": _str(a.get("status", "")) == "ok",
             "peak": _float(a, "peak_contact_force_N"),
             "steps": _float(a, "integrator_steps"),
             "rhs": _float(a, "integrator_realizations"),
@@ -73,11 +74,12 @@ def load_runs(f):
     use_cpu = all(math.isfinite(r["cpu"]) for r in rows)
     for r in rows:
         r["time"] = r["cpu"] if use_cpu else r["wall"]
+        r["time_label"] = "CPU time (s)" if use_cpu else "wall time (s)"
     return rows
 
 
 def time_label(rows):
-    return "CPU time (s)" if rows and all(math.isfinite(r["cpu"]) for r in rows) else "wall time (s)"
+    return rows[0]["time_label"] if rows else "time (s)"
 
 
 def attach_errors(rows):

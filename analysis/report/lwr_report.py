@@ -83,11 +83,7 @@ class Arm:
 
 
 # ------------------------------------------------------------------- figures
-def save(fig, out, name, formats):
-    fig.tight_layout()
-    for fmt in formats:
-        fig.savefig(os.path.join(out, f"{name}.{fmt}"), dpi=120)
-    plt.close(fig)
+save = batch.save  # one figure writer for every report figure
 
 
 def mark_modes(ax, t, mode):
