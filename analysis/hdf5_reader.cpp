@@ -2,7 +2,7 @@
 
 #include "analysis/hdf5_handle.h"
 
-// The HDF5 C API, as in experiments/hdf5_writer.cpp (the small Handle and
+// The HDF5 C API, as in experiments/io/hdf5_writer.cpp (the small Handle and
 // ErrorCapture helpers are repeated there; both are private to their file).
 #include <hdf5.h>
 

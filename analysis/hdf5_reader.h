@@ -1,5 +1,5 @@
 #pragma once
-// Reads back the HDF5 files of experiments/hdf5_writer.h (design.md sec. 7):
+// Reads back the HDF5 files of experiments/io/hdf5_writer.h (design.md sec. 7):
 // root attributes, one run's attributes, datasets and events, and /summary.
 // Every function opens the file read-only, reads and closes it again; errors
 // throw std::runtime_error naming the file (and the run, when there is one).

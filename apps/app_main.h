@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "experiments/options.h"
+#include "experiments/scenario/options.h"
 #include "model/lwr_parameters.h"
 
 namespace lwr::app {

@@ -2,8 +2,8 @@
 // all cores into one HDF5 file, with part files so that nothing is lost and
 // --resume finishes an interrupted batch; --shard K/N runs one shard of the
 // grid (one job of a cluster array) and `lwr-batch merge OUT.h5 SHARD.h5...`
-// puts the shards back together (experiments/batch_merge.h). Grid syntax:
-// docs/batch.md and experiments/grid.h; the file layout and exit codes:
+// puts the shards back together (experiments/batch/batch_merge.h). Grid syntax:
+// docs/batch.md and experiments/batch/grid.h; the file layout and exit codes:
 // design.md sec. 7-8.
 #include <boost/program_options.hpp>
 
@@ -17,10 +17,10 @@
 #include <vector>
 
 #include "apps/app_main.h"
-#include "experiments/batch_merge.h"
-#include "experiments/batch_runner.h"
-#include "experiments/grid.h"
-#include "experiments/options.h"
+#include "experiments/batch/batch_merge.h"
+#include "experiments/batch/batch_runner.h"
+#include "experiments/batch/grid.h"
+#include "experiments/scenario/options.h"
 #include "lwr_version.h"
 
 namespace po = boost::program_options;

@@ -21,9 +21,9 @@
 
 #include "analysis/metrics.h"
 #include "contact/sphere_capsule.h"
-#include "experiments/runner.h"
-#include "experiments/simulator.h"
-#include "experiments/inverse_kinematics.h"
+#include "experiments/sim/runner.h"
+#include "experiments/sim/simulator.h"
+#include "experiments/sim/inverse_kinematics.h"
 #include "model/kinematics.h"
 
 namespace {

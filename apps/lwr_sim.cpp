@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "apps/app_main.h"
-#include "experiments/hdf5_writer.h"
-#include "experiments/options.h"
-#include "experiments/runner.h"
+#include "experiments/io/hdf5_writer.h"
+#include "experiments/scenario/options.h"
+#include "experiments/sim/runner.h"
 #include "lwr_version.h"
 
 namespace po = boost::program_options;

@@ -2,12 +2,12 @@
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 
 # Reference trajectory (Eigen only).
-add_library(lwr_trajectory trajectory.cpp)
+add_library(lwr_trajectory sim/trajectory.cpp)
 target_include_directories(lwr_trajectory PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_trajectory PUBLIC Eigen3::Eigen PRIVATE lwr_warnings)
 
 # HDF5 output of run results (design.md sec. 7).
-add_library(lwr_hdf5 hdf5_writer.cpp atomic_file.cpp ${PROJECT_SOURCE_DIR}/analysis/hdf5_reader.cpp)
+add_library(lwr_hdf5 io/hdf5_writer.cpp io/atomic_file.cpp ${PROJECT_SOURCE_DIR}/analysis/hdf5_reader.cpp)
 target_include_directories(lwr_hdf5 PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_hdf5 PUBLIC Eigen3::Eigen hdf5::hdf5 hdf5::hdf5_cpp lwr_version PRIVATE lwr_warnings)
 
@@ -22,7 +22,7 @@ add_custom_command(
   DEPENDS ${PROJECT_SOURCE_DIR}/docs/options.md ${PROJECT_SOURCE_DIR}/cmake/gen_options.py
   COMMENT "Generating the option table from docs/options.md"
   VERBATIM)
-add_library(lwr_options options.cpp ${LWR_OPTIONS_TABLE})
+add_library(lwr_options scenario/options.cpp ${LWR_OPTIONS_TABLE})
 target_include_directories(lwr_options PUBLIC ${PROJECT_SOURCE_DIR}
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(lwr_options PUBLIC Eigen3::Eigen Boost::program_options PRIVATE lwr_warnings)
@@ -33,23 +33,23 @@ target_link_libraries(lwr_options PUBLIC Eigen3::Eigen Boost::program_options PR
 # symbol table (--exclude-libs,ALL, passed on to whatever links this), and no
 # other file includes a SUNDIALS header.
 find_package(SUNDIALS 6 REQUIRED CONFIG COMPONENTS cvode)
-add_library(lwr_cvode cvode_solver.cpp)
+add_library(lwr_cvode sim/cvode_solver.cpp)
 target_include_directories(lwr_cvode PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_cvode PRIVATE SUNDIALS::cvode_static lwr_warnings)
 target_link_options(lwr_cvode INTERFACE "LINKER:--exclude-libs,ALL")
 
 # One run: Simbody plant + contact + events + digital controller.
-add_library(lwr_simulator simulator.cpp inverse_kinematics.cpp sensors.cpp)
+add_library(lwr_simulator sim/simulator.cpp sim/inverse_kinematics.cpp sim/sensors.cpp)
 target_include_directories(lwr_simulator PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_simulator PUBLIC lwr_cvode lwr_contact lwr_strategies lwr_trajectory PRIVATE lwr_warnings)
 
 # A scenario end to end (simulate + attributes + metrics) and the paper's tests.
-add_library(lwr_runner runner.cpp)
+add_library(lwr_runner sim/runner.cpp)
 target_include_directories(lwr_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_runner PUBLIC lwr_simulator lwr_options lwr_metrics PRIVATE lwr_warnings)
 
 # Parameter grids and the batch runner behind lwr-batch (design.md sec. 8).
-add_library(lwr_batch grid.cpp batch_runner.cpp batch_merge.cpp)
+add_library(lwr_batch batch/grid.cpp batch/batch_runner.cpp batch/batch_merge.cpp)
 target_include_directories(lwr_batch PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
 target_link_libraries(lwr_batch PUBLIC lwr_runner lwr_options lwr_hdf5 lwr_version Threads::Threads PRIVATE lwr_warnings)

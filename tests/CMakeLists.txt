@@ -28,13 +28,13 @@ lwr_gtest(test_tick_allocations SOURCES strategies/test_tick_allocations.cpp LIB
 lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp LIBS lwr_metrics)
 
 # experiments/
-lwr_gtest(test_trajectory SOURCES experiments/test_trajectory.cpp LIBS lwr_trajectory)
-lwr_gtest(test_hdf5_writer SOURCES experiments/test_hdf5_writer.cpp LIBS lwr_hdf5)
-lwr_gtest(test_options SOURCES experiments/test_options.cpp LIBS lwr_options)
-lwr_gtest(test_simulator SOURCES experiments/test_simulator.cpp LIBS lwr_simulator)
-lwr_gtest(test_observer SOURCES experiments/test_observer.cpp LIBS lwr_simulator)
-lwr_gtest(test_paper_tests SOURCES experiments/test_paper_tests.cpp LIBS lwr_runner)
-lwr_gtest(test_grid SOURCES batch/test_grid.cpp LIBS lwr_batch)
+lwr_gtest(test_trajectory SOURCES experiments/sim/test_trajectory.cpp LIBS lwr_trajectory)
+lwr_gtest(test_hdf5_writer SOURCES experiments/io/test_hdf5_writer.cpp LIBS lwr_hdf5)
+lwr_gtest(test_options SOURCES experiments/scenario/test_options.cpp LIBS lwr_options)
+lwr_gtest(test_simulator SOURCES experiments/sim/test_simulator.cpp LIBS lwr_simulator)
+lwr_gtest(test_observer SOURCES experiments/sim/test_observer.cpp LIBS lwr_simulator)
+lwr_gtest(test_paper_tests SOURCES experiments/sim/test_paper_tests.cpp LIBS lwr_runner)
+lwr_gtest(test_grid SOURCES experiments/batch/test_grid.cpp LIBS lwr_batch)
 
 # Layering: strategies/ sees only what a real controller sees (design.md sec. 2).
 add_test(NAME layering.strategies_do_not_include_simbody_or_contact
@@ -68,6 +68,6 @@ target_include_directories(lwr-bench-dynamics PRIVATE ${PROJECT_SOURCE_DIR} ${or
 add_executable(lwr-bench-simbody bench/bench_simbody.cpp)
 target_link_libraries(lwr-bench-simbody PRIVATE lwr_simulator benchmark::benchmark lwr_warnings)
 target_include_directories(lwr-bench-simbody PRIVATE ${PROJECT_SOURCE_DIR})
-lwr_gtest(test_model_error SOURCES experiments/test_model_error.cpp LIBS lwr_runner)
-lwr_gtest(test_sensors SOURCES experiments/test_sensors.cpp LIBS lwr_runner)
-lwr_gtest(test_cvode_integrator SOURCES experiments/test_cvode_integrator.cpp LIBS lwr_simulator)
+lwr_gtest(test_model_error SOURCES experiments/sim/test_model_error.cpp LIBS lwr_runner)
+lwr_gtest(test_sensors SOURCES experiments/sim/test_sensors.cpp LIBS lwr_runner)
+lwr_gtest(test_cvode_integrator SOURCES experiments/sim/test_cvode_integrator.cpp LIBS lwr_simulator)

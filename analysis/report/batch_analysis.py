@@ -110,7 +110,7 @@ def decode(v):
 
 def parse_grid(text):
     """Option names of a grid file, in file order, and its [sample] section:
-    (keys, sampled, sample_n). Same rules as experiments/grid.cpp: a [section]
+    (keys, sampled, sample_n). Same rules as experiments/batch/grid.cpp: a [section]
     prefixes the names after it, [grid] holds settings, [sample] full names
     (n and seed are settings)."""
     keys, sampled, sample_n, section, has_sample = [], [], None, "", False

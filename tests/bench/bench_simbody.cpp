@@ -14,7 +14,7 @@
 #include "model/coriolis.h"
 #include "model/crba.h"
 #include "model/gravity.h"
-#include "experiments/simulator.h"
+#include "experiments/sim/simulator.h"
 #include "tests/bench/bench_states.h"
 #include "tests/bench/ratio_reporter.h"
 

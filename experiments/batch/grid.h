@@ -1,0 +1,78 @@
+#pragma once
+// Parameter grids for lwr-batch (design.md sec. 8): an INI file that gives
+// scenario options (docs/options.md names) a list, a range or a random draw,
+// expanded into an ordered list of validated cases. Syntax (docs/batch.md):
+//
+//   strategy = relax              # a single value: a fixed override
+//   [obstacle]                    # prefixes the names below with "obstacle."
+//   stiffness = 1e4, 2e4, 5e4     # a list (scalars: ',' or ';' between values)
+//   radius = 0.03:0.01:0.05       # start:step:stop, stop inclusive within half a step
+//   damping = linspace(0, 1, 5)   # n >= 1 values from a to b
+//   center = 0.38,-0.05,0.56; 0.40,-0.05,0.56   # vectors: ';' between values
+//   [grid]
+//   invalid = error               # or skip: drop cases that fail validateScenario
+//   [sample]                      # Monte Carlo: n draws per product cell
+//   n = 100
+//   seed = 1
+//   obstacle.stiffness = uniform(5e3, 2e4)       # full option names here
+//   obstacle.center = uniform(0.37,-0.06,0.55; 0.39,-0.04,0.57)
+//
+// Pseudo-option `paper_test = 1, 2, 3`: the paper's test N (paperTests(),
+// strategy relax and its thresholds), applied before every other option.
+//
+// Case order: the Cartesian product of the varied options, the first varied
+// option (in file order) slowest and the last fastest; with [sample], each
+// product cell is followed by its n draws (draws fastest). Case i draws from
+// std::mt19937_64 seeded with std::seed_seq{seed, i} (i: the index in the full
+// enumeration, which is the case index unless `invalid = skip` dropped cases),
+// x = a + (b − a)·u, u = (g() >> 11)·2⁻⁵³, one draw per sampled option in file
+// order and per component — all portable, never a shared stream.
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "experiments/scenario/scenario.h"
+
+namespace lwr {
+
+struct GridCase {
+  std::size_t index = 0;  // row of /summary
+  std::string name;       // case-0000, ...
+  // The varied options and their values as text (as they would be written
+  // on the command line), in file order.
+  std::vector<std::pair<std::string, std::string>> varied;
+  // Run parameters that are not table options (paper_test), stored as run
+  // attributes and /summary columns.
+  std::vector<std::pair<std::string, double>> extra_parameters;
+  Scenario scenario;      // validated, scenario.name == name
+};
+
+struct Grid {
+  std::string source;  // file name, or "study <name>"
+  std::string text;    // the grid file's text, stored in the HDF5 file
+  std::vector<std::string> varied_options;  // file order (paper_test included)
+  std::vector<GridCase> cases;
+};
+
+// Parses and expands a grid. Bad input throws OptionError naming
+// "source:line" and the allowed range, or "source: case-0003 (...)" for a
+// case that fails validateScenario when `invalid = error` (the default).
+Grid parseGridText(const std::string& text, const std::string& source);
+Grid loadGridFile(const std::string& path);
+
+// Built-in studies (lwr-batch --study NAME), expanded by parseGridText:
+//   thresholds: monitor.r_relax x monitor.r_abort, strategy relax, only r_abort > r_relax
+//   rotor:      model.rotor_inertia_scale 0.5, 1, 2, 5 x the paper's tests 1, 2, 3
+std::vector<std::string> builtinStudies();
+std::string builtinStudyText(const std::string& name);  // OptionError for an unknown name
+
+// The varied options stored as /summary columns: those stored as doubles
+// (double, int, bool options and paper_test); strings and vectors stay run
+// attributes only.
+std::vector<std::string> summaryParameters(const Grid& grid);
+
+// "case-" + index zero-padded to max(4, digits of count).
+std::string caseName(std::size_t index, std::size_t count);
+
+}  // namespace lwr

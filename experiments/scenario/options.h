@@ -1,0 +1,103 @@
+#pragma once
+// Scenario options: the command line, the INI files and the HDF5 run
+// attributes, all driven by the one table in docs/options.md (generated into
+// the build tree by cmake/gen_options.py). design.md sec. 8 is the contract.
+//
+// Typical program (command line > --config file > --scenario file > defaults):
+//
+//   auto desc = lwr::scenarioOptions();
+//   desc.add_options()("help", "...")("config", po::value<std::string>(), "...");
+//   auto vm = lwr::parseCommandLine(argc, argv, desc);       // OptionError: exit 2
+//   if (vm.count("config")) lwr::storeConfigFile(vm["config"].as<std::string>(), desc, vm);
+//   lwr::Scenario s = vm.count("scenario") ? lwr::loadScenarioFile(...) : lwr::Scenario{};
+//   lwr::applyOptions(vm, s);
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <boost/program_options/options_description.hpp>
+#include <boost/program_options/variables_map.hpp>
+
+#include "analysis/run_result.h"
+#include "experiments/scenario/scenario.h"
+
+namespace lwr {
+
+// Bad input. The message names the option (or the INI file and line) and the
+// allowed range, e.g.
+//   --obstacle.stiffness: -5 is out of range; allowed: > 0 (N/m^n)
+class OptionError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class OptionType { Double, Int, Bool, String, DoubleVector };
+
+// One row of docs/options.md. Ranges apply to each element of a vector.
+struct OptionSpec {
+  const char* name;          // dotted, e.g. "obstacle.stiffness"
+  OptionType type;
+  int count;                 // DoubleVector: number of values; 0 otherwise
+  bool broadcast;            // DoubleVector: one value may stand for all `count`
+  const char* unit;          // SI; "-" when dimensionless
+  const char* default_text;  // as written in the table; equals the Scenario default
+  const char* range_text;    // as written in the table, quoted in messages
+  double min, max;           // Double, Int, DoubleVector
+  bool min_inclusive, max_inclusive;
+  bool nonzero;              // DoubleVector: not all zero; String: non-empty
+  const char* choices;       // String: "a|b|c", or "" for any string
+  const char* description;
+};
+
+// Every option, in table order.
+const std::vector<OptionSpec>& optionTable();
+// The row named `name`, or nullptr.
+const OptionSpec* findOption(const std::string& name);
+
+// Every table option, as a string-valued option without a default (so that
+// the variables_map holds only what was given); the help text carries the
+// unit, default and allowed range. Apps add their own options to it.
+boost::program_options::options_description scenarioOptions();
+
+// Parses argv against desc with the full names only (no abbreviations). Boost's
+// errors (unknown option, missing value, repeated option) become OptionError.
+boost::program_options::variables_map parseCommandLine(
+    int argc, const char* const argv[], const boost::program_options::options_description& desc);
+
+// Reads an INI file (Boost.Program_options config-file syntax) into vm; what vm
+// already holds (the command line) wins. Keys must be options of desc; values
+// of table options are checked here, so errors name the file and line.
+void storeConfigFile(const std::string& ini_path, const boost::program_options::options_description& desc,
+                     boost::program_options::variables_map& vm);
+
+// Sets every table option that vm holds and was not defaulted, then
+// validateScenario(s). Errors name the option as `--name`.
+void applyOptions(const boost::program_options::variables_map& vm, Scenario& s);
+
+// A default Scenario overridden by an INI file of table options, validated.
+Scenario loadScenarioFile(const std::string& ini_path);
+
+// Sets one option from its text (as on the command line), without the
+// cross-field checks of validateScenario; for grid runners.
+void setOption(Scenario& s, const std::string& name, const std::string& value_text);
+
+// Parses a value of `spec` (vectors comma-separated; a broadcast vector given
+// one value comes back with `count` values; bool as 0/1). `where` prefixes the
+// message of the OptionError, e.g. "--obstacle.stiffness".
+AttributeValue parseOptionValue(const OptionSpec& spec, const std::string& text, const std::string& where);
+
+// Checks every field against its table range and the rules between fields
+// (max step within one control period, ...), and normalises the direction.
+void validateScenario(Scenario& s);
+
+// Every option's name and value, in table order, SI as stored: bool as 0/1,
+// vectors as std::vector<double>. These are the HDF5 run attributes.
+std::vector<std::pair<std::string, AttributeValue>> scenarioAttributes(const Scenario& s);
+
+// Empty when every table row is bound to a Scenario field of the row's type,
+// every binding has a row and no Scenario field is left unbound (checked from
+// the field layout); otherwise one line per problem (for the tests).
+std::vector<std::string> optionBindingErrors();
+
+}  // namespace lwr

@@ -1,0 +1,30 @@
+#pragma once
+// A scenario run end to end: simulate, then attach the scenario's parameters
+// (HDF5 attribute names from docs/options.md) and the metrics (analysis/).
+// Also the paper's three tests (design.md sec. 6).
+#include <vector>
+
+#include "analysis/run_result.h"
+#include "experiments/scenario/scenario.h"
+#include "model/lwr_parameters.h"
+
+namespace lwr {
+
+// The plant's parameters for a scenario: model.file (or the shipped file).
+LwrParameters loadScenarioModel(const Scenario& scenario);
+
+// The controller's and observer's own parameters (model error): model.controller_file
+// (or the plant's file), its model.controller_dynamics set (physically
+// inconsistent sets allowed here only), masses and inertias scaled by
+// model.controller_mass_scale.
+LwrParameters loadControllerModel(const Scenario& scenario);
+
+// Simulates and fills parameters, metrics and text metrics.
+RunResult runScenario(const Scenario& scenario);
+
+// The paper's tests 1, 2, 3 (runs "test1".."test3", strategy relax) on top of
+// `base`: test 1 without thresholds, test 2 r_relax = 3 N·m, test 3 r_relax =
+// 3 N·m and r_abort = 4 N·m (sec. VI).
+std::vector<Scenario> paperTests(const Scenario& base);
+
+}  // namespace lwr

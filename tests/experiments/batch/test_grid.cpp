@@ -1,0 +1,176 @@
+// Grid expansion for lwr-batch (experiments/batch/grid.h): lists, ranges, linspace,
+// vector lists, the product order, seeded samples, and errors naming the
+// file and line.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+#include "experiments/batch/grid.h"
+#include "experiments/scenario/options.h"
+
+namespace lwr {
+namespace {
+
+std::string value(const GridCase& c, const std::string& option) {
+  for (const auto& [k, v] : c.varied)
+    if (k == option) return v;
+  return "<none>";
+}
+
+// The OptionError message of parsing `text` as grid file "g.ini".
+std::string errorOf(const std::string& text) {
+  try {
+    parseGridText(text, "g.ini");
+  } catch (const OptionError& e) {
+    return e.what();
+  }
+  return "<no error>";
+}
+
+TEST(Grid, FixedValuesOnlyIsOneCase) {
+  const Grid g = parseGridText("strategy = stop\n[obstacle]\nstiffness = 2e4\n", "g.ini");
+  ASSERT_EQ(g.cases.size(), 1u);
+  EXPECT_EQ(g.cases[0].name, "case-0000");
+  EXPECT_EQ(g.cases[0].scenario.name, "case-0000");
+  EXPECT_EQ(g.cases[0].scenario.strategy, "stop");
+  EXPECT_EQ(g.cases[0].scenario.obstacle_stiffness_N_per_mn, 2e4);
+  EXPECT_TRUE(g.cases[0].varied.empty());
+  EXPECT_TRUE(g.varied_options.empty());
+}
+
+TEST(Grid, ProductOrderFirstSlowestLastFastest) {
+  const Grid g = parseGridText(
+      "strategy = relax, stop\n"
+      "[obstacle]\nstiffness = 1e4, 2e4, 5e4\n"
+      "center = 0.38,-0.05,0.56; 0.40,-0.05,0.56\n",
+      "g.ini");
+  ASSERT_EQ(g.cases.size(), 12u);
+  ASSERT_EQ(g.varied_options, (std::vector<std::string>{"strategy", "obstacle.stiffness", "obstacle.center"}));
+  for (std::size_t i = 0; i < 12; ++i) {
+    const Scenario& s = g.cases[i].scenario;
+    EXPECT_EQ(g.cases[i].index, i);
+    EXPECT_EQ(s.strategy, i < 6 ? "relax" : "stop");
+    EXPECT_EQ(s.obstacle_stiffness_N_per_mn, (std::vector<double>{1e4, 2e4, 5e4})[(i / 2) % 3]);
+    EXPECT_EQ(s.obstacle_center_m.x(), i % 2 ? 0.40 : 0.38);
+    EXPECT_EQ(s.obstacle_center_m.y(), -0.05);
+  }
+  EXPECT_EQ(value(g.cases[3], "obstacle.center"), "0.40,-0.05,0.56");
+  // Strings and vectors are not /summary columns; doubles are.
+  EXPECT_EQ(summaryParameters(g), (std::vector<std::string>{"obstacle.stiffness"}));
+}
+
+TEST(Grid, RangesInclusiveWithinHalfAStep) {
+  const Grid g = parseGridText("[obstacle]\ndamping = 0:0.1:0.3\n", "g.ini");
+  ASSERT_EQ(g.cases.size(), 4u);
+  EXPECT_EQ(value(g.cases[3], "obstacle.damping"), "0.3");  // not 0.30000000000000004
+  EXPECT_EQ(g.cases[3].scenario.obstacle_damping_s_per_m, 0.3);
+  EXPECT_EQ(parseGridText("[obstacle]\ndamping = 0:0.1:0.349\n", "g.ini").cases.size(), 4u);
+  EXPECT_EQ(parseGridText("[obstacle]\ndamping = 0:0.1:0.351\n", "g.ini").cases.size(), 5u);
+  EXPECT_EQ(parseGridText("[obstacle]\ndamping = 1:-0.5:0\n", "g.ini").cases.size(), 3u);
+}
+
+TEST(Grid, Linspace) {
+  const Grid g = parseGridText("[obstacle]\nstiffness = linspace(1e4, 2e4, 5)\n", "g.ini");
+  ASSERT_EQ(g.cases.size(), 5u);
+  EXPECT_EQ(g.cases[0].scenario.obstacle_stiffness_N_per_mn, 1e4);
+  EXPECT_EQ(g.cases[1].scenario.obstacle_stiffness_N_per_mn, 12500);
+  EXPECT_EQ(g.cases[4].scenario.obstacle_stiffness_N_per_mn, 2e4);
+  EXPECT_EQ(parseGridText("[obstacle]\nstiffness = linspace(1e4, 2e4, 1)\n", "g.ini").cases.size(), 1u);
+}
+
+TEST(Grid, CaseNamesPaddedToTheCountWidth) {
+  EXPECT_EQ(caseName(7, 12), "case-0007");
+  EXPECT_EQ(caseName(7, 12345), "case-00007");
+  EXPECT_EQ(caseName(99999, 100000), "case-099999");
+}
+
+TEST(Grid, SamplesAreSeededPerCase) {
+  const std::string text =
+      "[sample]\nn = 20\nseed = 1\nobstacle.stiffness = uniform(5e3, 2e4)\n"
+      "obstacle.center = uniform(0.37,-0.06,0.55; 0.39,-0.04,0.57)\n";
+  const Grid a = parseGridText(text, "g.ini");
+  const Grid b = parseGridText(text, "g.ini");
+  ASSERT_EQ(a.cases.size(), 20u);
+  std::set<double> seen;
+  for (std::size_t i = 0; i < 20; ++i) {
+    const Scenario& s = a.cases[i].scenario;
+    EXPECT_EQ(s.obstacle_stiffness_N_per_mn, b.cases[i].scenario.obstacle_stiffness_N_per_mn);
+    EXPECT_EQ(s.obstacle_center_m, b.cases[i].scenario.obstacle_center_m);
+    EXPECT_GE(s.obstacle_stiffness_N_per_mn, 5e3);
+    EXPECT_LE(s.obstacle_stiffness_N_per_mn, 2e4);
+    EXPECT_GE(s.obstacle_center_m.y(), -0.06);
+    EXPECT_LE(s.obstacle_center_m.y(), -0.04);
+    seen.insert(s.obstacle_stiffness_N_per_mn);
+  }
+  EXPECT_EQ(seen.size(), 20u);  // different for different i
+  // Case i depends on (seed, i) only: the first cases of a longer sample are the same.
+  std::string longer = text;
+  longer.replace(longer.find("n = 20"), 6, "n = 30");
+  EXPECT_EQ(parseGridText(longer, "g.ini").cases[5].scenario.obstacle_stiffness_N_per_mn,
+            a.cases[5].scenario.obstacle_stiffness_N_per_mn);
+  std::string other = text;
+  other.replace(other.find("seed = 1"), 8, "seed = 2");
+  EXPECT_NE(parseGridText(other, "g.ini").cases[0].scenario.obstacle_stiffness_N_per_mn,
+            a.cases[0].scenario.obstacle_stiffness_N_per_mn);
+}
+
+TEST(Grid, SamplesAfterTheProductCells) {
+  const Grid g = parseGridText("strategy = relax, stop\n[sample]\nn = 3\nobstacle.radius = uniform(0.03, 0.05)\n",
+                               "g.ini");
+  ASSERT_EQ(g.cases.size(), 6u);
+  EXPECT_EQ(g.cases[2].scenario.strategy, "relax");
+  EXPECT_EQ(g.cases[3].scenario.strategy, "stop");
+}
+
+TEST(Grid, PaperTestAndStudies) {
+  const Grid rotor = parseGridText(builtinStudyText("rotor"), "study rotor");
+  ASSERT_EQ(rotor.cases.size(), 12u);
+  EXPECT_EQ(rotor.cases[2].scenario.r_abort_Nm, 4.0);  // test 3
+  EXPECT_EQ(rotor.cases[1].scenario.r_relax_Nm, 3.0);  // test 2
+  EXPECT_EQ(rotor.cases[3].scenario.rotor_inertia_scale, 1.0);
+  EXPECT_EQ(summaryParameters(rotor), (std::vector<std::string>{"model.rotor_inertia_scale", "paper_test"}));
+  const Grid thresholds = parseGridText(builtinStudyText("thresholds"), "study thresholds");
+  // 3 gains x (5 r_relax x 6 r_abort minus r_abort = 4 under r_relax = 4, 4.5)
+  EXPECT_EQ(thresholds.cases.size(), 84u);
+  for (const GridCase& c : thresholds.cases)
+    if (c.scenario.r_abort_Nm != 0.0) EXPECT_GT(c.scenario.r_abort_Nm, c.scenario.r_relax_Nm);
+  const Grid detection = parseGridText(builtinStudyText("detection"), "study detection");
+  ASSERT_EQ(detection.cases.size(), 45u);
+  EXPECT_EQ(detection.cases[0].scenario.strategy, "none");
+  EXPECT_EQ(summaryParameters(detection), (std::vector<std::string>{"monitor.r_low_scale", "sensors.tau_noise"}));
+  const Grid integrators = parseGridText(builtinStudyText("integrators"), "study integrators");
+  ASSERT_EQ(integrators.cases.size(), 6u * 4u * 7u);
+  EXPECT_EQ(integrators.cases[0].scenario.integrator, "rk-merson");
+  EXPECT_EQ(integrators.cases.back().scenario.integrator, "cvode-adams");
+  EXPECT_EQ(integrators.cases.back().scenario.obstacle_stiffness_N_per_mn, 1e7);
+  EXPECT_EQ(integrators.cases[6].scenario.accuracy, 1e-10);
+  EXPECT_THROW(builtinStudyText("nope"), OptionError);
+}
+
+TEST(Grid, BadFilesNameFileLineAndRange) {
+  EXPECT_NE(errorOf("\n[obstacle]\nstiffnes = 1\n").find("g.ini:3: unknown option 'obstacle.stiffnes'"),
+            std::string::npos);
+  const std::string bad_value = errorOf("[obstacle]\nstiffness = 1e4, -5\n");
+  EXPECT_NE(bad_value.find("g.ini:2"), std::string::npos) << bad_value;
+  EXPECT_NE(bad_value.find("allowed: > 0"), std::string::npos) << bad_value;
+  EXPECT_NE(errorOf("[obstacle]\nradius = 0.1:0:0.3\n").find("g.ini:2"), std::string::npos);
+  EXPECT_NE(errorOf("[obstacle]\nradius = 0.1:0.1\n").find("malformed range"), std::string::npos);
+  EXPECT_NE(errorOf("[obstacle]\nradius = 0.3:0.1:0.1\n").find("empty"), std::string::npos);
+  EXPECT_NE(errorOf("[obstacle]\nradius = linspace(0.1, 0.2, 0)\n").find("g.ini:2"), std::string::npos);
+  EXPECT_NE(errorOf("[obstacle]\nradius =\n").find("g.ini:2"), std::string::npos);
+  EXPECT_NE(errorOf("[obstacle]\nradius = 0.1,,0.2\n").find("empty value"), std::string::npos);
+  EXPECT_NE(errorOf("[obstacle]\ncenter = 0.1,0.2\n").find("g.ini:2"), std::string::npos);
+  EXPECT_NE(errorOf("garbage\n").find("g.ini:1"), std::string::npos);
+  EXPECT_NE(errorOf("[sample]\nn = 0\n").find("g.ini:2"), std::string::npos);
+  EXPECT_NE(errorOf("[sample]\nobstacle.radius = uniform(0.05, 0.03)\n").find("g.ini:2"), std::string::npos);
+  // A case that breaks a rule between fields names the case and its values.
+  const std::string bad_case = errorOf("strategy = relax\n[monitor]\nr_relax = 3, 5\nr_abort = 4\n");
+  EXPECT_NE(bad_case.find("case-0001 (monitor.r_relax = 5)"), std::string::npos) << bad_case;
+  EXPECT_NE(bad_case.find("monitor.r_abort"), std::string::npos) << bad_case;
+  // ... unless such cases are skipped.
+  EXPECT_EQ(parseGridText("[grid]\ninvalid = skip\n[monitor]\nr_relax = 3, 5\nr_abort = 4\n", "g.ini").cases.size(), 1u);
+}
+
+}  // namespace
+}  // namespace lwr
