@@ -70,4 +70,5 @@ target_link_libraries(lwr-bench-simbody PRIVATE lwr_simulator benchmark::benchma
 target_include_directories(lwr-bench-simbody PRIVATE ${PROJECT_SOURCE_DIR})
 lwr_gtest(test_model_error SOURCES experiments/sim/test_model_error.cpp LIBS lwr_runner)
 lwr_gtest(test_sensors SOURCES experiments/sim/test_sensors.cpp LIBS lwr_runner)
+lwr_gtest(test_saturation SOURCES experiments/sim/test_saturation.cpp LIBS lwr_runner)
 lwr_gtest(test_cvode_integrator SOURCES experiments/sim/test_cvode_integrator.cpp LIBS lwr_simulator)

@@ -3,6 +3,8 @@
 // r_CD > r_relax (hysteresis band optional), aborted latched.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <utility>
 #include <vector>
 
 #include "strategies/collision_monitor.h"
@@ -83,6 +85,55 @@ TEST(CollisionMonitor, RejectsThresholdsOutOfOrder) {
   MonitorThresholds t = paperThresholds(0, 0);
   t.r_low_Nm[3] = 0.0;
   EXPECT_THROW(CollisionMonitor{t}, std::invalid_argument);
+}
+
+// The rules at equality (docs/design.md, "The collision monitor"), after the
+// paper's r_relax < r_CD <= r_abort for the relaxed mode: every comparison is
+// strict, so a residual exactly on a threshold stays below it. Checked on the
+// threshold and one ulp either side.
+double below(double x) { return std::nextafter(x, 0.0); }
+double above(double x) { return std::nextafter(x, 1e300); }
+
+TEST(CollisionMonitorAtEquality, DetectionNeedsCDAboveOne) {
+  // Joint 4 has r_low = 1 N*m, so CD = |r_4| exactly.
+  CollisionMonitor at(paperThresholds(0, 0));
+  EXPECT_EQ(at.update(0, on(3, 1.0)), Mode::Tracking);
+  EXPECT_EQ(at.CD(), 1.0);
+  EXPECT_FALSE(at.detected()) << "CD = 1 exactly is not a detection (eq. 23)";
+  EXPECT_EQ(at.update(0, on(3, below(1.0))), Mode::Tracking);
+  EXPECT_FALSE(at.detected());
+  EXPECT_EQ(at.update(0, on(3, above(1.0))), Mode::Reacting);
+  EXPECT_TRUE(at.detected());
+}
+
+TEST(CollisionMonitorAtEquality, RelaxedOnlyAboveRRelax) {
+  for (const auto& [r, mode] : {std::pair{below(3.0), Mode::Reacting}, std::pair{3.0, Mode::Reacting},
+                                std::pair{above(3.0), Mode::Relaxed}}) {
+    CollisionMonitor m(paperThresholds(3, 4));
+    EXPECT_EQ(m.update(0, on(1, r)), mode) << "r_CD = " << r;
+  }
+}
+
+TEST(CollisionMonitorAtEquality, AbortedOnlyAboveRAbort) {
+  for (const auto& [r, mode] : {std::pair{below(4.0), Mode::Relaxed}, std::pair{4.0, Mode::Relaxed},
+                                std::pair{above(4.0), Mode::Aborted}}) {
+    CollisionMonitor m(paperThresholds(3, 4));
+    EXPECT_EQ(m.update(0, on(1, r)), mode) << "r_CD = " << r;
+  }
+  // Without relaxation the abort threshold is compared the same way.
+  CollisionMonitor m(paperThresholds(0, 4));
+  EXPECT_EQ(m.update(0, on(1, 4.0)), Mode::Reacting);
+  EXPECT_EQ(m.update(0, on(1, above(4.0))), Mode::Aborted);
+}
+
+TEST(CollisionMonitorAtEquality, HysteresisBandIsLeftAtItsLowerEdge) {
+  // r_relax = 3, band 0.5: relaxed while r_CD > 2.5, so exactly 2.5 leaves.
+  for (const auto& [r, mode] : {std::pair{above(2.5), Mode::Relaxed}, std::pair{2.5, Mode::Reacting},
+                                std::pair{below(2.5), Mode::Reacting}}) {
+    CollisionMonitor m(paperThresholds(3, 4, 0.5));
+    ASSERT_EQ(m.update(0, on(1, 3.5)), Mode::Relaxed);
+    EXPECT_EQ(m.update(1e-3, on(1, r)), mode) << "r_CD = " << r;
+  }
 }
 
 }  // namespace
