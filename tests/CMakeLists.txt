@@ -52,6 +52,8 @@ lwr_pytest(apps.read_results apps/test_read_results.py $<TARGET_FILE:lwr-sim> $<
 lwr_pytest(apps.read_results_m apps/test_read_results_m.py $<TARGET_FILE:lwr-sim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps.read_results_m PROPERTIES SKIP_RETURN_CODE 77)  # without Octave
 lwr_pytest(apps.lwr_batch apps/test_lwr_batch.py $<TARGET_FILE:lwr-batch>)
+# The example files of experiments/examples/ run, and the README shows them as they are.
+lwr_pytest(apps.examples apps/test_examples.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch> ${PROJECT_SOURCE_DIR})
 lwr_pytest(apps.lwr_batch_shards apps/test_lwr_batch_shards.py $<TARGET_FILE:lwr-batch>)
 # A real single-node Slurm cluster runs a sharded study (sbatch --array): exit 77,
 # reported as skipped with the reason, without slurm-wlm/munge, root or a daemon.

@@ -1,0 +1,81 @@
+#!/usr/bin/python3
+"""The example files of experiments/examples/ run as the README says, and the
+README shows them as they are: lwr-sim --scenario on the example scenario
+(its options reach the run's attributes), lwr-batch --grid on the example
+grid (the Cartesian product, first option slowest, in /summary)."""
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+import h5py
+
+sim, batch, root = sys.argv[1:4]
+examples = os.path.join(root, "experiments", "examples")
+failures = []
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what)
+    if not cond:
+        failures.append(what)
+
+
+def settings(path):
+    """The non-comment lines of an INI file, comments and blank lines dropped."""
+    out = []
+    for line in open(path, encoding="utf-8"):
+        line = line.split("#", 1)[0].rstrip()
+        if line:
+            out.append(line)
+    return out
+
+
+def readme_blocks():
+    text = open(os.path.join(root, "README.md"), encoding="utf-8").read()
+    return [settings_of(b) for b in re.findall(r"```ini\n(.*?)```", text, re.S)]
+
+
+def settings_of(text):
+    return [ln.split("#", 1)[0].rstrip() for ln in text.splitlines() if ln.split("#", 1)[0].strip()]
+
+
+scenario = os.path.join(examples, "stiff_sphere.ini")
+grid = os.path.join(examples, "stiffness_strategies.ini")
+blocks = readme_blocks()
+check(settings(scenario) in blocks, "README shows experiments/examples/stiff_sphere.ini as it is")
+check(settings(grid) in blocks, "README shows experiments/examples/stiffness_strategies.ini as it is")
+
+with tempfile.TemporaryDirectory() as tmp:
+    out = os.path.join(tmp, "stiff.h5")
+    r = subprocess.run([sim, "--scenario", scenario, "-o", out], capture_output=True, text=True, timeout=300)
+    check(r.returncode == 0, f"lwr-sim --scenario example exits 0 ({r.stderr.strip()[-300:]})")
+    if r.returncode == 0:
+        with h5py.File(out, "r") as f:
+            check(list(f["runs"].keys()) == ["stiff_sphere"], "one run, named by the file")
+            g = f["runs/stiff_sphere"]
+            a = g.attrs
+            check(a["strategy"] == "nullspace", "strategy from the file")
+            check(a["obstacle.stiffness"] == 3e4 and a["obstacle.radius"] == 0.05, "[obstacle] section applied")
+            check(a["monitor.r_relax"] == 0 and a["monitor.r_abort"] == 0, "[monitor] section applied")
+            check(a["status"] == "ok", "the run succeeds")
+            check(a["peak_contact_force_N"] > 0, "the arm hits the sphere")
+
+    out = os.path.join(tmp, "study.h5")
+    r = subprocess.run([batch, "--grid", grid, "-o", out, "--quiet"], capture_output=True, text=True, timeout=600)
+    check(r.returncode == 0, f"lwr-batch --grid example exits 0 ({r.stderr.strip()[-300:]})")
+    if r.returncode == 0:
+        with h5py.File(out, "r") as f:
+            s = f["summary"][:]
+            check(len(s) == 9, f"9 cases (got {len(s)})")
+            runs = [f["runs"][n] for n in f["runs"]]
+            strategies = [g.attrs["strategy"] for g in runs]
+            stiffness = [float(g.attrs["obstacle.stiffness"]) for g in runs]
+            check(strategies == ["none"] * 3 + ["nullspace"] * 3 + ["relax"] * 3, "strategy varies slowest")
+            check(stiffness == [3e3, 1e4, 3e4] * 3, "stiffness varies fastest")
+            check(all(g.attrs["monitor.r_relax"] == 3 for g in runs), "fixed override in every case")
+            check(all(g.attrs["status"] == "ok" for g in runs), "every case succeeds")
+
+print(f"{len(failures)} failure(s)")
+sys.exit(1 if failures else 0)
