@@ -17,16 +17,13 @@ import csv
 import math
 import os
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-from batch_analysis import decode  # noqa: E402  (same directory)
+from .io import decode
+from .style import plt, save
 
 
 def _str(v):
     return str(decode(v))
+
 
 REFERENCE_INTEGRATOR = "rk-merson"
 TARGET = 0.01  # 1 % peak-force accuracy
@@ -160,49 +157,50 @@ def write_table(table, rows, out, by_rhs=None):
     return [csv_path, md_path]
 
 
+def accuracy_panel(ax, rows, k, cost, first_row):
+    """One stiffness k, one cost axis: every integrator's error over its accuracy range."""
+    floor = 1e-9  # errors below are drawn at the floor (log axis)
+    for integ in ORDER:
+        pts = sorted((r for r in rows if r["stiffness"] == k and r["integrator"] == integ
+                      and not r["reference"] and math.isfinite(r["error"]) and math.isfinite(r[cost])),
+                     key=lambda r: -r["accuracy"])
+        if not pts:
+            continue
+        color, marker = STYLE.get(integ, ("k", "x"))
+        ax.plot([p[cost] for p in pts], [max(p["error"], floor) for p in pts], marker=marker, color=color,
+                label=integ, lw=1.2, ms=5)
+        failed = [r for r in rows if r["stiffness"] == k and r["integrator"] == integ and not r["ok"]]
+        if failed and first_row:
+            ax.annotate(f"{len(failed)} failed", xy=(0.02, 0.02 + 0.05 * ORDER.index(integ)),
+                        xycoords="axes fraction", color=color, fontsize=7)
+    ax.axhline(TARGET, color="0.4", ls="--", lw=0.8)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.grid(True, which="both", alpha=0.25)
+
+
 def integrator_figure(f, out, formats):
-    """Draws integrators_accuracy (error vs wall time and vs RHS evaluations) and writes the tables."""
+    """Draws integrators_accuracy (error vs time and vs RHS evaluations) and writes the tables;
+    returns the paths written."""
     rows = load_runs(f)
     refs = attach_errors(rows)
     if not refs:
         return []
     stiffnesses = sorted(refs)
     fig, axes = plt.subplots(2, len(stiffnesses), figsize=(4.0 * len(stiffnesses), 7.5), squeeze=False)
-    floor = 1e-9  # errors below are drawn at the floor (log axis)
     for col, k in enumerate(stiffnesses):
         for row, (cost, label) in enumerate([("time", time_label(rows)), ("rhs", "right-hand-side evaluations")]):
             ax = axes[row][col]
-            for integ in ORDER:
-                pts = sorted((r for r in rows if r["stiffness"] == k and r["integrator"] == integ
-                              and not r["reference"] and math.isfinite(r["error"]) and math.isfinite(r[cost])),
-                             key=lambda r: -r["accuracy"])
-                if not pts:
-                    continue
-                color, marker = STYLE.get(integ, ("k", "x"))
-                ax.plot([p[cost] for p in pts], [max(p["error"], floor) for p in pts], marker=marker, color=color,
-                        label=integ, lw=1.2, ms=5)
-                failed = [r for r in rows if r["stiffness"] == k and r["integrator"] == integ and not r["ok"]]
-                if failed and row == 0:
-                    ax.annotate(f"{len(failed)} failed", xy=(0.02, 0.02 + 0.05 * ORDER.index(integ)),
-                                xycoords="axes fraction", color=color, fontsize=7)
-            ax.axhline(TARGET, color="0.4", ls="--", lw=0.8)
-            ax.set_xscale("log")
-            ax.set_yscale("log")
+            accuracy_panel(ax, rows, k, cost, row == 0)
             ax.set_xlabel(label)
             if col == 0:
                 ax.set_ylabel("relative peak-force error")
             if row == 0:
                 ax.set_title(f"k = {k:.0e} N/m (reference {refs[k]['peak']:.1f} N)", fontsize=10)
-            ax.grid(True, which="both", alpha=0.25)
     axes[0][0].legend(fontsize=8, loc="upper right")
     fig.suptitle("Paper's test 1: peak contact force error against cost, per contact stiffness "
                  f"(reference: {REFERENCE_INTEGRATOR} at its tightest accuracy; dashed: 1 %)", fontsize=10)
-    fig.tight_layout(rect=(0, 0, 1, 0.96))
-    written = []
-    for fmt in formats:
-        path = os.path.join(out, f"integrators_accuracy.{fmt}")
-        fig.savefig(path, dpi=120)
-        written.append(path)
-    plt.close(fig)
+    save(fig, out, "integrators_accuracy", formats, rect=(0, 0, 1, 0.96))
+    written = [os.path.join(out, f"integrators_accuracy.{fmt}") for fmt in formats]
     written += write_table(fastest_table(rows, refs), rows, out, fastest_table(rows, refs, cost="rhs"))
     return written

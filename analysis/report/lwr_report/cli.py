@@ -1,0 +1,171 @@
+"""lwr-report: figures and tables from an lwr-sim / lwr-batch HDF5 file.
+
+For every run: position error, orientation error, residuals with the
+thresholds drawn, control torques, and contact force with the contact link
+(the paper's Figs. 2-12), as PNG and PDF; one figure comparing the runs; a
+scene figure like the paper's Fig. 1 (the arm's capsules and the sphere at
+t = 0, at first contact and at peak force); and the summary as CSV
+(summary.csv: every /summary column, floats as repr, NaN as nan).
+Units: SI in the file; mm, degrees and N*m on the axes. Joints and links 1..7.
+
+Batch files (written by lwr-batch, or more than 20 runs) also get analysis
+figures: the trade-off of peak contact force against max position error
+(Pareto front, pareto_front.csv), heat maps of metrics over two varied
+parameters, histograms of Monte-Carlo samples (grids with a [sample]
+section), and for detection studies (/summary column monitor.r_low_scale) an
+ROC-style figure (detection_roc.csv). Per-run figures are drawn for at most
+20 runs unless --run-figures all (or --runs). What a batch varies is read
+from the file's root attributes varied_options, sampled_options,
+parameter_columns and parameter_units, mode names from the attribute names
+of each run's mode dataset (docs/schema.md); a file without them is refused.
+
+Usage: lwr-report FILE.h5 [--out DIR] [--runs test1,test2] [--formats png,pdf]
+       [--run-figures auto|all|none] [--analysis auto|on|off]
+       [--heatmap METRIC:PARAM_X:PARAM_Y]... [--histograms auto|on|off]
+       [--histogram-metrics m1,m2] [--roc-x auto|count|fraction]
+Exit codes: 0 success, 2 bad input (missing or unreadable file, unknown run,
+unknown metric or parameter, a file without the attributes above).
+"""
+import argparse
+import os
+import sys
+
+from . import batch_figures, detection_figures, integrator_figures
+from .io import BatchData, ReportInputError, is_batch, open_file, run_names, write_summary_csv
+from .kinematics import DEFAULT_MODEL, Arm
+from .run_figures import RunSeries, comparison_figure, run_figures
+
+MAX_AUTO_RUN_FIGURES = 20
+FORMATS = ("png", "pdf", "svg")
+
+
+def parse_args(argv):
+    ap = argparse.ArgumentParser(prog="lwr-report", description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter,
+                                 epilog=__doc__.split("\n\n", 1)[1])
+    ap.add_argument("file", help="HDF5 file written by lwr-sim or lwr-batch")
+    ap.add_argument("--out", default=None, help="output directory (default: FILE without .h5, plus _figures)")
+    ap.add_argument("--runs", default=None, help="comma-separated run names for the per-run figures (default: all)")
+    ap.add_argument("--formats", default="png,pdf", help="figure formats (default png,pdf)")
+    ap.add_argument("--model", default=DEFAULT_MODEL, help="model file for the scene figure (default: the shipped one)")
+    ap.add_argument("--run-figures", default="auto", choices=["auto", "all", "none"],
+                    help=f"per-run figures: auto = when at most {MAX_AUTO_RUN_FIGURES} runs are selected "
+                         "(or --runs is given), all, none")
+    ap.add_argument("--analysis", default="auto", choices=["auto", "on", "off"],
+                    help="batch analysis figures (trade-off, heat maps, histograms, ROC): auto = for batch files")
+    ap.add_argument("--heatmap", action="append", default=[], metavar="METRIC:PARAM_X:PARAM_Y",
+                    help="heat map of a /summary metric over two varied parameters (repeatable; "
+                         "replaces the default heat maps)")
+    ap.add_argument("--histograms", default="auto", choices=["auto", "on", "off"],
+                    help="histograms of metrics: auto = when the grid has a [sample] section "
+                         "(or, for a file not written by lwr-batch, at least 20 runs)")
+    ap.add_argument("--roc-x", default="auto", choices=["auto", "count", "fraction"],
+                    help="false-alarm axis of the ROC figure: count = false alarms per run (false_alarm_count), "
+                         "fraction = false_alarm_tick_fraction; auto = fraction when the file has it "
+                         "(monotone in the thresholds)")
+    ap.add_argument("--histogram-metrics", default=None, help="comma-separated /summary metrics for the histograms")
+    return ap.parse_args(argv)
+
+
+def selected_runs(f, args):
+    names = run_names(f)
+    if args.runs:
+        wanted = args.runs.split(",")
+        for w in wanted:
+            if w not in names:
+                raise ReportInputError(f"--runs: no run '{w}' in {args.file}; allowed: {', '.join(names)}")
+        names = wanted
+    return names
+
+
+def selected_formats(args):
+    formats = [x for x in args.formats.split(",") if x]
+    for fmt in formats:
+        if fmt not in FORMATS:
+            raise ReportInputError(f"--formats: '{fmt}' is not allowed; allowed: {', '.join(FORMATS)}")
+    return formats
+
+
+class AnalysisPlan:
+    """What the batch analysis draws, checked before anything is written."""
+
+    def __init__(self, f, args):
+        self.on = args.analysis == "on" or (args.analysis == "auto" and (is_batch(f) or bool(args.heatmap)))
+        self.data = BatchData(f, args.file) if (self.on or args.heatmap or args.histogram_metrics) else None
+        self.heatmaps = []
+        for spec in args.heatmap:
+            try:
+                self.heatmaps.append(batch_figures.check_heatmap(self.data, spec))
+            except ValueError as e:
+                raise ReportInputError(str(e)) from None
+        self.hist_metrics = batch_figures.HISTOGRAM_METRICS
+        if args.histogram_metrics:
+            self.hist_metrics = [m for m in args.histogram_metrics.split(",") if m]
+            allowed = self.data.metric_columns
+            for m in self.hist_metrics:
+                if m not in allowed:
+                    raise ReportInputError(f"--histogram-metrics: no metric '{m}' in /summary; "
+                                           f"allowed: {', '.join(allowed)}")
+
+    def draw(self, f, args, out, formats):
+        data = self.data
+        written = batch_figures.tradeoff_figure(data, out, formats)
+        for metric, px, py in (self.heatmaps or batch_figures.default_heatmaps(data)):
+            written += batch_figures.heatmap_figure(data, metric, px, py, out, formats)
+        if args.histograms == "on" or (args.histograms == "auto" and batch_figures.histograms_wanted(data)):
+            written += batch_figures.histogram_figure(data, self.hist_metrics, out, formats)
+        written += detection_figures.roc_figure(data, out, formats, args.roc_x)
+        if integrator_figures.is_integrator_study(f):
+            written += integrator_figures.integrator_figure(f, out, formats)
+        return written
+
+
+def runs_to_draw(f, args, names):
+    """The runs (RunSeries) whose figures are drawn; reading them checks their mode names
+    before anything is written."""
+    runs = [(n, f["runs"][n]) for n in names]
+    with_series = [(n, g) for n, g in runs if "t" in g and g["t"].shape[0] > 0]
+    wanted = args.run_figures == "all" or (args.run_figures == "auto" and (
+        args.runs is not None or len(runs) <= MAX_AUTO_RUN_FIGURES))
+    if with_series and not wanted and args.run_figures == "auto":
+        print(f"lwr-report: {len(runs)} runs: no per-run figures (--run-figures all or --runs to draw them)")
+    return [RunSeries(args.file, n, g) for n, g in with_series] if wanted else []
+
+
+def draw_runs(series, args, out, formats):
+    """The per-run figures and, for several runs, the comparison."""
+    if not series:
+        return
+    arm = Arm(args.model)
+    for s in series:
+        run_figures(s, arm, out, formats)
+    if len(series) > 1:
+        comparison_figure([(s.name, s.g) for s in series], out, formats)
+
+
+def report(args):
+    f = open_file(args.file)
+    names = selected_runs(f, args)
+    formats = selected_formats(args)
+    plan = AnalysisPlan(f, args)
+    series = runs_to_draw(f, args, names)
+    out = args.out or (os.path.splitext(args.file)[0] + "_figures")
+    os.makedirs(out, exist_ok=True)
+    draw_runs(series, args, out, formats)
+    written = plan.draw(f, args, out, formats) if plan.on else []
+    has_csv = write_summary_csv(f, out)
+    print(f"lwr-report: wrote figures for {len(series)} run(s)"
+          + (f", {len(written)} analysis figure(s)" if plan.on else "")
+          + (", summary.csv" if has_csv else "") + f" to {out}")
+    for w in written:
+        print(f"  {w}")
+
+
+def main(argv=None):
+    args = parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        report(args)
+    except ReportInputError as e:
+        print(f"lwr-report: {e}", file=sys.stderr)
+        return 2
+    return 0
