@@ -3,46 +3,32 @@
 strategy) gets every figure, the trade-off with its Pareto front, the heat maps
 asked for and summary.csv, which reads back equal to /summary bit for bit;
 --heatmap rejects unknown metrics and parameters with exit 2; synthetic files
-written here with h5py (same layout as lwr-batch's, docs/schema.md) give the
-ROC figure of a detection study with the right points, the default heat maps
-and the Monte-Carlo histograms.
+(synthetic.py: lwr-batch's layout, docs/schema.md, with the root attributes
+that say what the grid varies and samples) give the ROC figure of a detection
+study with the right points, the default heat maps and the Monte-Carlo
+histograms; a real detection batch gives the ROC's two curves.
 
 Usage: test_lwr_report_batch.py LWR-BATCH LWR-REPORT"""
 import csv
 import math
 import os
-import subprocess
 import sys
-import tempfile
 
 import h5py
 import numpy as np
 
-batch, report = sys.argv[1], sys.argv[2]
-failures = []
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from synthetic import write_batch  # noqa: E402 (this script's folder is on sys.path)
+from testlib import SHORT, check, figure_written, finish, run, temp_dir, write  # noqa: E402
 
-SHORT = """[trajectory]
-duration = 0.3
-rest_before = 0.05
-rest_after = 0.05
-length = 0.4
-"""
+batch, report = sys.argv[1], sys.argv[2]
+
 GRID = "strategy = relax, reflex\n" + SHORT + "[obstacle]\nstiffness = 1e4, 2e4\n"
 RUN_FIGURES = ("position_error", "orientation_error", "residuals", "torques", "contact_force", "scene")
 
 
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-
-
 def run_report(*args):
-    return subprocess.run([report, *args], capture_output=True, text=True)
-
-
-def figure_written(out, name, formats=("png", "pdf")):
-    return all(os.path.isfile(os.path.join(out, f"{name}.{ext}")) and os.path.getsize(os.path.join(out, f"{name}.{ext}")) > 3000
-               for ext in formats)
+    return run(report, *args)
 
 
 def same(a, b):
@@ -54,6 +40,8 @@ def same(a, b):
 
 
 def check_csv_round_trip(h5, csv_path, what):
+    if not check(os.path.isfile(csv_path), f"{what}: {csv_path} written"):
+        return
     with open(csv_path, newline="", encoding="utf-8") as fh:
         rows = list(csv.reader(fh))
     with h5py.File(h5, "r") as f:
@@ -68,6 +56,14 @@ def check_csv_round_trip(h5, csv_path, what):
             check(cell.lower() != "nan" or cell == "nan", f"{what}: NaN written as 'nan' ({cell})")
 
 
+def read_csv(path, what):
+    """The rows of a CSV the report wrote, as dicts ([] and a failure when it is missing)."""
+    if not check(os.path.isfile(path), f"{what}: {path} written"):
+        return []
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
 def pareto(points):
     """Brute force: indices not dominated when minimising both coordinates."""
     out = []
@@ -77,43 +73,11 @@ def pareto(points):
     return out
 
 
-def write_synthetic(path, params, rows, grid_text, run_attrs=None):
-    """A batch-like file: root attributes, /runs/<name> attributes only, /summary.
-    params: names of the parameter columns; rows: dicts with name, status, parameters and metrics."""
-    metrics = [k for k in rows[0] if k not in params and k not in ("name", "status")]
-    string = h5py.string_dtype("utf-8")
-    dt = np.dtype([("name", "S64")] + [(p, "<f8") for p in params] + [("status", "S64")] + [(m, "<f8") for m in metrics])
-    table = np.zeros(len(rows), dtype=dt)
-    with h5py.File(path, "w") as f:
-        for k, v in (("software_version", "0.1.0"), ("git_commit", "test"), ("created_utc", "2026-01-01T00:00:00Z"),
-                     ("command_line", "synthetic"), ("schema_version", "1"), ("grid_file", grid_text),
-                     ("batch_cases", str(len(rows))), ("batch_assembled", str(len(rows)))):
-            f.attrs.create(k, v, dtype=string)
-        runs = f.create_group("runs")
-        for i, r in enumerate(rows):
-            g = runs.create_group(r["name"])
-            for k, v in (run_attrs(r) if run_attrs else {}).items():
-                g.attrs.create(k, v, dtype=string) if isinstance(v, str) else g.attrs.create(k, v)
-            for p in params:
-                g.attrs[p] = r[p]
-            g.attrs.create("status", r["status"], dtype=string)
-            for m in metrics:
-                g.attrs[m] = r[m]
-            table[i]["name"] = r["name"].encode()
-            table[i]["status"] = r["status"].encode()
-            for k in params + metrics:
-                table[i][k] = r[k]
-        f.create_dataset("summary", data=table)
-        f.create_group("timing")
-
-
-with tempfile.TemporaryDirectory() as tmp:
+with temp_dir() as tmp:
     # ---------------------------------------------------------------- a real small batch
-    grid = os.path.join(tmp, "grid.ini")
-    with open(grid, "w") as fh:
-        fh.write(GRID)
+    grid = write(os.path.join(tmp, "grid.ini"), GRID)
     h5 = os.path.join(tmp, "small.h5")
-    r = subprocess.run([batch, "--grid", grid, "-o", h5, "--quiet"], capture_output=True, text=True, cwd=tmp)
+    r = run(batch, "--grid", grid, "-o", h5, "--quiet", cwd=tmp)
     check(r.returncode == 0, f"lwr-batch ran ({r.returncode}: {r.stderr})")
     out = os.path.join(tmp, "figs")
     hm = "peak_contact_force_N:obstacle.stiffness:strategy"
@@ -134,8 +98,7 @@ with tempfile.TemporaryDirectory() as tmp:
         strategies = [f["runs"][n.decode()].attrs["strategy"] for n in s["name"]]
     pts = list(zip(s["max_position_error_m"], s["peak_contact_force_N"]))
     expected = sorted(s["name"][i].decode() for i in pareto(pts))
-    with open(os.path.join(out, "pareto_front.csv")) as fh:
-        front = list(csv.DictReader(fh))
+    front = read_csv(os.path.join(out, "pareto_front.csv"), "2x2 batch")
     check(sorted(row["name"] for row in front) == expected, f"Pareto front {[r['name'] for r in front]} vs {expected}")
     check(all(row["strategy"] == strategies[[n.decode() for n in s["name"]].index(row["name"])] for row in front),
           "Pareto table names each case's strategy (a run attribute)")
@@ -178,8 +141,9 @@ with tempfile.TemporaryDirectory() as tmp:
     rows[5]["status"] = 'failed: state not finite, "NaN" at t = 0.1'  # excluded everywhere
     roc_h5 = os.path.join(tmp, "detection.h5")
     grid_text = ("strategy = none\n[monitor]\nr_low_scale = 0.5, 1, 2\n[sensors]\ntau_noise = 0, 0.5\nseed = 1, 2\n")
-    write_synthetic(roc_h5, ["monitor.r_low_scale", "sensors.tau_noise", "sensors.seed"], rows, grid_text,
-                    run_attrs=lambda r: {"strategy": "none", "monitor.r_low": np.array([2, 2, 1, 1, 1, 0.4, 0.4])})
+    write_batch(roc_h5, ["monitor.r_low_scale", "sensors.tau_noise", "sensors.seed"], rows, grid_text,
+                run_attrs=lambda r: {"strategy": "none", "monitor.r_low": np.array([2, 2, 1, 1, 1, 0.4, 0.4])},
+                units={"sensors.tau_noise": "N*m"})
     out3 = os.path.join(tmp, "roc")
     r = run_report(roc_h5, "--out", out3)
     check(r.returncode == 0, f"lwr-report on the synthetic detection study exits 0 ({r.stderr})")
@@ -188,8 +152,7 @@ with tempfile.TemporaryDirectory() as tmp:
     check(figure_written(out3, "heatmap_peak_contact_force_N__monitor.r_low_scale__sensors.tau_noise"),
           f"default heat map over the first two numeric parameters ({os.listdir(out3) if os.path.isdir(out3) else []})")
     check_csv_round_trip(roc_h5, os.path.join(out3, "summary.csv"), "synthetic (NaN, failed status with quotes)")
-    with open(os.path.join(out3, "detection_roc.csv")) as fh:
-        roc = list(csv.DictReader(fh))
+    roc = read_csv(os.path.join(out3, "detection_roc.csv"), "synthetic detection study")
     check(len(roc) == len(scales) * len(noises), f"one ROC point per (noise, scale): {len(roc)}")
     check(roc and "contact_detection_delay_s_ms_mean" in roc[0], "ROC uses contact_detection_delay_s when present")
     for p in roc:
@@ -207,8 +170,7 @@ with tempfile.TemporaryDirectory() as tmp:
         check(math.isclose(float(p["detected_fraction"]), len(d) / len(sel)), f"ROC detected fraction {p}")
     check({p["curve"] for p in roc} == {"sensors.tau_noise = 0 N*m", "sensors.tau_noise = 0.5 N*m"},
           f"curves = noise levels (seed averaged, not a family): {sorted({p['curve'] for p in roc})}")
-    with open(os.path.join(out3, "pareto_front.csv")) as fh:
-        front = sorted(row["name"] for row in csv.DictReader(fh))
+    front = sorted(row["name"] for row in read_csv(os.path.join(out3, "pareto_front.csv"), "synthetic study"))
     ok_rows = [x for x in rows if x["status"] == "ok"]
     expected = sorted(ok_rows[i]["name"] for i in pareto([(x["max_position_error_m"], x["peak_contact_force_N"]) for x in ok_rows]))
     check(front == expected, f"synthetic Pareto front {front} vs {expected} (failed case excluded)")
@@ -217,25 +179,22 @@ with tempfile.TemporaryDirectory() as tmp:
     check(r.returncode == 0 and os.path.isfile(os.path.join(tmp, "roc_count", "detection_roc.png")), f"--roc-x count ({r.stderr})")
 
     # ------------------------------ a real small detection batch (threshold scale x torque noise)
-    det_grid = os.path.join(tmp, "detection.ini")
-    with open(det_grid, "w") as fh:
-        fh.write("strategy = none\n" + SHORT + "[monitor]\nr_low_scale = 0.5, 1, 2\n[sensors]\ntau_noise = 0, 1\n")
+    det_grid = write(os.path.join(tmp, "detection.ini"),
+                     "strategy = none\n" + SHORT + "[monitor]\nr_low_scale = 0.5, 1, 2\n[sensors]\ntau_noise = 0, 1\n")
     det_h5 = os.path.join(tmp, "det_real.h5")
-    r = subprocess.run([batch, "--grid", det_grid, "-o", det_h5, "--quiet", "--save", "summary"], capture_output=True,
-                       text=True, cwd=tmp)
+    r = run(batch, "--grid", det_grid, "-o", det_h5, "--quiet", "--save", "summary", cwd=tmp)
     check(r.returncode == 0, f"lwr-batch detection grid ran ({r.returncode}: {r.stderr})")
     out5 = os.path.join(tmp, "det_real")
     r = run_report(det_h5, "--out", out5)
     check(r.returncode == 0, f"lwr-report on a real detection batch exits 0 ({r.stderr})")
     check(figure_written(out5, "detection_roc"), "detection_roc.png/.pdf of the real batch")
-    with open(os.path.join(out5, "detection_roc.csv")) as fh:
-        roc = list(csv.DictReader(fh))
+    roc = read_csv(os.path.join(out5, "detection_roc.csv"), "real detection batch")
     check(len(roc) == 6 and {p["curve"] for p in roc} == {"sensors.tau_noise = 0 N*m", "sensors.tau_noise = 1 N*m"},
           f"real batch: 2 curves x 3 scales ({[(p['curve'], p['monitor.r_low_scale']) for p in roc]})")
     quiet = [p for p in roc if p["curve"] == "sensors.tau_noise = 0 N*m"]
     delays = [float(p[[k for k in p if k.endswith("_ms_mean")][0]]) for p in quiet]
     check(all(float(p["false_alarms_per_run"]) == 0 for p in quiet), f"no false alarms without noise: {quiet}")
-    check(all(np.isfinite(delays)) and delays == sorted(delays) and delays[0] < delays[-1],
+    check(len(delays) > 1 and all(np.isfinite(delays)) and delays == sorted(delays) and delays[0] < delays[-1],
           f"without noise the delay grows with the threshold scale: {delays}")
 
     # ---------------------------------------- synthetic Monte-Carlo file: histograms
@@ -245,8 +204,9 @@ with tempfile.TemporaryDirectory() as tmp:
                 "detection_delay_s": float(rng.uniform(0.002, 0.006)) if i % 7 else math.nan}
                for i in range(40)]
     mc_h5 = os.path.join(tmp, "mc.h5")
-    write_synthetic(mc_h5, ["obstacle.stiffness"], mc_rows, "[sample]\nn = 40\nseed = 1\nobstacle.stiffness = uniform(5e3, 3e4)\n",
-                    run_attrs=lambda r: {"strategy": "relax"})
+    write_batch(mc_h5, ["obstacle.stiffness"], mc_rows, "[sample]\nn = 40\nseed = 1\nobstacle.stiffness = uniform(5e3, 3e4)\n",
+                run_attrs=lambda r: {"strategy": "relax"}, varied=[], sampled=["obstacle.stiffness"],
+                units={"obstacle.stiffness": "N/m^n"})
     out4 = os.path.join(tmp, "mc")
     r = run_report(mc_h5, "--out", out4)
     check(r.returncode == 0, f"lwr-report on the Monte-Carlo file exits 0 ({r.stderr})")
@@ -254,7 +214,4 @@ with tempfile.TemporaryDirectory() as tmp:
     r = run_report(mc_h5, "--out", os.path.join(tmp, "mc2"), "--histograms", "off")
     check(r.returncode == 0 and not os.path.exists(os.path.join(tmp, "mc2", "histograms.png")), "--histograms off")
 
-if failures:
-    print("\n".join("FAIL: " + f for f in failures))
-    sys.exit(1)
-print("lwr-report batch: all checks passed")
+finish("lwr-report batch: all checks passed")
