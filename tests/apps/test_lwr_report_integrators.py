@@ -9,42 +9,25 @@ every case reports its steps and right-hand sides.
 Usage: test_lwr_report_integrators.py LWR-BATCH LWR-REPORT"""
 import csv
 import os
-import subprocess
 import sys
-import tempfile
 
 import h5py
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from testlib import SHORT, check, finish, run, temp_dir, write  # noqa: E402 (this script's folder is on sys.path)
+
 batch, report = sys.argv[1], sys.argv[2]
-failures = []
 
-GRID = """integrator = rk-merson, cvode
-[trajectory]
-duration = 0.3
-rest_before = 0.05
-rest_after = 0.05
-length = 0.4
-[obstacle]
-stiffness = 1e4, 1e6
-[integrator]
-accuracy = 1e-3, 1e-6, 1e-9
-"""
+GRID = ("integrator = rk-merson, cvode\n" + SHORT + "[obstacle]\nstiffness = 1e4, 1e6\n"
+        "[integrator]\naccuracy = 1e-3, 1e-6, 1e-9\n")
 
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-
-
-with tempfile.TemporaryDirectory() as tmp:
-    grid = os.path.join(tmp, "integrators.ini")
-    with open(grid, "w") as fh:
-        fh.write(GRID)
+with temp_dir() as tmp:
+    grid = write(os.path.join(tmp, "integrators.ini"), GRID)
     h5 = os.path.join(tmp, "integ.h5")
-    p = subprocess.run([batch, "--grid", grid, "-o", h5, "-q", "--jobs", "2"], capture_output=True, text=True)
+    p = run(batch, "--grid", grid, "-o", h5, "-q", "--jobs", "2")
     check(p.returncode == 0, f"lwr-batch exit {p.returncode}: {p.stderr}")
     out = os.path.join(tmp, "fig")
-    p = subprocess.run([report, h5, "--out", out, "--formats", "png"], capture_output=True, text=True)
+    p = run(report, h5, "--out", out, "--formats", "png")
     check(p.returncode == 0, f"lwr-report exit {p.returncode}: {p.stderr}")
     png = os.path.join(out, "integrators_accuracy.png")
     check(os.path.isfile(png) and os.path.getsize(png) > 5000, "integrators_accuracy.png written")
@@ -79,7 +62,4 @@ with tempfile.TemporaryDirectory() as tmp:
     md = os.path.join(out, "integrators_table.md")
     check(os.path.isfile(md) and "fastest to 1 %" in open(md).read(), "integrators_table.md written")
 
-if failures:
-    print("FAILED:\n  " + "\n  ".join(failures))
-    sys.exit(1)
-print("integrator study report: figure and tables agree with the file")
+finish("integrator study report: figure and tables agree with the file")
