@@ -2,7 +2,7 @@ function read_results(file, run)
 % READ_RESULTS  Read an lwr-sim / lwr-batch result file (docs/schema.md).
 %
 %   read_results('results.h5')           % provenance, runs, first run, summary
-%   read_results('results.h5', 'test2')  % load that run's time series
+%   read_results('results.h5', 'test2')  % load that run's time series and modes
 %
 % Uses only h5info, h5read and h5readatt (MATLAB R2011a or later; in
 % Octave these functions must be available, core Octave 7 lacks them).
@@ -53,6 +53,7 @@ function read_results(file, run)
     fprintf('  max |r_j| (N*m), joints 1..7: %s\n', sprintf('%.3f ', max(abs(r), [], 1)));
     fprintf('  peak |contact_force_total| = %.3f N at t = %.3f s\n', Fmax, t(k));
     fprintf('  attribute peak_contact_force_N = %.17g\n', h5readatt(file, g, 'peak_contact_force_N'));
+    print_modes(file, [g '/mode'], t);
   end
 
   % --- the summary: its fields from h5info; the varied parameters are the
@@ -82,6 +83,36 @@ function read_results(file, run)
     end
     fprintf('  %s  %s  %s\n', names{i}, attr(file, g, 'status'), sprintf('%.6g  ', values));
   end
+end
+
+function print_modes(file, dataset, t)
+  % The collision monitor's mode over time. The names of the values are the
+  % dataset's attribute 'names': names{v + 1} is the name of mode value v.
+  mode = double(h5read(file, dataset));              % N x 1, int32 values
+  names = {};
+  info = h5info(file, dataset);
+  if ~isempty(info.Attributes) && any(strcmp({info.Attributes.Name}, 'names'))
+    names = h5readatt(file, dataset, 'names');       % variable-length strings: a cell array
+    if ~iscell(names)
+      names = cellstr(names);
+    end
+    names = cellfun(@deblank, names(:).', 'UniformOutput', false);
+    fprintf('  mode names: %s\n', strjoin(names, ', '));
+  else
+    fprintf(2, '  mode names: none (a file written before the mode dataset had the attribute names)\n');
+  end
+  starts = [1; find(diff(mode(:)) ~= 0) + 1];
+  parts = cell(1, numel(starts));
+  for i = 1:numel(starts)
+    v = mode(starts(i));
+    if v >= 0 && v < numel(names)
+      label = names{v + 1};
+    else
+      label = sprintf('%d', v);
+    end
+    parts{i} = sprintf('%.3f s %s', t(starts(i)), label);
+  end
+  fprintf('  mode changes: %s\n', strjoin(parts, ', '));
 end
 
 function v = attr(file, location, name)

@@ -4,8 +4,9 @@
     read_results.py FILE.h5 [RUN] [--plot OUT.png]
 
 Prints the file's provenance, its runs, one run's time series (t, r,
-contact_force_total: the first run with time series unless RUN is given) and
-the /summary table. The layout is docs/schema.md: SI units, joints and links
+contact_force_total and the mode, with the names of the mode values from the
+mode dataset's attribute names: the first run with time series unless RUN is
+given) and the /summary table. The layout is docs/schema.md: SI units, joints and links
 1..7, one row per controller tick, /summary one row per run.
 """
 import argparse
@@ -23,6 +24,21 @@ SHOWN = ["peak_contact_force_N", "max_position_error_m", "max_orientation_error_
 def text(v):
     """Strings in tables are fixed-length bytes; attributes are str already."""
     return v.decode("utf-8") if isinstance(v, bytes) else str(v)
+
+
+def print_modes(ds, t):
+    """The collision monitor's mode over time; the names of the values are the
+    dataset's attribute names (names[v] = the name of value v)."""
+    mode = ds[:]                                       # [N] int32, tick k
+    if "names" in ds.attrs:
+        names = [text(n) for n in ds.attrs["names"]]
+        print("  mode names: " + ", ".join(names))
+    else:
+        names = []
+        print("  mode names: none (a file written before the mode dataset had the attribute names)", file=sys.stderr)
+    starts = [0] + [k for k in range(1, mode.size) if mode[k] != mode[k - 1]]
+    label = [names[v] if 0 <= v < len(names) else str(v) for v in mode[starts]]
+    print("  mode changes: " + ", ".join(f"{t[k]:.3f} s {name}" for k, name in zip(starts, label)))
 
 
 def main():
@@ -70,6 +86,7 @@ def main():
             print("  max |r_j| (N*m), joints 1..7: " + " ".join(f"{v:.3f}" for v in np.abs(r).max(axis=0)))
             print(f"  peak |contact_force_total| = {Fn[k]:.3f} N at t = {t[k]:.3f} s")
             print(f"  attribute peak_contact_force_N = {g.attrs['peak_contact_force_N']!r}")
+            print_modes(g["mode"], t)
             if args.plot:
                 import matplotlib
                 matplotlib.use("Agg")
@@ -88,7 +105,10 @@ def main():
         # --- the summary table (compound dataset, one row per run)
         s = f["summary"][:]
         fields = list(s.dtype.names)
-        params = fields[fields.index("name") + 1:fields.index("status")]   # the varied parameters
+        if "parameter_columns" in f.attrs:   # lwr-batch files say which columns are run parameters
+            params = [text(c) for c in f.attrs["parameter_columns"]]
+        else:                                # lwr-sim: the columns between name and status (none)
+            params = fields[fields.index("name") + 1:fields.index("status")]
         shown = params + [m for m in SHOWN if m in fields]
         print(f"summary: {len(s)} rows, {len(fields)} fields; parameters: {', '.join(params) or 'none'}")
         print("  " + "  ".join(["name", "status"] + shown))

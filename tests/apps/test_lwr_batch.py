@@ -7,43 +7,27 @@ import os
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 
 import h5py
 import numpy as np
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from h5compare import differences  # noqa: E402 (this script's folder is on sys.path)
+from testlib import SHORT, check, differences, finish, run as run_program, temp_dir, write  # noqa: E402
 
 exe = sys.argv[1]
-failures = []
 
-# Short runs (0.4 s of simulated time) keep the whole test well under a minute.
-SHORT = """[trajectory]
-duration = 0.3
-rest_before = 0.05
-rest_after = 0.05
-length = 0.4
-"""
 GRID = SHORT + "[obstacle]\nstiffness = 1e4, 2e4\nradius = 0.03:0.01:0.05\n"
 # 24 cases for the kill test: long enough to be interrupted part-way.
 LONG_GRID = SHORT + "[obstacle]\nstiffness = 1e4, 1.5e4, 2e4, 2.5e4\nradius = linspace(0.03, 0.05, 6)\n"
 
 
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-
-
 def run(*args, cwd):
-    return subprocess.run([exe, *args], capture_output=True, text=True, cwd=cwd)
+    return run_program(exe, *args, cwd=cwd)
 
 
-with tempfile.TemporaryDirectory() as tmp:
-    grid = os.path.join(tmp, "grid.ini")
-    with open(grid, "w") as fh:
-        fh.write(GRID)
+with temp_dir() as tmp:
+    grid = write(os.path.join(tmp, "grid.ini"), GRID)
 
     # --dry-run: the count and the first cases, nothing written.
     r = run("--dry-run", "--grid", grid, cwd=tmp)
@@ -89,8 +73,7 @@ with tempfile.TemporaryDirectory() as tmp:
                          ("[obstacle]\nstifness = 1\n", "bad.ini:2: unknown option"),
                          ("[obstacle]\nradius = linspace(0.1, 0.2, 0)\n", "bad.ini:2"),
                          ("strategy = relax\n[monitor]\nr_relax = 3, 5\nr_abort = 4\n", "case-0001")]:
-        with open(bad, "w") as fh:
-            fh.write(text)
+        write(bad, text)
         r = run("--grid", bad, "-o", os.path.join(tmp, "bad.h5"), cwd=tmp)
         check(r.returncode == 2 and expect in r.stderr, f"bad grid {text!r}: {r.returncode} {r.stderr}")
     check(not os.path.exists(os.path.join(tmp, "bad.h5")), "no file for a bad grid")
@@ -99,8 +82,7 @@ with tempfile.TemporaryDirectory() as tmp:
 
     # A failing case is recorded and the batch goes on: exit 1, parts kept.
     failing = os.path.join(tmp, "failing.ini")
-    with open(failing, "w") as fh:
-        fh.write(SHORT + "[control]\nKd = 20, 5000\nsaturation = false\n")
+    write(failing, SHORT + "[control]\nKd = 20, 5000\nsaturation = false\n")
     ff = os.path.join(tmp, "failing.h5")
     r = run("--grid", failing, "-o", ff, cwd=tmp)
     check(r.returncode == 1, f"a failed case exits 1 (got {r.returncode}: {r.stderr})")
@@ -111,8 +93,7 @@ with tempfile.TemporaryDirectory() as tmp:
 
     # Kill part-way (SIGKILL), resume, compare with an uninterrupted run.
     long_grid = os.path.join(tmp, "long.ini")
-    with open(long_grid, "w") as fh:
-        fh.write(LONG_GRID)
+    write(long_grid, LONG_GRID)
     ref = os.path.join(tmp, "ref.h5")
     r = run("--grid", long_grid, "-o", ref, cwd=tmp)
     check(r.returncode == 0, f"reference batch: {r.stderr}")
@@ -149,7 +130,7 @@ with tempfile.TemporaryDirectory() as tmp:
 
     # A parts directory is refused without --resume, and for another grid.
     out = os.path.join(tmp, "other.h5")
-    subprocess.run([exe, "--grid", grid, "-o", out, "--keep-parts"], capture_output=True, cwd=tmp)
+    run("--grid", grid, "-o", out, "--keep-parts", cwd=tmp)
     r = run("--grid", grid, "-o", out, cwd=tmp)
     check(r.returncode == 2 and "--resume" in r.stderr, f"existing parts without --resume: {r.stderr}")
     r = run("--grid", long_grid, "-o", out, "--resume", cwd=tmp)
@@ -157,7 +138,4 @@ with tempfile.TemporaryDirectory() as tmp:
     r = run("--grid", grid, "-o", out, "--resume", cwd=tmp)
     check(r.returncode == 0 and "0 run, 6 from parts" in r.stdout, f"resume of a complete batch: {r.stdout}")
 
-if failures:
-    print("FAILED:\n  " + "\n  ".join(failures))
-    sys.exit(1)
-print("ok")
+finish('ok')

@@ -8,46 +8,26 @@ duplicated, missing, incomplete or foreign file) exits 2, names the file and
 writes nothing."""
 import os
 import shutil
-import subprocess
 import sys
-import tempfile
 
 import h5py
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from h5compare import differences  # noqa: E402 (this script's folder is on sys.path)
+from testlib import SHORT, check, differences, finish, run as run_program, temp_dir, write  # noqa: E402
 
 exe = sys.argv[1]
-failures = []
 
-SHORT = """[trajectory]
-duration = 0.3
-rest_before = 0.05
-rest_after = 0.05
-length = 0.4
-"""
 # 5 cases: two shards of 3 and 2, six shards with one empty.
 GRID = SHORT + "[obstacle]\nstiffness = 1e4, 1.5e4, 2e4, 2.5e4, 3e4\n"
 OTHER_GRID = SHORT + "[obstacle]\nstiffness = 1e4, 1.5e4, 2e4, 2.5e4, 3.5e4\n"
 FAILING_GRID = SHORT + "[control]\nKd = 20, 5000\nsaturation = false\n"
 
 
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-
-
 def run(*args, cwd):
-    return subprocess.run([exe, *args], capture_output=True, text=True, cwd=cwd)
+    return run_program(exe, *args, cwd=cwd)
 
 
-def write(path, text):
-    with open(path, "w") as fh:
-        fh.write(text)
-    return path
-
-
-with tempfile.TemporaryDirectory() as tmp:
+with temp_dir() as tmp:
     def p(name):
         return os.path.join(tmp, name)
 
@@ -193,7 +173,4 @@ with tempfile.TemporaryDirectory() as tmp:
     r = run("--help", cwd=tmp)
     check(r.returncode == 0 and "--shard" in r.stdout and "merge" in r.stdout, "--help mentions --shard and merge")
 
-if failures:
-    print("FAILED:\n  " + "\n  ".join(failures))
-    sys.exit(1)
-print("ok")
+finish('ok')

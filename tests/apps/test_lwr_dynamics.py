@@ -7,20 +7,16 @@ the flange height at the candle pose, symmetry of M, and q̇ᵀ Cᵀq̇ = q̇ᵀ
 (the skew part of Ṁ − 2C vanishes along q̇)."""
 import json
 import math
-import subprocess
 import sys
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from testlib import check, finish, run as run_program  # noqa: E402 (this script's folder is on sys.path)
+
 exe = sys.argv[1]
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
 
 
 def run(*args):
-    return subprocess.run([exe, *args], capture_output=True, text=True)
+    return run_program(exe, *args)
 
 
 # Reference gravity torques at q = (0, pi/2, 0, 0, 0, 0, 0), N*m (issue 2).
@@ -69,7 +65,4 @@ for args, needle in [
 r = run("--help")
 check(r.returncode == 0 and "rad/s" in r.stdout, "--help explains units")
 
-if failures:
-    print("\n".join("FAIL: " + f for f in failures))
-    sys.exit(1)
-print("lwr-dynamics: all checks passed")
+finish('lwr-dynamics: all checks passed')

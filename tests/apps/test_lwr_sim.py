@@ -2,27 +2,22 @@
 """lwr-sim: the contract of design.md sec. 8 (runs, exit codes, no half-written
 file) and the file layout of sec. 7, read with h5py (not the project's reader)."""
 import os
-import subprocess
 import sys
-import tempfile
 
 import h5py
 import numpy as np
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from testlib import check, finish, run as run_program, temp_dir  # noqa: E402 (this script's folder is on sys.path)
+
 exe = sys.argv[1]
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
 
 
 def run(*args, cwd):
-    return subprocess.run([exe, *args], capture_output=True, text=True, cwd=cwd)
+    return run_program(exe, *args, cwd=cwd)
 
 
-with tempfile.TemporaryDirectory() as tmp:
+with temp_dir() as tmp:
     out = os.path.join(tmp, "paper.h5")
     r = run("--output", out, cwd=tmp)
     check(r.returncode == 0, f"default run exits 0 (got {r.returncode}: {r.stderr})")
@@ -104,7 +99,4 @@ with tempfile.TemporaryDirectory() as tmp:
     r = run("--help", cwd=tmp)
     check(r.returncode == 0 and "obstacle.stiffness" in r.stdout and "N/m^n" in r.stdout, "--help lists options with units")
 
-if failures:
-    print("\n".join("FAIL: " + f for f in failures))
-    sys.exit(1)
-print("lwr-sim: all checks passed")
+finish('lwr-sim: all checks passed')

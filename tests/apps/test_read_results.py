@@ -1,32 +1,28 @@
 #!/usr/bin/python3
 """analysis/readers/read_results.py on generated files: an lwr-sim file (three
 runs with time series) and a small lwr-batch file (summary only, one varied
-parameter). Its output names the right number of runs and parameters, and the
-peak contact force it prints (run attribute and /summary row) is the value
-h5py reads directly, to the last digit.
+parameter). Its output names the right number of runs and parameters, the
+mode names (the mode dataset's attribute names) and the mode changes by name,
+and the peak contact force it prints (run attribute and /summary row) is the
+value h5py reads directly, to the last digit.
 
 Usage: test_read_results.py LWR-SIM LWR-BATCH SOURCE-DIR"""
 import os
 import re
-import subprocess
 import sys
-import tempfile
 
 import h5py
 import numpy as np
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from testlib import SHORT, check, finish, run, temp_dir, write  # noqa: E402 (this script's folder is on sys.path)
+
 sim, batch, src = sys.argv[1], sys.argv[2], sys.argv[3]
 reader = os.path.join(src, "analysis", "readers", "read_results.py")
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
 
 
 def read(*args):
-    r = subprocess.run(["/usr/bin/python3", reader, *args], capture_output=True, text=True)
+    r = run("/usr/bin/python3", reader, *args)
     check(r.returncode == 0, f"read_results.py {args}: exit {r.returncode} ({r.stderr})")
     return r.stdout
 
@@ -36,9 +32,9 @@ def value(out, pattern):
     return m.group(1) if m else None
 
 
-with tempfile.TemporaryDirectory() as tmp:
+with temp_dir() as tmp:
     sim_h5 = os.path.join(tmp, "sim.h5")
-    r = subprocess.run([sim, "-o", sim_h5], capture_output=True, text=True, cwd=tmp)
+    r = run(sim, "-o", sim_h5, cwd=tmp)
     check(r.returncode == 0, f"lwr-sim ran ({r.stderr})")
     png = os.path.join(tmp, "r.png")
     out = read(sim_h5, "test2", "--plot", png)
@@ -50,19 +46,23 @@ with tempfile.TemporaryDirectory() as tmp:
               "prints the run attribute exactly")
         peak = np.linalg.norm(g["contact_force_total"][:], axis=1).max()
         check(value(out, r"peak \|contact_force_total\| = (\S+) N") == f"{peak:.3f}", "peak of the loaded series")
+        mode = g["mode"]
+        names = [str(n) for n in mode.attrs["names"]] if "names" in mode.attrs else None
+        check(names is not None, "the mode dataset has the attribute names")
+        check(names and value(out, r"^  mode names: (.*)$") == ", ".join(names), f"prints the mode names {names}")
+        m = mode[:]
+        starts = [0] + [k for k in range(1, m.size) if m[k] != m[k - 1]]
+        changes = ", ".join(f"{g['t'][k]:.3f} s {names[m[k]]}" for k in starts) if names else None
+        check(value(out, r"^  mode changes: (.*)$") == changes, f"prints the mode changes by name ({changes})")
         s = f["summary"][:]
         check(value(out, r"^summary test1 peak_contact_force_N = (\S+)$") == repr(float(s[0]["peak_contact_force_N"])),
               "prints /summary's first row exactly")
         check(value(out, r"^summary: (\d+) rows") == "3", "summary row count")
     check(os.path.isfile(png) and os.path.getsize(png) > 5000, "--plot writes the PNG")
 
-    grid = os.path.join(tmp, "grid.ini")
-    with open(grid, "w") as fh:
-        fh.write("[trajectory]\nduration = 0.3\nrest_before = 0.05\nrest_after = 0.05\nlength = 0.4\n"
-                 "[obstacle]\nstiffness = 1e4, 2e4\n")
+    grid = write(os.path.join(tmp, "grid.ini"), SHORT + "[obstacle]\nstiffness = 1e4, 2e4\n")
     batch_h5 = os.path.join(tmp, "batch.h5")
-    r = subprocess.run([batch, "--grid", grid, "-o", batch_h5, "--save", "summary", "--quiet"], capture_output=True,
-                       text=True, cwd=tmp)
+    r = run(batch, "--grid", grid, "-o", batch_h5, "--save", "summary", "--quiet", cwd=tmp)
     check(r.returncode == 0, f"lwr-batch ran ({r.stderr})")
     out = read(batch_h5)
     with h5py.File(batch_h5, "r") as f:
@@ -74,7 +74,4 @@ with tempfile.TemporaryDirectory() as tmp:
               "batch: /summary value exactly")
         check("ticks=0" in out and "run case-" not in out, "batch (summary only): no time series loaded")
 
-if failures:
-    print("\n".join("FAIL: " + f for f in failures))
-    sys.exit(1)
-print("read_results.py: all checks passed")
+finish('read_results.py: all checks passed')
