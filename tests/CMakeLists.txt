@@ -46,6 +46,8 @@ lwr_pytest(apps.lwr_sim apps/test_lwr_sim.py $<TARGET_FILE:lwr-sim>)
 lwr_pytest(apps.lwr_report apps/test_lwr_report.py $<TARGET_FILE:lwr-sim> ${CMAKE_BINARY_DIR}/bin/lwr-report)
 lwr_pytest(apps.lwr_report_batch apps/test_lwr_report_batch.py $<TARGET_FILE:lwr-batch> ${CMAKE_BINARY_DIR}/bin/lwr-report)
 lwr_pytest(apps.lwr_report_integrators apps/test_lwr_report_integrators.py $<TARGET_FILE:lwr-batch> ${CMAKE_BINARY_DIR}/bin/lwr-report)
+# The report's file contract (what a batch varies, mode names) on synthetic files, and old files refused.
+lwr_pytest(apps.lwr_report_io apps/test_lwr_report_io.py ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin/lwr-report)
 # Reading the files without this program: docs/schema.md names everything written; the readers.
 lwr_pytest(apps.schema_doc apps/test_schema_doc.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch> ${PROJECT_SOURCE_DIR})
 lwr_pytest(apps.read_results apps/test_read_results.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch> ${PROJECT_SOURCE_DIR})

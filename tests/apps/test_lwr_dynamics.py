@@ -2,7 +2,7 @@
 """lwr-dynamics answers in JSON a script can read, and rejects bad input with exit 2.
 
 The numbers are checked against independent facts, not against the program's
-own earlier output: the reference gravity vector of issue 2 (Gaz et al. model),
+own earlier output: the reference gravity vector of the Gaz et al. model,
 the flange height at the candle pose, symmetry of M, and q̇ᵀ Cᵀq̇ = q̇ᵀ C q̇
 (the skew part of Ṁ − 2C vanishes along q̇)."""
 import json
@@ -19,7 +19,7 @@ def run(*args):
     return run_program(exe, *args)
 
 
-# Reference gravity torques at q = (0, pi/2, 0, 0, 0, 0, 0), N*m (issue 2).
+# Reference gravity torques at q = (0, pi/2, 0, 0, 0, 0, 0), N*m (Gaz et al. model).
 r = run("--q", "0,1.5707963267948966,0,0,0,0,0")
 check(r.returncode == 0, f"valid call exits 0 (got {r.returncode}: {r.stderr})")
 out = json.loads(r.stdout)

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""lwr-sim: the contract of design.md sec. 8 (runs, exit codes, no half-written
-file) and the file layout of sec. 7, read with h5py (not the project's reader)."""
+"""lwr-sim: its contract (runs, exit codes, no half-written file) and the file
+layout of docs/schema.md, read with h5py (not the project's reader)."""
 import os
 import sys
 

@@ -11,20 +11,14 @@ with the datasets' own.
 Usage: test_schema_doc.py LWR-SIM LWR-BATCH SOURCE-DIR"""
 import os
 import re
-import subprocess
 import sys
-import tempfile
 
 import h5py
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from testlib import SHORT, check, finish, run as run_program, temp_dir, write  # noqa: E402
+
 sim, batch, src = sys.argv[1], sys.argv[2], sys.argv[3]
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-
 
 with open(os.path.join(src, "docs", "schema.md"), encoding="utf-8") as fh:
     schema = fh.read()
@@ -90,7 +84,7 @@ def walk(path):
                         doc(kind, f"{where} event kind")
                     continue
                 if ds_name not in tick_table:
-                    failures.append(f"{where}: dataset '{ds_name}' is not a row of the per-tick table")
+                    check(False, f"{where}: dataset '{ds_name}' is not a row of the per-tick table")
                     continue
                 shape, is_int, unit = tick_table[ds_name]
                 want = tuple(n if d == "N" else int(d) for d in shape.split("×"))
@@ -103,10 +97,9 @@ def walk(path):
         check(f.attrs["schema_version"] == "1", f"{where}: schema_version 1 (the version schema.md describes)")
 
 
-SHORT = "[trajectory]\nduration = 0.3\nrest_before = 0.05\nrest_after = 0.05\nlength = 0.4\n"
-with tempfile.TemporaryDirectory() as tmp:
+with temp_dir() as tmp:
     def run(*cmd):
-        r = subprocess.run(list(cmd), capture_output=True, text=True, cwd=tmp)
+        r = run_program(*cmd, cwd=tmp)
         check(r.returncode == 0, f"{' '.join(cmd)}: exit {r.returncode} ({r.stderr[-500:]})")
         return r
 
@@ -114,9 +107,7 @@ with tempfile.TemporaryDirectory() as tmp:
     sim_h5 = os.path.join(tmp, "sim.h5")
     run(sim, "--test", "2", "--sensors.tau_noise", "0.05", "--sensors.encoder_bits", "20", "-o", sim_h5)
     files.append(sim_h5)
-    grid = os.path.join(tmp, "grid.ini")
-    with open(grid, "w") as fh:
-        fh.write("paper_test = 1, 3\n" + SHORT + "[obstacle]\nstiffness = 1e4, 2e4\n")
+    grid = write(os.path.join(tmp, "grid.ini"), "paper_test = 1, 3\n" + SHORT + "[obstacle]\nstiffness = 1e4, 2e4\n")
     for mode in ("series", "summary"):
         out = os.path.join(tmp, f"batch_{mode}.h5")
         run(batch, "--grid", grid, "-o", out, "--save", mode, "--quiet")
@@ -132,13 +123,10 @@ with tempfile.TemporaryDirectory() as tmp:
         if os.path.isfile(path):
             walk(path)
         else:
-            failures.append(f"{path} not written")
+            check(False, f"{path} not written")
     with h5py.File(sim_h5, "r") as f:
         check("q_meas" in f["runs/test2"], "the sensor model adds q_meas (so the walk saw it)")
     with h5py.File(files[1], "r") as f:
         check("paper_test" in f["summary"].dtype.names, "the grid's paper_test column was seen")
 
-if failures:
-    print("\n".join("FAIL: " + f for f in dict.fromkeys(failures)))  # each once
-    sys.exit(1)
-print(f"schema.md names everything in {len(files)} generated files")
+finish(f"schema.md names everything in {len(files)} generated files")

@@ -16,25 +16,16 @@ import shutil
 import socket
 import subprocess
 import sys
-import tempfile
 import time
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from h5compare import differences  # noqa: E402 (this script's folder is on sys.path)
+from testlib import SHORT, differences, temp_dir  # noqa: E402 (this script's folder is on sys.path)
 
 SKIP = 77
 lwr_batch, array_script = sys.argv[1], sys.argv[2]
 t_start = time.monotonic()
 
-GRID = """[trajectory]
-duration = 0.3
-rest_before = 0.05
-rest_after = 0.05
-length = 0.4
-[obstacle]
-stiffness = 1e4, 2e4
-radius = 0.03, 0.05
-"""
+GRID = SHORT + "[obstacle]\nstiffness = 1e4, 2e4\nradius = 0.03, 0.05\n"
 
 
 class Skip(Exception):
@@ -223,7 +214,7 @@ def main(tmp):
             p.wait()
 
 
-with tempfile.TemporaryDirectory(prefix="lwr-slurm-") as tmp:
+with temp_dir(prefix="lwr-slurm-") as tmp:
     os.chmod(tmp, 0o755)  # munged refuses keys and sockets in directories others can write
     try:
         failure = main(tmp)
