@@ -41,6 +41,79 @@ def print_modes(ds, t):
     print("  mode changes: " + ", ".join(f"{t[k]:.3f} s {name}" for k, name in zip(starts, label)))
 
 
+def print_provenance(f, path):
+    """The root attributes (all strings)."""
+    version = f.attrs["schema_version"]
+    if version != SUPPORTED_SCHEMA:
+        print(f"warning: schema_version {version}, this reader knows {SUPPORTED_SCHEMA}", file=sys.stderr)
+    print(f"file: {path}")
+    print(f"schema_version: {version}, software {f.attrs['software_version']} ({f.attrs['git_commit']}), "
+          f"created {f.attrs['created_utc']}")
+    print(f"command_line: {f.attrs['command_line']}")
+    if "grid_file" in f.attrs:
+        print(f"batch: {f.attrs['batch_assembled']} of {f.attrs['batch_cases']} cases")
+
+
+def print_runs(f):
+    """The groups under /runs, in the order written."""
+    runs = list(f["runs"].keys())
+    print(f"runs: {len(runs)}")
+    for name in runs[:10]:
+        g = f["runs"][name]
+        rows = g["t"].shape[0] if "t" in g else 0
+        print(f"  {name}  status={g.attrs['status']}  strategy={g.attrs.get('strategy', '?')}  ticks={rows}")
+    if len(runs) > 10:
+        print(f"  ... ({len(runs) - 10} more)")
+    return runs
+
+
+def print_series(name, g, plot):
+    """One run's time series; with plot, r and |F_total| drawn into that PNG."""
+    t = g["t"][:]                                # [N] s, tick k
+    r = g["r"][:]                                # [N x 7] N*m, column j-1 = joint j
+    F = g["contact_force_total"][:]              # [N x 3] N, world frame
+    Fn = np.linalg.norm(F, axis=1)
+    k = int(np.argmax(Fn))
+    print(f"run {name}: {t.size} ticks, t = {t[0]:g} .. {t[-1]:g} s")
+    print("  max |r_j| (N*m), joints 1..7: " + " ".join(f"{v:.3f}" for v in np.abs(r).max(axis=0)))
+    print(f"  peak |contact_force_total| = {Fn[k]:.3f} N at t = {t[k]:.3f} s")
+    print(f"  attribute peak_contact_force_N = {g.attrs['peak_contact_force_N']!r}")
+    print_modes(g["mode"], t)
+    if plot:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(7, 5))
+        for j in range(7):
+            a1.plot(t, r[:, j], label=f"r_{j + 1}")
+        a1.set(ylabel="residual r (N*m)", title=name)
+        a1.legend(ncol=7, fontsize=7)
+        a2.plot(t, Fn)
+        a2.set(xlabel="t (s)", ylabel="|total contact force| (N)")
+        fig.tight_layout()
+        fig.savefig(plot, dpi=100)
+        print(f"  plot: {plot}")
+
+
+def print_summary(f):
+    """The summary table (compound dataset, one row per run)."""
+    s = f["summary"][:]
+    fields = list(s.dtype.names)
+    if "parameter_columns" in f.attrs:   # lwr-batch files say which columns are run parameters
+        params = [text(c) for c in f.attrs["parameter_columns"]]
+    else:                                # lwr-sim: the columns between name and status (none)
+        params = fields[fields.index("name") + 1:fields.index("status")]
+    shown = params + [m for m in SHOWN if m in fields]
+    print(f"summary: {len(s)} rows, {len(fields)} fields; parameters: {', '.join(params) or 'none'}")
+    print("  " + "  ".join(["name", "status"] + shown))
+    for row in s[:20]:
+        print("  " + "  ".join([text(row["name"]), text(row["status"])] + [f"{row[c]:.6g}" for c in shown]))
+    if len(s) > 20:
+        print(f"  ... ({len(s) - 20} more rows)")
+    if "peak_contact_force_N" in fields:
+        print(f"summary {text(s[0]['name'])} peak_contact_force_N = {float(s[0]['peak_contact_force_N'])!r}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("file")
@@ -49,75 +122,15 @@ def main():
     args = ap.parse_args()
 
     with h5py.File(args.file, "r") as f:
-        # --- provenance (root attributes, all strings)
-        version = f.attrs["schema_version"]
-        if version != SUPPORTED_SCHEMA:
-            print(f"warning: schema_version {version}, this reader knows {SUPPORTED_SCHEMA}", file=sys.stderr)
-        print(f"file: {args.file}")
-        print(f"schema_version: {version}, software {f.attrs['software_version']} ({f.attrs['git_commit']}), "
-              f"created {f.attrs['created_utc']}")
-        print(f"command_line: {f.attrs['command_line']}")
-        if "grid_file" in f.attrs:
-            print(f"batch: {f.attrs['batch_assembled']} of {f.attrs['batch_cases']} cases")
-
-        # --- the runs (groups under /runs, in the order written)
-        runs = list(f["runs"].keys())
-        print(f"runs: {len(runs)}")
-        for name in runs[:10]:
-            g = f["runs"][name]
-            rows = g["t"].shape[0] if "t" in g else 0
-            print(f"  {name}  status={g.attrs['status']}  strategy={g.attrs.get('strategy', '?')}  ticks={rows}")
-        if len(runs) > 10:
-            print(f"  ... ({len(runs) - 10} more)")
-
-        # --- one run's time series
+        print_provenance(f, args.file)
+        runs = print_runs(f)
         name = args.run or next((n for n in runs if "t" in f["runs"][n]), None)
         if name is not None and name not in f["runs"]:
             print(f"no run '{name}'; runs: {', '.join(runs)}", file=sys.stderr)
             return 2
         if name is not None and "t" in f["runs"][name]:
-            g = f["runs"][name]
-            t = g["t"][:]                                # [N] s, tick k
-            r = g["r"][:]                                # [N x 7] N*m, column j-1 = joint j
-            F = g["contact_force_total"][:]              # [N x 3] N, world frame
-            Fn = np.linalg.norm(F, axis=1)
-            k = int(np.argmax(Fn))
-            print(f"run {name}: {t.size} ticks, t = {t[0]:g} .. {t[-1]:g} s")
-            print("  max |r_j| (N*m), joints 1..7: " + " ".join(f"{v:.3f}" for v in np.abs(r).max(axis=0)))
-            print(f"  peak |contact_force_total| = {Fn[k]:.3f} N at t = {t[k]:.3f} s")
-            print(f"  attribute peak_contact_force_N = {g.attrs['peak_contact_force_N']!r}")
-            print_modes(g["mode"], t)
-            if args.plot:
-                import matplotlib
-                matplotlib.use("Agg")
-                import matplotlib.pyplot as plt
-                fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(7, 5))
-                for j in range(7):
-                    a1.plot(t, r[:, j], label=f"r_{j + 1}")
-                a1.set(ylabel="residual r (N*m)", title=name)
-                a1.legend(ncol=7, fontsize=7)
-                a2.plot(t, Fn)
-                a2.set(xlabel="t (s)", ylabel="|total contact force| (N)")
-                fig.tight_layout()
-                fig.savefig(args.plot, dpi=100)
-                print(f"  plot: {args.plot}")
-
-        # --- the summary table (compound dataset, one row per run)
-        s = f["summary"][:]
-        fields = list(s.dtype.names)
-        if "parameter_columns" in f.attrs:   # lwr-batch files say which columns are run parameters
-            params = [text(c) for c in f.attrs["parameter_columns"]]
-        else:                                # lwr-sim: the columns between name and status (none)
-            params = fields[fields.index("name") + 1:fields.index("status")]
-        shown = params + [m for m in SHOWN if m in fields]
-        print(f"summary: {len(s)} rows, {len(fields)} fields; parameters: {', '.join(params) or 'none'}")
-        print("  " + "  ".join(["name", "status"] + shown))
-        for row in s[:20]:
-            print("  " + "  ".join([text(row["name"]), text(row["status"])] + [f"{row[c]:.6g}" for c in shown]))
-        if len(s) > 20:
-            print(f"  ... ({len(s) - 20} more rows)")
-        if "peak_contact_force_N" in fields:
-            print(f"summary {text(s[0]['name'])} peak_contact_force_N = {float(s[0]['peak_contact_force_N'])!r}")
+            print_series(name, f["runs"][name], args.plot)
+        print_summary(f)
     return 0
 
 

@@ -19,7 +19,7 @@ import sys
 import time
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from testlib import SHORT, differences, temp_dir  # noqa: E402 (this script's folder is on sys.path)
+from testlib import SHORT, differences, temp_dir, write  # noqa: E402 (this script's folder is on sys.path)
 
 SKIP = 77
 lwr_batch, array_script = sys.argv[1], sys.argv[2]
@@ -105,31 +105,31 @@ PartitionName=lwr Nodes={node} Default=YES MaxTime=10 State=UP
 """
 
 
-def main(tmp):
-    if os.geteuid() != 0:
-        raise Skip("needs root (slurmd runs jobs as their user; this test's cluster has SlurmUser=root)")
-    munged, slurmctld, slurmd = tool("munged"), tool("slurmctld"), tool("slurmd")
-    sbatch, scontrol, scancel, sinfo = tool("sbatch"), tool("scontrol"), tool("scancel"), tool("sinfo")
+class Cluster:
+    """Our own munged, slurmctld and slurmd (children of this process), their logs and environment."""
 
-    # --- munge: our own daemon, key and socket; nothing shared with a system munged.
-    key = os.path.join(tmp, "munge.key")
-    with open(key, "wb") as fh:
-        fh.write(os.urandom(1024))
-    os.chmod(key, 0o600)
-    munge_socket = os.path.join(tmp, "munge.socket")
-    # The Slurm daemons' log files, and what each daemon printed (munged -F: everything).
-    logs = [os.path.join(tmp, n) for n in ("munged.console", "slurmctld.log", "slurmctld.console",
-                                           "slurmd.log", "slurmd.console")]
-    procs = []
+    def __init__(self, tmp):
+        self.tmp, self.procs, self.env = tmp, [], None
+        # The Slurm daemons' log files, and what each daemon printed (munged -F: everything).
+        self.logs = [os.path.join(tmp, n) for n in ("munged.console", "slurmctld.log", "slurmctld.console",
+                                                    "slurmd.log", "slurmd.console")]
 
-    def start(name, argv, env=None):
-        with open(os.path.join(tmp, f"{name}.console"), "w") as console:
-            procs.append((name, subprocess.Popen(argv, env=env, stdin=subprocess.DEVNULL, stdout=console,
-                                                 stderr=subprocess.STDOUT)))
-    try:
-        start("munged", [munged, "-F", "--force", f"--socket={munge_socket}", f"--key-file={key}",
-                         f"--pid-file={tmp}/munged.pid", f"--seed-file={tmp}/munged.seed"])  # -F: logs to the console
-        wait_for("munged's socket", lambda: os.path.exists(munge_socket), 10, procs, logs[:1])
+    def start_daemon(self, name, argv, env=None):
+        with open(os.path.join(self.tmp, f"{name}.console"), "w") as console:
+            self.procs.append((name, subprocess.Popen(argv, env=env, stdin=subprocess.DEVNULL, stdout=console,
+                                                      stderr=subprocess.STDOUT)))
+
+    def start(self, munged, slurmctld, slurmd, sinfo):
+        tmp = self.tmp
+        # --- munge: our own daemon, key and socket; nothing shared with a system munged.
+        key = os.path.join(tmp, "munge.key")
+        with open(key, "wb") as fh:
+            fh.write(os.urandom(1024))
+        os.chmod(key, 0o600)
+        munge_socket = os.path.join(tmp, "munge.socket")
+        self.start_daemon("munged", [munged, "-F", "--force", f"--socket={munge_socket}", f"--key-file={key}",
+                                     f"--pid-file={tmp}/munged.pid", f"--seed-file={tmp}/munged.seed"])  # -F: console
+        wait_for("munged's socket", lambda: os.path.exists(munge_socket), 10, self.procs, self.logs[:1])
 
         # --- slurmctld and slurmd in the foreground (-D), so that they are our children.
         node = socket.gethostname().split(".")[0]
@@ -141,59 +141,19 @@ def main(tmp):
         env = dict(os.environ, SLURM_CONF=conf)
         for var in [v for v in env if v.startswith(("SLURM_", "SBATCH_")) and v != "SLURM_CONF"]:
             del env[var]  # when the test itself runs inside a Slurm job
-        start("slurmctld", [slurmctld, "-D", "-f", conf], env)
-        start("slurmd", [slurmd, "-D", "-f", conf, "-N", node], env)
+        self.env = env
+        self.start_daemon("slurmctld", [slurmctld, "-D", "-f", conf], env)
+        self.start_daemon("slurmd", [slurmd, "-D", "-f", conf, "-N", node], env)
 
         def node_idle():
             r = subprocess.run([sinfo, "-h", "-N", "-o", "%t"], env=env, capture_output=True, text=True)
             return r.returncode == 0 and r.stdout.strip() == "idle"
-        wait_for(f"node {node} to be idle (sinfo)", node_idle, 25, procs, logs)
-        t_cluster = time.monotonic()
-        print(f"cluster up after {t_cluster - t_start:.1f} s", flush=True)
+        wait_for(f"node {node} to be idle (sinfo)", node_idle, 25, self.procs, self.logs)
 
-        # --- the study: a local unsharded reference, then 2 shards through Slurm.
-        grid = os.path.join(tmp, "grid.ini")
-        with open(grid, "w") as fh:
-            fh.write(GRID)
-        study = ["--grid", grid, "--save", "summary"]
-        ref = os.path.join(tmp, "ref.h5")
-        r = subprocess.run([lwr_batch, *study, "-o", ref, "--quiet"], capture_output=True, text=True, cwd=tmp)
-        if r.returncode != 0:
-            return f"local reference run failed ({r.returncode}): {r.stderr}"
-        shard_dir = os.path.join(tmp, "shards")
-        os.makedirs(shard_dir)
-        job_env = dict(env, LWR_BATCH=lwr_batch, LWR_SHARD_DIR=shard_dir)
-        try:
-            r = subprocess.run([sbatch, "--array=0-1", "--wait", "--cpus-per-task=1", "--time=2",
-                                f"--chdir={tmp}", f"--output={tmp}/slurm-%A_%a.out", array_script, *study],
-                               env=job_env, capture_output=True, text=True, timeout=60)
-        except subprocess.TimeoutExpired:
-            return "sbatch --wait did not return within 60 s:\n" + "".join(
-                f"--- {log}\n{tail(log)}" for log in logs[1:])
-        job_logs = sorted(n for n in os.listdir(tmp) if n.startswith("slurm-") and n.endswith(".out"))
-        if r.returncode != 0:
-            return (f"sbatch --array=0-1 --wait exited {r.returncode}: {r.stdout}{r.stderr}" +
-                    "".join(f"--- {n}\n{tail(os.path.join(tmp, n))}" for n in job_logs) +
-                    "".join(f"--- {log}\n{tail(log)}" for log in logs[1:]))
-        print(f"sbatch: {r.stdout.strip()} ({len(job_logs)} task logs), "
-              f"{time.monotonic() - t_cluster:.1f} s after the cluster came up", flush=True)
-        shards = sorted(os.listdir(shard_dir))
-        if shards != ["shard_0.h5", "shard_1.h5"]:
-            return f"the array wrote {shards}, expected shard_0.h5 and shard_1.h5"
-
-        merged = os.path.join(tmp, "merged.h5")
-        r = subprocess.run([lwr_batch, "merge", merged, *[os.path.join(shard_dir, s) for s in shards]],
-                           capture_output=True, text=True, cwd=tmp)
-        if r.returncode != 0:
-            return f"lwr-batch merge exited {r.returncode}: {r.stderr}"
-        d = differences(ref, merged)
-        if d:
-            return f"the merged Slurm shards differ from the local unsharded run: {d}"
-        return None
-    finally:
+    def stop(self):
         # Jobs first (slurmd's slurmstepd outlive slurmd), then our daemons, by pid.
-        if any(name == "slurmctld" and p.poll() is None for name, p in procs):
-            env = dict(os.environ, SLURM_CONF=os.path.join(tmp, "slurm.conf"))
+        if any(name == "slurmctld" and p.poll() is None for name, p in self.procs):
+            env = dict(os.environ, SLURM_CONF=os.path.join(self.tmp, "slurm.conf"))
             subprocess.run([shutil.which("scancel") or "/usr/bin/scancel", "--user=root", "--full"],
                            env=env, capture_output=True, timeout=10)
             deadline = time.monotonic() + 10
@@ -204,7 +164,7 @@ def main(tmp):
                     break
                 time.sleep(0.2)
         # SIGTERM lets slurmctld stop its slurmscriptd helper; SIGKILL if it hangs.
-        for name, p in reversed(procs):
+        for name, p in reversed(self.procs):
             if p.poll() is None:
                 p.terminate()
                 try:
@@ -212,6 +172,62 @@ def main(tmp):
                 except subprocess.TimeoutExpired:
                     p.kill()
             p.wait()
+
+
+def run_study(tmp, cluster, sbatch, t_cluster):
+    """A local unsharded reference, then 2 shards through Slurm, merged and compared: a failure or None."""
+    logs = cluster.logs
+    grid = write(os.path.join(tmp, "grid.ini"), GRID)
+    study = ["--grid", grid, "--save", "summary"]
+    ref = os.path.join(tmp, "ref.h5")
+    r = subprocess.run([lwr_batch, *study, "-o", ref, "--quiet"], capture_output=True, text=True, cwd=tmp)
+    if r.returncode != 0:
+        return f"local reference run failed ({r.returncode}): {r.stderr}"
+    shard_dir = os.path.join(tmp, "shards")
+    os.makedirs(shard_dir)
+    job_env = dict(cluster.env, LWR_BATCH=lwr_batch, LWR_SHARD_DIR=shard_dir)
+    try:
+        r = subprocess.run([sbatch, "--array=0-1", "--wait", "--cpus-per-task=1", "--time=2",
+                            f"--chdir={tmp}", f"--output={tmp}/slurm-%A_%a.out", array_script, *study],
+                           env=job_env, capture_output=True, text=True, timeout=60)
+    except subprocess.TimeoutExpired:
+        return "sbatch --wait did not return within 60 s:\n" + "".join(
+            f"--- {log}\n{tail(log)}" for log in logs[1:])
+    job_logs = sorted(n for n in os.listdir(tmp) if n.startswith("slurm-") and n.endswith(".out"))
+    if r.returncode != 0:
+        return (f"sbatch --array=0-1 --wait exited {r.returncode}: {r.stdout}{r.stderr}" +
+                "".join(f"--- {n}\n{tail(os.path.join(tmp, n))}" for n in job_logs) +
+                "".join(f"--- {log}\n{tail(log)}" for log in logs[1:]))
+    print(f"sbatch: {r.stdout.strip()} ({len(job_logs)} task logs), "
+          f"{time.monotonic() - t_cluster:.1f} s after the cluster came up", flush=True)
+    shards = sorted(os.listdir(shard_dir))
+    if shards != ["shard_0.h5", "shard_1.h5"]:
+        return f"the array wrote {shards}, expected shard_0.h5 and shard_1.h5"
+    merged = os.path.join(tmp, "merged.h5")
+    r = subprocess.run([lwr_batch, "merge", merged, *[os.path.join(shard_dir, s) for s in shards]],
+                       capture_output=True, text=True, cwd=tmp)
+    if r.returncode != 0:
+        return f"lwr-batch merge exited {r.returncode}: {r.stderr}"
+    d = differences(ref, merged)
+    if d:
+        return f"the merged Slurm shards differ from the local unsharded run: {d}"
+    return None
+
+
+def main(tmp):
+    if os.geteuid() != 0:
+        raise Skip("needs root (slurmd runs jobs as their user; this test's cluster has SlurmUser=root)")
+    munged, slurmctld, slurmd = tool("munged"), tool("slurmctld"), tool("slurmd")
+    sbatch, sinfo = tool("sbatch"), tool("sinfo")
+    tool("scontrol"), tool("scancel")  # needed by the cluster's shutdown, checked before it starts
+    cluster = Cluster(tmp)
+    try:
+        cluster.start(munged, slurmctld, slurmd, sinfo)
+        t_cluster = time.monotonic()
+        print(f"cluster up after {t_cluster - t_start:.1f} s", flush=True)
+        return run_study(tmp, cluster, sbatch, t_cluster)
+    finally:
+        cluster.stop()
 
 
 with temp_dir(prefix="lwr-slurm-") as tmp:
