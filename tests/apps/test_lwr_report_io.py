@@ -144,13 +144,13 @@ def check_mode_names(tmp):
     with h5py.File(path, "r") as f:
         check(mode_names(path, "std", f["runs/std"]) == MODE_NAMES, "mode names read from the attribute")
         check(mode_names(path, "custom", f["runs/custom"]) == ["free", "braking"], "any mode names, none hard-coded")
+    # The figures of a run whose modes have names the report has never seen (the
+    # paper's modes are drawn by apps.lwr_report on a real file).
     out = os.path.join(tmp, "sim_figs")
-    r = run(report, path, "--out", out, "--formats", "png")
+    r = run(report, path, "--out", out, "--formats", "png", "--runs", "custom")
     check(r.returncode == 0, f"lwr-report on runs with mode names exits 0 ({r.stderr})")
-    for name in ("std", "custom"):
-        for fig in ("position_error", "orientation_error", "residuals", "torques", "contact_force", "scene"):
-            check(figure_written(out, f"{name}_{fig}", formats=("png",)), f"{name}_{fig}.png written")
-    check(figure_written(out, "comparison", formats=("png",)), "comparison.png written")
+    for fig in ("position_error", "orientation_error", "residuals", "torques", "contact_force", "scene"):
+        check(figure_written(out, f"custom_{fig}", formats=("png",)), f"custom_{fig}.png written")
     old = os.path.join(tmp, "old_sim.h5")
     write_sim(old, {"test1": (standard, None)})
     refused(old, ["/runs/test1/mode", "'names'"], "a run whose mode has no names", launcher=True)
