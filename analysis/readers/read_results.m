@@ -88,7 +88,7 @@ end
 function print_modes(file, dataset, t)
   % The collision monitor's mode over time. The names of the values are the
   % dataset's attribute 'names': names{v + 1} is the name of mode value v.
-  mode = double(h5read(file, dataset));              % N x 1, int32 values
+  values = double(h5read(file, dataset));            % N x 1, int32 mode values
   names = {};
   info = h5info(file, dataset);
   if ~isempty(info.Attributes) && any(strcmp({info.Attributes.Name}, 'names'))
@@ -101,10 +101,10 @@ function print_modes(file, dataset, t)
   else
     fprintf(2, '  mode names: none (a file written before the mode dataset had the attribute names)\n');
   end
-  starts = [1; find(diff(mode(:)) ~= 0) + 1];
+  starts = [1; find(diff(values(:)) ~= 0) + 1];
   parts = cell(1, numel(starts));
   for i = 1:numel(starts)
-    v = mode(starts(i));
+    v = values(starts(i));
     if v >= 0 && v < numel(names)
       label = names{v + 1};
     else
