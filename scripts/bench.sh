@@ -6,7 +6,7 @@
 # programs (e.g. --benchmark_filter=CTqd).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+LWR_BUILD_BENCHMARKS=ON scripts/setup.sh
 mkdir -p build/bench
 echo "machine: $(lscpu | sed -n 's/^Model name:\s*//p') ($(nproc) cores)"
 common=(--benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_min_time=0.2)

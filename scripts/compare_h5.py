@@ -197,9 +197,6 @@ def compare_dataset(path, old, new, rep, show):
 def compare_compound(path, old, new, rep, show):
     """Field by field, by name: old fields must be in NEW with the same type and values."""
     t_old, t_new = old.id.get_type(), new.id.get_type()
-    if t_old == t_new:
-        compare_values(path, old[()], new[()], rep, show)
-        return
     a, b = old[()], new[()]
     names_old, names_new = list(old.dtype.names), list(new.dtype.names)
     for f in names_old:
@@ -268,14 +265,16 @@ def count_missing(obj, rep):
 
 
 def collapse(entries):
-    """[(path, text)] -> [(pattern, first text, count)], run names folded into /runs/*/."""
+    """[(path, text)] -> [(path or pattern, first text, count)]: paths that differ only by the
+    run name are folded into one /runs/*/... line."""
     groups = {}
     for path, text in entries:
         pattern = re.sub(r"^/runs/[^/@\[]+", "/runs/*", path)
         if pattern in groups:
+            groups[pattern][0] = pattern
             groups[pattern][2] += 1
         else:
-            groups[pattern] = [pattern, text, 1]
+            groups[pattern] = [path, text, 1]
     return list(groups.values())
 
 

@@ -3,6 +3,8 @@
 # and builds into build/ (programs in build/bin/).
 #   scripts/setup.sh            install + configure + build (Release)
 #   SETUP_SKIP_BUILD=1 ...      install only
+#   LWR_BUILD_BENCHMARKS=ON ... also build the benchmark programs (scripts/test.sh and
+#                               scripts/bench.sh set it; unset: the build folder's setting, OFF at first)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -32,5 +34,7 @@ fi
 [ "${SETUP_SKIP_BUILD:-0}" = 1 ] && exit 0
 
 JOBS=${JOBS:-$(nproc)}
-cmake -S . -B build -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-Release} >/dev/null
+cmake_args=(-DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}")
+[ -n "${LWR_BUILD_BENCHMARKS:-}" ] && cmake_args+=(-DLWR_BUILD_BENCHMARKS="$LWR_BUILD_BENCHMARKS")
+cmake -S . -B build "${cmake_args[@]}" >/dev/null
 cmake --build build -j "$JOBS"

@@ -3,6 +3,6 @@
 # suite through CTest. Extra arguments go to ctest (e.g. -R Simbody).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+LWR_BUILD_BENCHMARKS=ON scripts/setup.sh  # CI builds the benchmarks too
 cd build
 ctest --output-on-failure -j "$(nproc)" "$@"

@@ -36,9 +36,19 @@ lwr_gtest(test_observer SOURCES experiments/sim/test_observer.cpp LIBS lwr_simul
 lwr_gtest(test_paper_tests SOURCES experiments/sim/test_paper_tests.cpp LIBS lwr_runner)
 lwr_gtest(test_grid SOURCES experiments/batch/test_grid.cpp LIBS lwr_batch)
 
-# Layering: strategies/ sees only what a real controller sees (design.md sec. 2).
+# Layering (tests/check_layering.py): strategies/ sees only what a real controller sees, no
+# Simbody and no contact/, not even through a header; and the whole include graph of the layers.
 add_test(NAME layering.strategies_do_not_include_simbody_or_contact
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.sh ${PROJECT_SOURCE_DIR})
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${PROJECT_SOURCE_DIR} --rules controller)
+add_test(NAME layering.include_graph
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering.include_graph PROPERTIES DISABLED TRUE)  # enabled once the graph is clean
+# Size limits (tests/check_sizes.py): files <= 450 lines, functions <= 80.
+add_test(NAME sizes.files_and_functions
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_sizes.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(sizes.files_and_functions PROPERTIES DISABLED TRUE)  # enabled once the splits are merged
+# scripts/compare_h5.py, the comparison of scripts/compare_with_commit.sh, on synthetic files.
+lwr_pytest(scripts.compare_h5 scripts/test_compare_h5.py ${PROJECT_SOURCE_DIR}/scripts/compare_h5.py)
 
 # The programs end to end: exit codes, no half-written file, what they write.
 lwr_pytest(apps.lwr_dynamics apps/test_lwr_dynamics.py $<TARGET_FILE:lwr-dynamics>)
@@ -58,16 +68,20 @@ lwr_pytest(apps.lwr_batch_shards apps/test_lwr_batch_shards.py $<TARGET_FILE:lwr
 lwr_pytest(apps.slurm apps/test_slurm.py $<TARGET_FILE:lwr-batch> ${PROJECT_SOURCE_DIR}/scripts/slurm_array.sh)
 set_tests_properties(apps.slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 
-# Benchmarks (Google Benchmark): not tests, run by scripts/bench.sh.
-find_package(benchmark REQUIRED)
-find_package(orocos_kdl REQUIRED)
-add_executable(lwr-bench-dynamics bench/bench_dynamics.cpp bench/kdl_chain.cpp)
-target_link_libraries(lwr-bench-dynamics PRIVATE lwr_model lwr_strategies benchmark::benchmark ${orocos_kdl_LIBRARIES}
-                      lwr_warnings)
-target_include_directories(lwr-bench-dynamics PRIVATE ${PROJECT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
-add_executable(lwr-bench-simbody bench/bench_simbody.cpp)
-target_link_libraries(lwr-bench-simbody PRIVATE lwr_simulator benchmark::benchmark lwr_warnings)
-target_include_directories(lwr-bench-simbody PRIVATE ${PROJECT_SOURCE_DIR})
+# Benchmarks (Google Benchmark): not tests, run by scripts/bench.sh. Off for a plain configure;
+# scripts/test.sh and scripts/bench.sh turn them on (so CI builds them).
+option(LWR_BUILD_BENCHMARKS "Build lwr-bench-dynamics and lwr-bench-simbody (needs Google Benchmark, Orocos KDL)" OFF)
+if(LWR_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  find_package(orocos_kdl REQUIRED)
+  add_executable(lwr-bench-dynamics bench/bench_dynamics.cpp bench/kdl_chain.cpp)
+  target_link_libraries(lwr-bench-dynamics PRIVATE lwr_model lwr_strategies benchmark::benchmark ${orocos_kdl_LIBRARIES}
+                        lwr_warnings)
+  target_include_directories(lwr-bench-dynamics PRIVATE ${PROJECT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
+  add_executable(lwr-bench-simbody bench/bench_simbody.cpp)
+  target_link_libraries(lwr-bench-simbody PRIVATE lwr_simulator benchmark::benchmark lwr_warnings)
+  target_include_directories(lwr-bench-simbody PRIVATE ${PROJECT_SOURCE_DIR})
+endif()
 lwr_gtest(test_model_error SOURCES experiments/sim/test_model_error.cpp LIBS lwr_runner)
 lwr_gtest(test_sensors SOURCES experiments/sim/test_sensors.cpp LIBS lwr_runner)
 lwr_gtest(test_cvode_integrator SOURCES experiments/sim/test_cvode_integrator.cpp LIBS lwr_simulator)
