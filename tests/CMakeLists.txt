@@ -49,6 +49,8 @@ add_test(NAME sizes.files_and_functions
 set_tests_properties(sizes.files_and_functions PROPERTIES DISABLED TRUE)  # enabled once the splits are merged
 # scripts/compare_h5.py, the comparison of scripts/compare_with_commit.sh, on synthetic files.
 lwr_pytest(scripts.compare_h5 scripts/test_compare_h5.py ${PROJECT_SOURCE_DIR}/scripts/compare_h5.py)
+# The two checks above find what they must find, on synthetic trees.
+lwr_pytest(scripts.checks scripts/test_checks.py ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The programs end to end: exit codes, no half-written file, what they write.
 lwr_pytest(apps.lwr_dynamics apps/test_lwr_dynamics.py $<TARGET_FILE:lwr-dynamics>)
