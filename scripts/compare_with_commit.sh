@@ -14,8 +14,9 @@
 #                     minutes on 2 cores
 #   --jobs N          lwr-batch --jobs (default 2)
 #   --build-jobs N    parallel compile jobs for both builds (default 2)
-#   --new-build DIR   this tree's build folder (default build/; configured there if missing,
-#                     and the programs are rebuilt unless --no-build-new)
+#   --new-build DIR   this tree's build folder (default build/; configured (Release) if it is
+#                     not yet, its settings kept if it is; the programs are rebuilt unless
+#                     --no-build-new)
 #   --no-build-new    use DIR/bin/lwr-sim and lwr-batch as they are
 #   --keep DIR        copy the old/ and new/ output files to DIR
 #   --ignore GLOB     passed to compare_h5.py (repeatable), e.g. --ignore '/@grid_file'
@@ -57,16 +58,21 @@ secs() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }'; }
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 
-# build SRC BUILD: configure (Release) and build the two programs; the log goes to BUILD.log.
+# build SRC BUILD NAME: configures BUILD (Release) unless it is configured already (this tree's
+# build/ keeps its settings), builds the two programs; the log goes to BUILD.log.
 build() {
   local t0; t0=$(now)
-  if ! { cmake -S "$1" -B "$2" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" &&
+  local configure=(cmake -S "$1" -B "$2" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}")
+  [ -f "$2/CMakeCache.txt" ] && configure=(true)
+  if ! { "${configure[@]}" &&
          cmake --build "$2" -j "$build_jobs" --target lwr-sim lwr-batch; } >"$2.log" 2>&1; then
     tail -30 "$2.log" >&2
     echo "compare_with_commit: building $1 failed (log above)" >&2
     exit 1
   fi
-  echo "build $3: $(secs "$t0") s"
+  local type; type=$(sed -n 's/^CMAKE_BUILD_TYPE:[A-Z]*=//p' "$2/CMakeCache.txt")
+  echo "build $3: $(secs "$t0") s ($type)"
+  [ "$type" = Release ] || echo "compare_with_commit: note: $2 is a $type build, the old one Release" >&2
 }
 
 echo "old: $commit = $sha; new: $here (build $new_build)"
