@@ -59,14 +59,15 @@ launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 
 # build SRC BUILD NAME: configures BUILD (Release) unless it is configured already (this tree's
-# build/ keeps its settings), builds the two programs; the log goes to BUILD.log.
+# build/ keeps its settings), builds the two programs; the log goes to BUILD/compare_with_commit.log.
 build() {
   local t0; t0=$(now)
+  mkdir -p "$2"
   local configure=(cmake -S "$1" -B "$2" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}")
   [ -f "$2/CMakeCache.txt" ] && configure=(true)
   if ! { "${configure[@]}" &&
-         cmake --build "$2" -j "$build_jobs" --target lwr-sim lwr-batch; } >"$2.log" 2>&1; then
-    tail -30 "$2.log" >&2
+         cmake --build "$2" -j "$build_jobs" --target lwr-sim lwr-batch; } >"$2/compare_with_commit.log" 2>&1; then
+    tail -30 "$2/compare_with_commit.log" >&2
     echo "compare_with_commit: building $1 failed (log above)" >&2
     exit 1
   fi
