@@ -273,6 +273,28 @@ std::map<std::string, std::string> readRootAttributes(const std::string& path) {
   });
 }
 
+std::optional<std::vector<std::string>> readRootStringList(const std::string& path, const std::string& name) {
+  return withFile(path, "root attribute " + name, [&](hid_t file) -> std::optional<std::vector<std::string>> {
+    if (H5Aexists(file, name.c_str()) <= 0) return std::nullopt;
+    const Handle attr(H5Aopen(file, name.c_str(), H5P_DEFAULT), H5Aclose, "cannot open attribute '" + name + "'");
+    const Handle type(H5Aget_type(attr.id()), H5Tclose, "H5Aget_type failed");
+    const Handle space(H5Aget_space(attr.id()), H5Sclose, "H5Aget_space failed");
+    if (H5Tget_class(type.id()) != H5T_STRING || !H5Tis_variable_str(type.id()) ||
+        H5Sget_simple_extent_ndims(space.id()) != 1)
+      return std::nullopt;
+    const hssize_t n = check(H5Sget_simple_extent_npoints(space.id()), "H5Sget_simple_extent_npoints failed");
+    std::vector<char*> data(static_cast<std::size_t>(n), nullptr);
+    const Handle memory_type(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy failed");
+    check(H5Tset_size(memory_type.id(), H5T_VARIABLE), "H5Tset_size failed");
+    check(H5Tset_cset(memory_type.id(), H5T_CSET_UTF8), "H5Tset_cset failed");
+    if (n > 0) check(H5Aread(attr.id(), memory_type.id(), data.data()), "cannot read attribute '" + name + "'");
+    std::vector<std::string> out;
+    for (char* text : data) out.emplace_back(text ? text : "");
+    if (n > 0) H5Dvlen_reclaim(memory_type.id(), space.id(), H5P_DEFAULT, data.data());
+    return out;
+  });
+}
+
 std::vector<std::string> listRuns(const std::string& path) {
   return withFile(path, "the run list", [](hid_t file) {
     const Handle runs(H5Gopen2(file, "runs", H5P_DEFAULT), H5Gclose, "no group /runs");

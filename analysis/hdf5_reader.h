@@ -5,6 +5,7 @@
 // throw std::runtime_error naming the file (and the run, when there is one).
 #include <cstddef>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,10 @@ struct H5Summary {
 // The string attributes of the root group (software_version, git_commit,
 // created_utc, command_line, schema_version). Non-string ones are skipped.
 std::map<std::string, std::string> readRootAttributes(const std::string& path);
+
+// The root attribute `name` as a list of strings: a 1-D array of strings
+// (WriteOptions::root_string_lists); nullopt when it is absent or another kind.
+std::optional<std::vector<std::string>> readRootStringList(const std::string& path, const std::string& name);
 
 // The run names under /runs, in the order they were written.
 std::vector<std::string> listRuns(const std::string& path);

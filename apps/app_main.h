@@ -1,5 +1,5 @@
 #pragma once
-// What the lwr-* programs share: design.md sec. 8's exit codes, the mapping
+// What the lwr-* programs share: the exit codes (0 ok, 1 failed, 2 bad input), the mapping
 // of exceptions onto them, and the command line as typed (stored in every
 // output file). A program's main is `return lwr::app::guarded("lwr-x", run, argc, argv);`.
 #include <boost/program_options/errors.hpp>
@@ -10,6 +10,7 @@
 #include <string>
 
 #include "experiments/scenario/options.h"
+#include "model/input_error.h"
 #include "model/lwr_parameters.h"
 
 namespace lwr::app {
@@ -22,8 +23,9 @@ inline std::string commandLine(int argc, char** argv) {
   return s;
 }
 
-// Bad input (an option, a model file, the parser's own errors) is 2; any
-// other failure, e.g. an output file that cannot be written, is 1.
+// Bad input (model/input_error.h: an option, a model file, a grid file, the
+// command-line parser's own errors) is 2; any other failure, e.g. an output
+// file that cannot be written or a broken invariant, is 1.
 template <class Main>
 int guarded(const char* program, Main main, int argc, char** argv) {
   try {
@@ -34,13 +36,13 @@ int guarded(const char* program, Main main, int argc, char** argv) {
   } catch (const ParameterError& e) {
     std::cerr << program << ": --model.file: " << e.what() << "\n";
     return kBadInput;
+  } catch (const InputError& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return kBadInput;
   } catch (const boost::program_options::error& e) {
     std::cerr << program << ": " << e.what() << " (see --help)\n";
     return kBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << program << ": " << e.what() << "\n";
-    return kBadInput;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // std::logic_error (a broken invariant), I/O: not the user's input
     std::cerr << program << ": " << e.what() << "\n";
     return kRunFailed;
   }

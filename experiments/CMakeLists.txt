@@ -22,7 +22,7 @@ add_custom_command(
   DEPENDS ${PROJECT_SOURCE_DIR}/docs/options.md ${PROJECT_SOURCE_DIR}/cmake/gen_options.py
   COMMENT "Generating the option table from docs/options.md"
   VERBATIM)
-add_library(lwr_options scenario/options.cpp ${LWR_OPTIONS_TABLE})
+add_library(lwr_options scenario/options.cpp scenario/ini.cpp ${LWR_OPTIONS_TABLE})
 target_include_directories(lwr_options PUBLIC ${PROJECT_SOURCE_DIR}
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(lwr_options PUBLIC Eigen3::Eigen Boost::program_options PRIVATE lwr_warnings)
@@ -49,7 +49,26 @@ target_include_directories(lwr_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_runner PUBLIC lwr_simulator lwr_options lwr_metrics PRIVATE lwr_warnings)
 
 # Parameter grids and the batch runner behind lwr-batch (design.md sec. 8).
-add_library(lwr_batch batch/grid.cpp batch/batch_runner.cpp batch/batch_merge.cpp)
-target_include_directories(lwr_batch PUBLIC ${PROJECT_SOURCE_DIR})
+# The built-in studies are the grid files of studies/, embedded byte for byte
+# (cmake/embed_studies.cmake). Add a study: its file here and its name below.
+set(LWR_STUDIES thresholds rotor detection integrators)
+set(LWR_STUDY_FILES "")
+string(REPLACE ";" "," LWR_STUDY_LIST "${LWR_STUDIES}")
+foreach(name IN LISTS LWR_STUDIES)
+  list(APPEND LWR_STUDY_FILES ${CMAKE_CURRENT_SOURCE_DIR}/studies/${name}.ini)
+endforeach()
+set(LWR_STUDIES_INC ${CMAKE_CURRENT_BINARY_DIR}/generated/studies.inc)
+add_custom_command(
+  OUTPUT ${LWR_STUDIES_INC}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+  COMMAND ${CMAKE_COMMAND} -DOUT=${LWR_STUDIES_INC} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/studies
+          -DNAMES=${LWR_STUDY_LIST} -P ${PROJECT_SOURCE_DIR}/cmake/embed_studies.cmake
+  DEPENDS ${LWR_STUDY_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_studies.cmake
+  COMMENT "Embedding the study grid files of experiments/studies"
+  VERBATIM)
+add_library(lwr_batch batch/grid.cpp batch/grid_values.cpp batch/studies.cpp batch/batch_runner.cpp
+            batch/batch_parts.cpp batch/batch_merge.cpp ${LWR_STUDIES_INC})
+target_include_directories(lwr_batch PUBLIC ${PROJECT_SOURCE_DIR}
+                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 find_package(Threads REQUIRED)
 target_link_libraries(lwr_batch PUBLIC lwr_runner lwr_options lwr_hdf5 lwr_version Threads::Threads PRIVATE lwr_warnings)

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/input_error.h"
 #include "model/types.h"
 
 namespace lwr {
@@ -55,9 +56,10 @@ struct LwrParameters {
 
 // Raised for a missing, malformed or physically impossible parameter file. The
 // message names the file and the field (YAML path), and the allowed range.
-class ParameterError : public std::runtime_error {
+// Bad input (model/input_error.h): the programs exit with code 2.
+class ParameterError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 struct LoadOptions {

@@ -199,6 +199,9 @@ MergeReport mergeShards(const std::string& output, const std::vector<std::string
   options.root_attributes = {{"grid_file", first.root.at("grid_file")},
                              {"batch_cases", std::to_string(cases)},
                              {"batch_assembled", std::to_string(cases)}};
+  // The grid's description (varied_options, ...: gridRootLists), as the shards carry it.
+  for (const auto& [name, values] : gridRootLists(Grid{}))
+    if (auto list = readRootStringList(first.path, name)) options.root_string_lists.emplace_back(name, *list);
   options.timing_attributes = {
       {"shards", static_cast<double>(n)},
       {"description_cases", std::string("/timing/<case>: that case's part timing, from its shard")}};

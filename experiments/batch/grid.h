@@ -1,5 +1,5 @@
 #pragma once
-// Parameter grids for lwr-batch (design.md sec. 8): an INI file that gives
+// Parameter grids for lwr-batch: an INI file (experiments/scenario/ini.h) that gives
 // scenario options (docs/options.md names) a list, a range or a random draw,
 // expanded into an ordered list of validated cases. Syntax (docs/batch.md):
 //
@@ -51,7 +51,10 @@ struct GridCase {
 struct Grid {
   std::string source;  // file name, or "study <name>"
   std::string text;    // the grid file's text, stored in the HDF5 file
-  std::vector<std::string> varied_options;  // file order (paper_test included)
+  // Options with more than one value, file order (paper_test included), then
+  // the [sample] options.
+  std::vector<std::string> varied_options;
+  std::vector<std::string> sampled_options;  // the [sample] options, file order
   std::vector<GridCase> cases;
 };
 
@@ -61,9 +64,9 @@ struct Grid {
 Grid parseGridText(const std::string& text, const std::string& source);
 Grid loadGridFile(const std::string& path);
 
-// Built-in studies (lwr-batch --study NAME), expanded by parseGridText:
-//   thresholds: monitor.r_relax x monitor.r_abort, strategy relax, only r_abort > r_relax
-//   rotor:      model.rotor_inertia_scale 0.5, 1, 2, 5 x the paper's tests 1, 2, 3
+// Built-in studies (lwr-batch --study NAME): the grid files
+// experiments/studies/<name>.ini, embedded in the binary at build time
+// (experiments/CMakeLists.txt), in the order of that list.
 std::vector<std::string> builtinStudies();
 std::string builtinStudyText(const std::string& name);  // OptionError for an unknown name
 
@@ -71,6 +74,14 @@ std::string builtinStudyText(const std::string& name);  // OptionError for an un
 // (double, int, bool options and paper_test); strings and vectors stay run
 // attributes only.
 std::vector<std::string> summaryParameters(const Grid& grid);
+
+// The root attributes that describe the grid to readers of the file (the
+// report), each a list of strings, in this order:
+//   varied_options     options with more than one listed value (not [sample]), file order
+//   sampled_options    the [sample] options, file order
+//   parameter_columns  the /summary columns that are run parameters (summaryParameters)
+//   parameter_units    the unit of each of those (docs/options.md; "-" dimensionless)
+std::vector<std::pair<std::string, std::vector<std::string>>> gridRootLists(const Grid& grid);
 
 // "case-" + index zero-padded to max(4, digits of count).
 std::string caseName(std::size_t index, std::size_t count);

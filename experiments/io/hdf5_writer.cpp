@@ -79,6 +79,17 @@ void writeStringAttribute(hid_t loc, const std::string& name, const std::string&
   check(H5Awrite(attr.id(), type.id(), &data), "cannot write attribute '" + name + "'");
 }
 
+// A 1-D array of variable-length UTF-8 strings, shape (n,), n = 0 allowed.
+void writeStringListAttribute(hid_t loc, const std::string& name, const std::vector<std::string>& values) {
+  const Handle type = stringType(H5T_VARIABLE);
+  const Handle space = simpleSpace({values.size()});
+  const Handle attr(H5Acreate2(loc, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                    "cannot create attribute '" + name + "'");
+  std::vector<const char*> data;
+  for (const std::string& v : values) data.push_back(v.c_str());
+  if (!data.empty()) check(H5Awrite(attr.id(), type.id(), data.data()), "cannot write attribute '" + name + "'");
+}
+
 // shape {} is a scalar attribute, {n} a 1-D one (n = 0 allowed).
 void writeDoubleAttribute(hid_t loc, const std::string& name, const std::vector<hsize_t>& shape,
                           const double* values) {
@@ -499,6 +510,7 @@ void writeRootAttributes(hid_t file, const FileInfo& info, const WriteOptions& o
   writeStringAttribute(file, "command_line", info.command_line);
   writeStringAttribute(file, "schema_version", kSchemaVersion);
   for (const auto& [name, value] : options.root_attributes) writeStringAttribute(file, name, value);
+  for (const auto& [name, values] : options.root_string_lists) writeStringListAttribute(file, name, values);
 }
 
 Handle createFile(const std::string& file_path) {

@@ -71,6 +71,10 @@ struct WriteOptions {
   bool time_series = true;
   // Extra root string attributes (e.g. grid_file), after the standard ones.
   std::vector<std::pair<std::string, std::string>> root_attributes;
+  // Extra root attributes that are lists of strings (1-D arrays of
+  // variable-length UTF-8 strings, shape (0,) when empty), after
+  // root_attributes; e.g. lwr-batch's varied_options.
+  std::vector<std::pair<std::string, std::vector<std::string>>> root_string_lists;
   // Attributes of /timing (wall times, host, worker ids): never compared.
   std::vector<std::pair<std::string, AttributeValue>> timing_attributes;
   // Root software_version and git_commit; empty: this build's. Set when runs

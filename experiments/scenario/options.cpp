@@ -5,6 +5,8 @@
 // runners (setOption) share one parser and one set of error messages.
 #include "experiments/scenario/options.h"
 
+#include "experiments/scenario/ini.h"
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -189,44 +191,12 @@ const Binding& requireBinding(const OptionSpec& spec) {
 // ---------------------------------------------------------------------------
 // Text helpers.
 
-std::string trim(const std::string& s) {
-  const char* space = " \t\r\n\f\v";  // '\r': INI files written on Windows
-  const std::size_t begin = s.find_first_not_of(space);
-  if (begin == std::string::npos) return "";
-  return s.substr(begin, s.find_last_not_of(space) - begin + 1);
-}
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> parts(1);
-  for (char c : s) {
-    if (c == sep)
-      parts.emplace_back();
-    else
-      parts.back() += c;
-  }
-  return parts;
-}
-
 std::string quoted(const std::string& s) { return '"' + s + '"'; }
 
 std::string formatNumber(double v) {
   char buf[32];
   auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
-}
-
-// Decimal numbers as in docs/options.md, no trailing text. from_chars also
-// reads "nan" and "inf", which the finiteness check then names.
-enum class NumberSyntax { Ok, NotANumber, BeyondDouble };
-
-NumberSyntax parseNumber(const std::string& text, double& v) {
-  const char* first = text.data();
-  const char* last = first + text.size();
-  if (first != last && *first == '+') ++first;  // from_chars rejects a leading '+'
-  auto r = std::from_chars(first, last, v, std::chars_format::general);
-  if (r.ptr != last || first == last) return NumberSyntax::NotANumber;
-  if (r.ec == std::errc::result_out_of_range) return NumberSyntax::BeyondDouble;  // 1e999, 1e-999
-  return r.ec == std::errc() ? NumberSyntax::Ok : NumberSyntax::NotANumber;
 }
 
 const char* const kBoolWords[][2] = {{"true", "1"}, {"false", "0"}, {"1", "1"}, {"0", "0"},
@@ -360,32 +330,6 @@ std::string helpText(const OptionSpec& spec) {
 // ---------------------------------------------------------------------------
 // INI files (Boost.Program_options config-file syntax), read line by line so
 // that every error names the file and line.
-
-struct IniEntry {
-  std::string key, value;
-  int line;
-};
-
-std::vector<IniEntry> readIni(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw OptionError(path + ": cannot open the file");
-  std::vector<IniEntry> entries;
-  std::string raw, prefix;
-  for (int line = 1; std::getline(in, raw); ++line) {
-    const std::string where = path + ":" + std::to_string(line);
-    std::string s = trim(raw.substr(0, raw.find('#')));  // '#' comments anywhere, as Boost
-    if (s.empty()) continue;
-    if (s.front() == '[' && s.back() == ']' && !trim(s.substr(1, s.size() - 2)).empty()) {
-      prefix = trim(s.substr(1, s.size() - 2)) + ".";
-      continue;
-    }
-    const std::size_t eq = s.find('=');
-    if (eq == std::string::npos || trim(s.substr(0, eq)).empty())
-      throw OptionError(where + ": malformed line '" + s + "'; allowed: 'name = value' or '[section]'");
-    entries.push_back({prefix + trim(s.substr(0, eq)), trim(s.substr(eq + 1)), line});
-  }
-  return entries;
-}
 
 // Unknown keys, repeated keys and bad values of table options, with file:line.
 void checkIniEntries(const std::string& path, const std::vector<IniEntry>& entries,

@@ -20,17 +20,10 @@
 #include <boost/program_options/variables_map.hpp>
 
 #include "analysis/run_result.h"
+#include "experiments/scenario/option_error.h"  // OptionError: bad input
 #include "experiments/scenario/scenario.h"
 
 namespace lwr {
-
-// Bad input. The message names the option (or the INI file and line) and the
-// allowed range, e.g.
-//   --obstacle.stiffness: -5 is out of range; allowed: > 0 (N/m^n)
-class OptionError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 enum class OptionType { Double, Int, Bool, String, DoubleVector };
 
