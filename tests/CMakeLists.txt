@@ -35,6 +35,7 @@ lwr_gtest(test_simulator SOURCES experiments/sim/test_simulator.cpp LIBS lwr_sim
 lwr_gtest(test_observer SOURCES experiments/sim/test_observer.cpp LIBS lwr_simulator)
 lwr_gtest(test_paper_tests SOURCES experiments/sim/test_paper_tests.cpp LIBS lwr_runner)
 lwr_gtest(test_grid SOURCES experiments/batch/test_grid.cpp LIBS lwr_batch)
+target_compile_definitions(test_grid PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Layering: strategies/ sees only what a real controller sees (design.md sec. 2).
 add_test(NAME layering.strategies_do_not_include_simbody_or_contact

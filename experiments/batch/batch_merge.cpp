@@ -200,7 +200,7 @@ MergeReport mergeShards(const std::string& output, const std::vector<std::string
                              {"batch_cases", std::to_string(cases)},
                              {"batch_assembled", std::to_string(cases)}};
   // The grid's description (varied_options, ...: gridRootLists), as the shards carry it.
-  for (const auto& [name, values] : gridRootLists(Grid{}))
+  for (const char* name : kGridRootLists)
     if (auto list = readRootStringList(first.path, name)) options.root_string_lists.emplace_back(name, *list);
   options.timing_attributes = {
       {"shards", static_cast<double>(n)},

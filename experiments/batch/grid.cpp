@@ -344,10 +344,10 @@ std::vector<std::pair<std::string, std::vector<std::string>>> gridRootLists(cons
     const OptionSpec* spec = findOption(name);
     units.push_back(spec ? spec->unit : "-");  // paper_test: a test number
   }
-  return {{"varied_options", listed},
-          {"sampled_options", grid.sampled_options},
-          {"parameter_columns", columns},
-          {"parameter_units", units}};
+  return {{kGridRootLists[0], listed},
+          {kGridRootLists[1], grid.sampled_options},
+          {kGridRootLists[2], columns},
+          {kGridRootLists[3], units}};
 }
 
 }  // namespace lwr

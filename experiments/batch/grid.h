@@ -82,6 +82,8 @@ std::vector<std::string> summaryParameters(const Grid& grid);
 //   parameter_columns  the /summary columns that are run parameters (summaryParameters)
 //   parameter_units    the unit of each of those (docs/options.md; "-" dimensionless)
 std::vector<std::pair<std::string, std::vector<std::string>>> gridRootLists(const Grid& grid);
+inline constexpr const char* kGridRootLists[] = {"varied_options", "sampled_options", "parameter_columns",
+                                                 "parameter_units"};
 
 // "case-" + index zero-padded to max(4, digits of count).
 std::string caseName(std::size_t index, std::size_t count);

@@ -3,7 +3,10 @@
 // file and line.
 #include <gtest/gtest.h>
 
+#include <clocale>
+#include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "experiments/batch/grid.h"
@@ -170,6 +173,81 @@ TEST(Grid, BadFilesNameFileLineAndRange) {
   EXPECT_NE(bad_case.find("monitor.r_abort"), std::string::npos) << bad_case;
   // ... unless such cases are skipped.
   EXPECT_EQ(parseGridText("[grid]\ninvalid = skip\n[monitor]\nr_relax = 3, 5\nr_abort = 4\n", "g.ini").cases.size(), 1u);
+}
+
+// Numbers of ranges, linspace(), uniform() and [sample] settings are decimal
+// (parseNumber of experiments/scenario/ini.h), as option values are: no hex.
+TEST(Grid, NumbersAreDecimalNeverHex) {
+  EXPECT_NE(errorOf("[obstacle]\nradius = 0x0.1p0:0.01:0.05\n").find("g.ini:2: obstacle.radius: malformed range"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[obstacle]\nradius = linspace(0.03, 0x1p-4, 3)\n").find("g.ini:2"), std::string::npos);
+  EXPECT_NE(errorOf("[sample]\nobstacle.radius = uniform(0x1p-5, 0.05)\n").find("g.ini:2"), std::string::npos);
+  EXPECT_NE(errorOf("[sample]\nn = 0x10\nobstacle.radius = uniform(0.03, 0.05)\n").find("g.ini:2"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[sample]\nseed = 0x1\nobstacle.radius = uniform(0.03, 0.05)\n").find("g.ini:2"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[obstacle]\nradius = 0.03:0.01:inf\n").find("malformed range"), std::string::npos);
+  // A leading '+' stays allowed, as for option values.
+  EXPECT_EQ(parseGridText("[obstacle]\nradius = +0.03:0.01:0.05\n", "g.ini").cases.size(), 3u);
+}
+
+// The text of generated values and the numbers read do not follow the C
+// locale: a locale with a decimal comma changes nothing. (Skipped where no
+// such locale is installed; `localedef -i de_DE -f UTF-8 DIR/de_DE.UTF-8`
+// and LOCPATH=DIR provide one.)
+TEST(Grid, ValuesDoNotDependOnTheLocale) {
+  const std::string text = "[obstacle]\nradius = 0.03:0.005:0.04\n[sample]\nn = 2\nseed = 3\n"
+                           "obstacle.stiffness = uniform(5e3, 2.5e4)\n";
+  const Grid c_locale = parseGridText(text, "g.ini");
+  const char* const names[] = {"de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8"};
+  bool comma = false;
+  for (const char* name : names)
+    if (std::setlocale(LC_ALL, name) && std::string(std::localeconv()->decimal_point) == ",") {
+      comma = true;
+      break;
+    }
+  if (!comma) {
+    std::setlocale(LC_ALL, "C");
+    GTEST_SKIP() << "no locale with a decimal comma installed";
+  }
+  const Grid other = parseGridText(text, "g.ini");
+  std::setlocale(LC_ALL, "C");
+  ASSERT_EQ(other.cases.size(), c_locale.cases.size());
+  for (std::size_t i = 0; i < other.cases.size(); ++i) {
+    EXPECT_EQ(other.cases[i].varied, c_locale.cases[i].varied);
+    EXPECT_EQ(other.cases[i].scenario.obstacle_stiffness_N_per_mn, c_locale.cases[i].scenario.obstacle_stiffness_N_per_mn);
+  }
+  EXPECT_EQ(value(other.cases[2], "obstacle.radius"), "0.035");
+}
+
+// What lwr-batch writes as root attributes for the report.
+TEST(Grid, RootListsNameVariedSampledAndParameterColumns) {
+  const Grid g = parseGridText("paper_test = 1, 2\nstrategy = relax, stop\nintegrator = rk3\n[obstacle]\n"
+                               "radius = 0.03, 0.04\n[sample]\nn = 2\nobstacle.stiffness = uniform(5e3, 2e4)\n",
+                               "g.ini");
+  using Lists = std::vector<std::pair<std::string, std::vector<std::string>>>;
+  const Lists expected = {
+      {"varied_options", {"paper_test", "strategy", "obstacle.radius"}},
+      {"sampled_options", {"obstacle.stiffness"}},
+      {"parameter_columns", {"paper_test", "obstacle.radius", "obstacle.stiffness"}},
+      {"parameter_units", {"-", "m", "N/m^n"}},
+  };
+  EXPECT_EQ(gridRootLists(g), expected);
+  const Lists fixed = gridRootLists(parseGridText("strategy = stop\n", "g.ini"));
+  ASSERT_EQ(fixed.size(), 4u);
+  for (const auto& [name, values] : fixed) EXPECT_TRUE(values.empty()) << name;
+}
+
+// The built-in studies are the files of experiments/studies/, byte for byte.
+TEST(Grid, StudiesAreTheShippedGridFiles) {
+  for (const std::string& name : builtinStudies()) {
+    std::ifstream in(std::string(LWR_SOURCE_DIR) + "/experiments/studies/" + name + ".ini", std::ios::binary);
+    ASSERT_TRUE(in) << name;
+    std::stringstream buf;
+    buf << in.rdbuf();
+    EXPECT_EQ(buf.str(), builtinStudyText(name)) << name;
+  }
+  EXPECT_EQ(builtinStudies(), (std::vector<std::string>{"thresholds", "rotor", "detection", "integrators"}));
 }
 
 }  // namespace
