@@ -2,7 +2,7 @@
 add_executable(lwr-dynamics lwr_dynamics.cpp)
 target_link_libraries(lwr-dynamics PRIVATE lwr_model lwr_version Boost::program_options lwr_warnings)
 add_executable(lwr-sim lwr_sim.cpp)
-target_link_libraries(lwr-sim PRIVATE lwr_runner lwr_hdf5 lwr_version Boost::program_options lwr_warnings)
+target_link_libraries(lwr-sim PRIVATE lwr_runner lwr_stored_run lwr_hdf5 lwr_version Boost::program_options lwr_warnings)
 add_executable(lwr-scene-search lwr_scene_search.cpp)
 target_link_libraries(lwr-scene-search PRIVATE lwr_runner lwr_contact lwr_warnings)
 add_executable(lwr-batch lwr_batch.cpp)

@@ -72,3 +72,8 @@ target_include_directories(lwr_batch PUBLIC ${PROJECT_SOURCE_DIR}
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 find_package(Threads REQUIRED)
 target_link_libraries(lwr_batch PUBLIC lwr_runner lwr_options lwr_hdf5 lwr_version Threads::Threads PRIVATE lwr_warnings)
+
+# A scenario rebuilt from a stored run (lwr-sim --from).
+add_library(lwr_stored_run io/stored_run.cpp)
+target_include_directories(lwr_stored_run PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lwr_stored_run PUBLIC lwr_hdf5 lwr_options PRIVATE lwr_warnings)
