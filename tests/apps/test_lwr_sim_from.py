@@ -1,0 +1,110 @@
+#!/usr/bin/python3
+"""lwr-sim --from FILE.h5 --run NAME: a stored run rebuilt from its attributes
+and run again is the same run, every dataset and attribute bit for bit
+(compared with h5py: paper test 2 from lwr-sim's file, and one case of a
+sampled lwr-batch grid with time series); bad input is exit 2 naming the
+file, the run or the option."""
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import h5py
+
+sim, batch = sys.argv[1], sys.argv[2]
+failures = []
+
+
+def check(cond, what):
+    if not cond:
+        failures.append(what)
+
+
+def run(exe, *args, cwd):
+    return subprocess.run([exe, *args], capture_output=True, text=True, cwd=cwd)
+
+
+def same_bits(a, b):
+    return a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
+
+
+def attrs_differ(ga, gb):
+    """Names of the attributes that are not bit-equal (or only on one side)."""
+    out = sorted(set(ga.attrs) ^ set(gb.attrs))
+    for k in set(ga.attrs) & set(gb.attrs):
+        x, y = ga.attrs.get_id(k), gb.attrs.get_id(k)
+        va, vb = ga.attrs[k], gb.attrs[k]
+        if x.dtype != y.dtype or x.shape != y.shape:
+            out.append(k)
+        elif hasattr(va, "tobytes"):
+            if not same_bits(va, vb):
+                out.append(k)
+        elif va != vb:
+            out.append(k)
+    return out
+
+
+def compare_run(path_a, path_b, name, label):
+    with h5py.File(path_a, "r") as fa, h5py.File(path_b, "r") as fb:
+        check(list(fb["runs"].keys()) == [name], f"{label}: the new file holds the run {name} only")
+        ga, gb = fa["runs"][name], fb["runs"][name]
+        bad = attrs_differ(ga, gb)
+        check(not bad, f"{label}: run attributes differ: {bad}")
+        check(sorted(ga.keys()) == sorted(gb.keys()), f"{label}: datasets {sorted(ga.keys())} != {sorted(gb.keys())}")
+        check(len(ga.keys()) > 10, f"{label}: the stored run has its time series")
+        for ds in set(ga.keys()) & set(gb.keys()):
+            check(same_bits(ga[ds][()], gb[ds][()]), f"{label}: dataset {ds} differs")
+            check(not attrs_differ(ga[ds], gb[ds]), f"{label}: attributes of {ds} differ")
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    # --- a paper test from lwr-sim's file.
+    paper = os.path.join(tmp, "paper.h5")
+    r = run(sim, "--test", "2", "-o", paper, cwd=tmp)
+    check(r.returncode == 0, f"lwr-sim --test 2 exits 0 ({r.stderr})")
+    again = os.path.join(tmp, "again.h5")
+    r = run(sim, "--from", paper, "--run", "test2", "-o", again, cwd=tmp)
+    check(r.returncode == 0, f"lwr-sim --from exits 0 ({r.stderr})")
+    if r.returncode == 0:
+        compare_run(paper, again, "test2", "test2")
+
+    # --- a case of a sampled batch, with paper_test (a parameter that is not an option).
+    grid = os.path.join(tmp, "g.ini")
+    with open(grid, "w") as f:
+        f.write("paper_test = 2\n[sample]\nn = 2\nseed = 7\nobstacle.stiffness = uniform(5e3, 2e4)\n"
+                "obstacle.center = uniform(0.37,-0.06,0.55; 0.39,-0.04,0.57)\n")
+    sampled = os.path.join(tmp, "sampled.h5")
+    r = run(batch, "--grid", grid, "--save", "series", "-o", sampled, "-j", "1", "-q", cwd=tmp)
+    check(r.returncode == 0, f"lwr-batch exits 0 ({r.stderr})")
+    case = os.path.join(tmp, "case.h5")
+    r = run(sim, "--from", sampled, "--run", "case-0001", "-o", case, cwd=tmp)
+    check(r.returncode == 0, f"lwr-sim --from a batch case exits 0 ({r.stderr})")
+    if r.returncode == 0:
+        compare_run(sampled, case, "case-0001", "case-0001")
+
+    # --- bad input: exit 2, nothing written, the message names what is wrong.
+    bad = os.path.join(tmp, "bad.h5")
+    shutil.copyfile(paper, bad)
+    with h5py.File(bad, "r+") as f:
+        f["runs/test2"].attrs["obstacle.radius"] = -1.0
+    out = os.path.join(tmp, "never.h5")
+    for args, words in [
+        (["--from", os.path.join(tmp, "missing.h5"), "--run", "test2"], ["missing.h5", "no such file"]),
+        (["--from", paper, "--run", "test9"], ["--run test9", "no run 'test9'", "test2"]),
+        (["--from", paper], ["--from", "--run"]),
+        (["--from", paper, "--run", "test2", "--test", "1"], ["--from", "--test"]),
+        (["--from", bad, "--run", "test2"], ["bad.h5", "test2", "obstacle.radius", "out of range"]),
+    ]:
+        r = run(sim, *args, "-o", out, cwd=tmp)
+        check(r.returncode == 2, f"{args}: exit 2 (got {r.returncode}: {r.stderr})")
+        for w in words:
+            check(w in r.stderr, f"{args}: the message names {w!r}: {r.stderr.strip()}")
+        check(not os.path.exists(out), f"{args}: no output file")
+    r = run(sim, "--help", cwd=tmp)
+    check("--from" in r.stdout and "bit for bit" in r.stdout, "--help explains --from")
+
+if failures:
+    print("FAILED:\n  " + "\n  ".join(failures))
+    sys.exit(1)
+print("lwr-sim --from: ok")
