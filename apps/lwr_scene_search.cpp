@@ -1,11 +1,10 @@
-// lwr-scene-search: a scripted search for the paper's scene (design.md sec. 6,
-// issue 6): where to put the sphere so that, in test 1, the first impacts fall
+// lwr-scene-search: a scripted search for the paper's scene: where to put the sphere so that, in test 1, the first impacts fall
 // on link 4 between 0.25 and 0.5 s, "about halfway along and above the path,
 // close to the elbow". Candidates are placed on the forearm's path in the
 // obstacle-free run: at time t* and distance s from the elbow along link 4's
 // axis, moved ahead along that point's velocity (and up) so the link meets
 // the sphere there. Each candidate runs the paper's three tests and scores one
-// point per trend of issue 6 it shows (test 1: link 4 first in 0.25-0.5 s,
+// point per trend of the paper it shows (test 1: link 4 first in 0.25-0.5 s,
 // completed; test 2: force ≤ 0.8×, position error ≤ 0.6×, orientation ≥ 3×
 // and recovered; test 3: abort and rest) plus one for the placement (above
 // the path, near its middle); the table is sorted by score, then by whether
@@ -34,7 +33,7 @@ struct Candidate {
   lwr::Vec3 center;
   double t_star, s_m, lift_m;
   double first_contact = NAN, peak1 = NAN, peak2 = NAN, pos_err1 = NAN, speed1 = NAN;
-  int score = 0;  // how many of the paper's trends (issue 6) this scene shows, 0..7
+  int score = 0;  // how many of the paper's trends this scene shows, 0..7
   int first_link = 0, impacts = 0;
   bool link4_only_first = false;
   std::string links;
@@ -42,54 +41,66 @@ struct Candidate {
 
 double metric(const lwr::RunResult& r, const char* name) { return lwr::metricValue(r.metrics, name); }
 
-}  // namespace
+// The grids of the search: --quick a handful, --poses fewer per pose.
+struct SearchGrid {
+  std::vector<double> times, dists, lifts;
+};
 
-int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
-  const bool poses = argc > 1 && std::string(argv[1]) == "--poses";
-  lwr::Scenario base;
-  const lwr::LwrParameters params = lwr::loadScenarioModel(base);
-  const lwr::Model model = lwr::buildModel(params);
-  // Start poses: the default, and (--poses) the flange at other start points
-  // with the tool down and the elbow swung by the IK seed's joint 3.
+SearchGrid searchGrid(bool quick, bool poses) {
+  if (quick) return {{0.30, 0.36}, {0.12}, {0.0}};
+  if (poses) return {{0.30, 0.36, 0.42}, {0.10, 0.16}, {0.0, 0.05}};
+  return {{0.28, 0.31, 0.34, 0.37, 0.40, 0.43}, {0.06, 0.10, 0.14, 0.18}, {-0.02, 0.0, 0.02}};
+}
+
+// Start poses: the default, and (--poses) the flange at other start points
+// with the tool down and the elbow swung by the IK seed's joint 3.
+std::vector<lwr::Vec7> startPoses(const lwr::Scenario& base, const lwr::LwrParameters& params,
+                                  const lwr::Model& model, bool poses) {
   std::vector<lwr::Vec7> starts{base.q_initial_rad};
-  if (poses) {
-    lwr::Mat3 down;
-    down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
-    for (double x0 : {0.45, 0.55, 0.65})
-      for (double z0 : {0.25, 0.35, 0.45})
-        for (double q3 : {-0.8, 0.0, 0.8}) {
-          lwr::Vec7 seed;
-          seed << -0.3, -0.4, q3, 1.6, 0.0, -0.9, 0.0;
-          const lwr::IkResult ik = lwr::solveFlangePose(model, lwr::Vec3(x0, -0.445, z0), down, seed, 500, 1e-9);
-          // The line starts at FK(q0) anyway: a millimetre off the target point is fine.
-          const bool in_limits = (ik.q.array() > params.q_min_rad.array()).all() &&
-                                 (ik.q.array() < params.q_max_rad.array()).all();
-          if (ik.position_error_m < 1e-3 && ik.orientation_error_rad < 1e-2 && in_limits) starts.push_back(ik.q);
-        }
+  if (!poses) return starts;
+  lwr::Mat3 down;
+  down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  for (double x0 : {0.45, 0.55, 0.65})
+    for (double z0 : {0.25, 0.35, 0.45})
+      for (double q3 : {-0.8, 0.0, 0.8}) {
+        lwr::Vec7 seed;
+        seed << -0.3, -0.4, q3, 1.6, 0.0, -0.9, 0.0;
+        const lwr::IkResult ik = lwr::solveFlangePose(model, lwr::Vec3(x0, -0.445, z0), down, seed, 500, 1e-9);
+        // The line starts at FK(q0) anyway: a millimetre off the target point is fine.
+        const bool in_limits = (ik.q.array() > params.q_min_rad.array()).all() &&
+                               (ik.q.array() < params.q_max_rad.array()).all();
+        if (ik.position_error_m < 1e-3 && ik.orientation_error_rad < 1e-2 && in_limits) starts.push_back(ik.q);
+      }
+  return starts;
+}
+
+// Whether a sphere at `center` overlaps any link capsule of the arm in the
+// configuration of `d` (contact/sphere_capsule.h's gap).
+bool overlapsArm(const lwr::Model& model, const lwr::Data& d, const lwr::LwrParameters& params,
+                 const lwr::Vec3& center, double radius_m) {
+  const lwr::SphereObstacle sphere{center, radius_m, 1.0, 1.0, 0.0};
+  for (int j = 0; j < lwr::kNumJoints; ++j) {
+    const lwr::Pose X = lwr::linkPose(model, d, j);
+    const lwr::CollisionCapsule& cap = params.capsules[j];
+    if (lwr::sphereCapsuleGeometry(sphere, X.p + X.R * cap.p0_m, X.p + X.R * cap.p1_m, cap.radius_m).gap_m < 0.0)
+      return true;
   }
-  std::vector<Candidate> cands;
-  for (std::size_t pose = 0; pose < starts.size(); ++pose) {
-  base.q_initial_rad = starts[pose];
+  return false;
+}
+
+// The candidates of one start pose: spheres on the forearm's path in the
+// obstacle-free run, none overlapping the arm at rest at t = 0.
+void addCandidates(const lwr::Scenario& base, const lwr::LwrParameters& params, const lwr::Model& model,
+                   const SearchGrid& grid, int pose, std::vector<Candidate>& cands) {
   lwr::Scenario free = base;
   free.obstacle_enabled = false;
   free.strategy = "none";
   const lwr::RunResult nominal = lwr::simulateRun(free, params, params);
-  if (nominal.status != "ok" || lwr::metricValue(nominal.metrics, "max_position_error_m") > 1e-2) continue;
-
-  const std::vector<double> times = quick   ? std::vector<double>{0.30, 0.36}
-                                   : poses ? std::vector<double>{0.30, 0.36, 0.42}
-                                           : std::vector<double>{0.28, 0.31, 0.34, 0.37, 0.40, 0.43};
-  const std::vector<double> dists = quick   ? std::vector<double>{0.12}
-                                   : poses ? std::vector<double>{0.10, 0.16}
-                                           : std::vector<double>{0.06, 0.10, 0.14, 0.18};
-  const std::vector<double> lifts = quick   ? std::vector<double>{0.0}
-                                   : poses ? std::vector<double>{0.0, 0.05}
-                                           : std::vector<double>{-0.02, 0.0, 0.02};
+  if (nominal.status != "ok" || lwr::metricValue(nominal.metrics, "max_position_error_m") > 1e-2) return;
   lwr::Data d;
-  for (double t : times)
-    for (double s : dists)
-      for (double lift : lifts) {
+  for (double t : grid.times)
+    for (double s : grid.dists)
+      for (double lift : grid.lifts) {
         const std::size_t k = static_cast<std::size_t>(std::lround(t / base.controlPeriod()));
         auto point = [&](std::size_t i) {
           lwr::forwardKinematics(model, d, nominal.q[i]);
@@ -100,79 +111,81 @@ int main(int argc, char** argv) {
         // Skip spheres that would already overlap the arm at rest at t = 0.
         lwr::forwardKinematics(model, d, nominal.q[0]);
         Candidate c;
-        c.pose = static_cast<int>(pose);
-        c.q0 = starts[pose];
+        c.pose = pose;
+        c.q0 = base.q_initial_rad;
         c.t_star = t;
         c.s_m = s;
         c.lift_m = lift;
         // Ahead of the link by the two radii (just touching at t*), and up.
         c.center = p + v.normalized() * (base.obstacle_radius_m + 0.07) + lwr::Vec3(0, 0, lift);
-        bool overlaps = false;
-        for (int j = 0; j < lwr::kNumJoints; ++j) {
-          const lwr::Pose X = lwr::linkPose(model, d, j);
-          const lwr::CollisionCapsule& cap = params.capsules[j];
-          const lwr::SphereObstacle sphere{c.center, base.obstacle_radius_m, 1.0, 1.0, 0.0};
-          overlaps |= lwr::sphereCapsuleGeometry(sphere, X.p + X.R * cap.p0_m, X.p + X.R * cap.p1_m, cap.radius_m).gap_m < 0.0;
-        }
-        if (!overlaps) cands.push_back(c);
+        if (!overlapsArm(model, d, params, c.center, base.obstacle_radius_m)) cands.push_back(c);
       }
-  }
+}
 
-  std::fprintf(stderr, "lwr-scene-search: %zu candidates, 2 runs each\n", cands.size());
-  // Candidates are independent runs: two worker threads (one Simbody system each).
-  std::atomic<std::size_t> next{0};
-  auto evaluate = [&]() {
-  for (std::size_t idx = next++; idx < cands.size(); idx = next++) {
-    Candidate& c = cands[idx];
-    std::vector<lwr::Scenario> tests = lwr::paperTests(base);
-    for (lwr::Scenario& sc : tests) {
-      sc.obstacle_center_m = c.center;
-      sc.q_initial_rad = c.q0;
-    }
-    const lwr::RunResult t1 = lwr::runScenario(tests[0]);
-    const lwr::RunResult t2 = lwr::runScenario(tests[1]);
-    const lwr::RunResult t3 = lwr::runScenario(tests[2]);
-    c.first_contact = metric(t1, "first_contact_s");
-    c.peak1 = metric(t1, "peak_contact_force_N");
-    c.peak2 = metric(t2, "peak_contact_force_N");
-    c.pos_err1 = metric(t1, "max_position_error_m");
-    c.speed1 = metric(t1, "impact_speed_m_per_s");
-    c.impacts = static_cast<int>(metric(t1, "num_impacts"));
-    c.links = lwr::linksHitString(t1);
-    // The paper's trends (issue 6, "must hold"), one point each; placement
-    // (above the path, within 0.2 m of its middle) one more.
-    const double deg = M_PI / 180;
-    c.score = (metric(t1, "task_completed") == 1.0) + (c.peak2 <= 0.8 * c.peak1) +
-              (metric(t2, "max_position_error_m") <= 0.6 * c.pos_err1) +
-              (metric(t2, "max_orientation_error_rad") >= 3 * metric(t1, "max_orientation_error_rad") &&
-               metric(t2, "final_orientation_error_rad") < deg) +
-              (!std::isnan(metric(t3, "abort_time_s")) && metric(t3, "rest_time_s") < tests[2].duration()) +
-              (c.center.z() > t1.x.front()[2] + 0.05 &&
-               (c.center.head<2>() - 0.5 * (t1.x_d.front().head<2>() + t1.x_d.back().head<2>())).norm() < 0.25);
-    // Which links touch at the first contact tick.
-    for (std::size_t k = 0; k < t1.numTicks(); ++k) {
-      if (t1.penetration[k].maxCoeff() <= 0.0) continue;
-      c.link4_only_first = t1.penetration[k][3] > 0.0 && (t1.penetration[k].array() > 0.0).count() == 1;
-      t1.penetration[k].maxCoeff(&c.first_link);
-      ++c.first_link;
-      break;
-    }
+// Runs the paper's three tests with the candidate's sphere and start pose
+// and scores the paper's trends, one point each; placement (above the path,
+// within 0.25 m of its middle) one more.
+void evaluate(const lwr::Scenario& base, Candidate& c) {
+  std::vector<lwr::Scenario> tests = lwr::paperTests(base);
+  for (lwr::Scenario& sc : tests) {
+    sc.obstacle_center_m = c.center;
+    sc.q_initial_rad = c.q0;
   }
+  const lwr::RunResult t1 = lwr::runScenario(tests[0]);
+  const lwr::RunResult t2 = lwr::runScenario(tests[1]);
+  const lwr::RunResult t3 = lwr::runScenario(tests[2]);
+  c.first_contact = metric(t1, "first_contact_s");
+  c.peak1 = metric(t1, "peak_contact_force_N");
+  c.peak2 = metric(t2, "peak_contact_force_N");
+  c.pos_err1 = metric(t1, "max_position_error_m");
+  c.speed1 = metric(t1, "impact_speed_m_per_s");
+  c.impacts = static_cast<int>(metric(t1, "num_impacts"));
+  c.links = lwr::linksHitString(t1);
+  const double deg = M_PI / 180;
+  c.score = (metric(t1, "task_completed") == 1.0) + (c.peak2 <= 0.8 * c.peak1) +
+            (metric(t2, "max_position_error_m") <= 0.6 * c.pos_err1) +
+            (metric(t2, "max_orientation_error_rad") >= 3 * metric(t1, "max_orientation_error_rad") &&
+             metric(t2, "final_orientation_error_rad") < deg) +
+            (!std::isnan(metric(t3, "abort_time_s")) && metric(t3, "rest_time_s") < tests[2].duration()) +
+            (c.center.z() > t1.x.front()[2] + 0.05 &&
+             (c.center.head<2>() - 0.5 * (t1.x_d.front().head<2>() + t1.x_d.back().head<2>())).norm() < 0.25);
+  // Which links touch at the first contact tick.
+  for (std::size_t k = 0; k < t1.numTicks(); ++k) {
+    if (t1.penetration[k].maxCoeff() <= 0.0) continue;
+    c.link4_only_first = t1.penetration[k][3] > 0.0 && (t1.penetration[k].array() > 0.0).count() == 1;
+    t1.penetration[k].maxCoeff(&c.first_link);
+    ++c.first_link;
+    break;
+  }
+}
+
+// Candidates are independent runs: two worker threads (one Simbody system each).
+void evaluateAll(const lwr::Scenario& base, std::vector<Candidate>& cands) {
+  std::atomic<std::size_t> next{0};
+  auto work = [&]() {
+    for (std::size_t idx = next++; idx < cands.size(); idx = next++) evaluate(base, cands[idx]);
   };
-  std::thread helper(evaluate);
-  evaluate();
+  std::thread helper(work);
+  work();
   helper.join();
-  auto good = [](const Candidate& c) {
-    return c.link4_only_first && c.first_contact >= 0.25 && c.first_contact <= 0.5;
-  };
+}
+
+// Link 4 alone first, between 0.25 and 0.5 s.
+bool good(const Candidate& c) { return c.link4_only_first && c.first_contact >= 0.25 && c.first_contact <= 0.5; }
+
+// By score, then link 4 first, then relaxation cutting the force (paper), then |F_peak - 55 N|.
+void rank(std::vector<Candidate>& cands) {
   for (Candidate& c : cands) c.score += good(c) ? 1 : 0;
   std::sort(cands.begin(), cands.end(), [&](const Candidate& a, const Candidate& b) {
     if (a.score != b.score) return a.score > b.score;
     if (good(a) != good(b)) return good(a);
-    const bool cut_a = a.peak2 < a.peak1, cut_b = b.peak2 < b.peak1;  // relaxation cuts the force (paper)
+    const bool cut_a = a.peak2 < a.peak1, cut_b = b.peak2 < b.peak1;
     if (cut_a != cut_b) return cut_a;
     return std::abs(a.peak1 - 55.0) < std::abs(b.peak1 - 55.0);
   });
+}
+
+void printResults(const std::vector<Candidate>& cands, const std::vector<lwr::Vec7>& starts) {
   std::printf("%5s %4s %-26s %5s %5s %6s %8s %6s %7s %8s %7s %8s %6s %9s\n", "score", "pose", "centre (m)", "t*", "s", "lift",
               "contact", "first", "links", "F1/N", "v1", "F2/N", "F2/F1", "e1/mm");
   for (const Candidate& c : cands)
@@ -193,5 +206,25 @@ int main(int argc, char** argv) {
     for (int j = 0; j < lwr::kNumJoints; ++j) std::printf("%c%.4f", j ? ',' : ' ', b.q0[j]);
     std::printf("\n");
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
+  const bool poses = argc > 1 && std::string(argv[1]) == "--poses";
+  lwr::Scenario base;
+  const lwr::LwrParameters params = lwr::loadScenarioModel(base);
+  const lwr::Model model = lwr::buildModel(params);
+  const std::vector<lwr::Vec7> starts = startPoses(base, params, model, poses);
+  std::vector<Candidate> cands;
+  for (std::size_t pose = 0; pose < starts.size(); ++pose) {
+    base.q_initial_rad = starts[pose];
+    addCandidates(base, params, model, searchGrid(quick, poses), static_cast<int>(pose), cands);
+  }
+  std::fprintf(stderr, "lwr-scene-search: %zu candidates, 2 runs each\n", cands.size());
+  evaluateAll(base, cands);
+  rank(cands);
+  printResults(cands, starts);
   return 0;
 }
