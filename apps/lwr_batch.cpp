@@ -3,8 +3,7 @@
 // --resume finishes an interrupted batch; --shard K/N runs one shard of the
 // grid (one job of a cluster array) and `lwr-batch merge OUT.h5 SHARD.h5...`
 // puts the shards back together (experiments/batch/batch_merge.h). Grid syntax:
-// docs/batch.md and experiments/batch/grid.h; the file layout and exit codes:
-// design.md sec. 7-8.
+// docs/batch.md and experiments/batch/grid.h; the file layout: docs/schema.md.
 #include <boost/program_options.hpp>
 
 #include <unistd.h>
@@ -80,15 +79,15 @@ int mergeMain(int argc, char** argv) {
   return r.failed ? kRunFailed : kOk;
 }
 
-int batchMain(int argc, char** argv) {
+po::options_description batchOptions() {
   po::options_description desc("lwr-batch options");
   desc.add_options()("help,h", "print this help")(
       "grid", po::value<std::string>()->value_name("FILE"),
       "INI grid file: options with lists, start:step:stop ranges, linspace(a, b, n), [sample] uniform() draws")(
       "study", po::value<std::string>()->value_name("NAME"),
-      "a built-in grid instead of --grid: thresholds (r_relax x r_abort x K_R0), rotor (rotor inertia x the paper's "
-      "tests), detection (threshold scale x torque noise, strategy none) or integrators (6 integrators x "
-      "contact stiffness x accuracy; run with --jobs 1); docs/batch.md")(
+      "a built-in grid instead of --grid (the files of experiments/studies/): thresholds (r_relax x r_abort x "
+      "K_R0), rotor (rotor inertia x the paper's tests), detection (threshold scale x torque noise, strategy none) "
+      "or integrators (6 integrators x contact stiffness x accuracy; run with --jobs 1); docs/batch.md")(
       "output,o", po::value<std::string>()->value_name("FILE.h5"),
       "HDF5 file to write (default results.h5); parts go to FILE.h5.parts/")(
       "jobs,j", po::value<int>()->value_name("N"), "worker threads (default: the number of cores)")(
@@ -104,25 +103,17 @@ int batchMain(int argc, char** argv) {
       "sbatch --array=0-(N-1)) into a shard file; join the shards with lwr-batch merge")(
       "quiet,q", "no progress bar (it is also off when stderr is not a terminal)")(
       "dry-run", "print the number of cases and the first ones, run nothing");
-  const po::variables_map vm = lwr::parseCommandLine(argc, argv, desc);
-  if (vm.count("help")) {
-    std::cout << "lwr-batch " << LWR_SOFTWARE_VERSION
-              << ": a grid of lwr-sim scenarios on all cores, into one HDF5 file.\n"
-                 "Exit codes: 0 every case ok, 1 a case failed (recorded with its reason), 2 bad input.\n"
-                 "Grid syntax: docs/batch.md. Option names: lwr-sim --help.\n\n"
-                 "  lwr-batch --grid FILE|--study NAME [options]\n"
-                 "  lwr-batch merge OUT.h5 SHARD.h5...   join the files of --shard 0/N .. N-1/N (merge --help)\n\n"
-              << desc << "\n";
-    return kOk;
-  }
-  if (vm.count("grid") == vm.count("study"))
-    throw lwr::OptionError("give exactly one of --grid FILE and --study NAME (see --help)");
-  std::optional<lwr::Shard> shard;
-  if (vm.count("shard")) shard = lwr::parseShard(vm["shard"].as<std::string>());
-  const lwr::Grid grid = vm.count("grid")
-                             ? lwr::loadGridFile(vm["grid"].as<std::string>())
-                             : lwr::parseGridText(lwr::builtinStudyText(vm["study"].as<std::string>()),
-                                                  "study " + vm["study"].as<std::string>());
+  return desc;
+}
+
+// --grid FILE or --study NAME (exactly one is given).
+lwr::Grid readGrid(const po::variables_map& vm) {
+  if (vm.count("grid")) return lwr::loadGridFile(vm["grid"].as<std::string>());
+  const std::string study = vm["study"].as<std::string>();
+  return lwr::parseGridText(lwr::builtinStudyText(study), "study " + study);
+}
+
+lwr::BatchOptions readBatchOptions(const po::variables_map& vm) {
   lwr::BatchOptions options;
   if (vm.count("output")) options.output = vm["output"].as<std::string>();
   if (vm.count("jobs")) {
@@ -145,21 +136,47 @@ int batchMain(int argc, char** argv) {
   options.resume = vm.count("resume") > 0;
   options.keep_parts = vm.count("keep-parts") > 0;
   options.progress = !vm.count("quiet") && ::isatty(STDERR_FILENO);
-  options.command_line = commandLine(argc, argv);
-  options.shard = shard;
+  return options;
+}
 
-  if (vm.count("dry-run")) {
-    printDryRun(grid, options.save, options.shard);
-    return kOk;
-  }
-  const lwr::BatchReport r = lwr::runBatch(grid, options);
-  if (shard) std::printf("shard %s: %zu of the grid's ", shard->text().c_str(), r.selected);
+void printReport(const lwr::BatchReport& r, const lwr::BatchOptions& options) {
+  if (options.shard) std::printf("shard %s: %zu of the grid's ", options.shard->text().c_str(), r.selected);
   std::printf("%zu cases: %zu run, %zu from parts, %zu failed; %.1f s with %u jobs (%.2f cases/s); "
               "HDF5 writing and assembly %.2f s (%.1f %% of the wall time)\nwrote %s\n",
               r.cases, r.ran, r.reused, r.failed, r.wall_s, r.jobs,
               r.wall_s > 0 ? static_cast<double>(r.ran) / r.wall_s : 0.0, r.io_s,
               r.wall_s > 0 ? 100.0 * r.io_s / r.wall_s : 0.0, options.output.c_str());
-  if (r.parts_kept) std::printf("parts kept in %s%s\n", r.parts_dir.c_str(), r.failed ? " (--resume reruns the failed cases)" : "");
+  if (r.parts_kept)
+    std::printf("parts kept in %s%s\n", r.parts_dir.c_str(), r.failed ? " (--resume reruns the failed cases)" : "");
+}
+
+int batchMain(int argc, char** argv) {
+  const po::options_description desc = batchOptions();
+  const po::variables_map vm = lwr::parseCommandLine(argc, argv, desc);
+  if (vm.count("help")) {
+    std::cout << "lwr-batch " << LWR_SOFTWARE_VERSION
+              << ": a grid of lwr-sim scenarios on all cores, into one HDF5 file.\n"
+                 "Exit codes: 0 every case ok, 1 a case failed (recorded with its reason), 2 bad input.\n"
+                 "Grid syntax: docs/batch.md. Option names: lwr-sim --help.\n\n"
+                 "  lwr-batch --grid FILE|--study NAME [options]\n"
+                 "  lwr-batch merge OUT.h5 SHARD.h5...   join the files of --shard 0/N .. N-1/N (merge --help)\n\n"
+              << desc << "\n";
+    return kOk;
+  }
+  if (vm.count("grid") == vm.count("study"))
+    throw lwr::OptionError("give exactly one of --grid FILE and --study NAME (see --help)");
+  std::optional<lwr::Shard> shard;
+  if (vm.count("shard")) shard = lwr::parseShard(vm["shard"].as<std::string>());
+  const lwr::Grid grid = readGrid(vm);
+  lwr::BatchOptions options = readBatchOptions(vm);
+  options.command_line = commandLine(argc, argv);
+  options.shard = shard;
+  if (vm.count("dry-run")) {
+    printDryRun(grid, options.save, options.shard);
+    return kOk;
+  }
+  const lwr::BatchReport r = lwr::runBatch(grid, options);
+  printReport(r, options);
   return r.failed ? kRunFailed : kOk;
 }
 

@@ -69,6 +69,20 @@ with tempfile.TemporaryDirectory() as tmp:
         check("q" in f["runs/case-0000"], "series saved for small grids")
         check(f["runs/case-0000/q"].compression == "gzip", "copied datasets keep their compression")
         check(f.attrs["grid_file"] == GRID, "grid text stored as root attribute grid_file")
+        # What the report reads instead of re-parsing the grid: 1-D arrays of
+        # variable-length UTF-8 strings, shape (0,) when empty.
+        for name, expected in [("varied_options", ["obstacle.stiffness", "obstacle.radius"]),
+                               ("sampled_options", []),
+                               ("parameter_columns", ["obstacle.stiffness", "obstacle.radius"]),
+                               ("parameter_units", ["N/m^n", "m"])]:
+            a = f.attrs.get_id(name) if name in f.attrs else None
+            check(a is not None, f"root attribute {name}")
+            if a is not None:
+                info = h5py.check_string_dtype(a.dtype)
+                check(info is not None and info.encoding == "utf-8" and info.length is None,
+                      f"{name}: variable-length UTF-8 strings ({a.dtype})")
+                check(a.shape == (len(expected),), f"{name}: shape {a.shape}")
+                check([str(x) for x in f.attrs[name]] == expected, f"{name}: {list(f.attrs[name])} != {expected}")
         check(f["timing/case-0000"].attrs["wall_time_s"] > 0, "per-case wall time under /timing")
     with h5py.File(two, "r") as f:
         check(f["timing"].attrs["jobs"] == 2, "job count under /timing")

@@ -80,10 +80,11 @@ with tempfile.TemporaryDirectory() as tmp:
         check("case-0002" in f["timing"], "shard /timing/<case>")
     r = merge("merged.h5", "s1.h5", "s0.h5")
     check(r.returncode == 0 and "5 cases, 0 failed" in r.stdout, f"merge exits 0: {r.returncode} {r.stdout} {r.stderr}")
-    d = differences(p("ref.h5"), p("merged.h5"))
+    d = differences(p("ref.h5"), p("merged.h5"))  # root attributes included: the merge carries varied_options ...
     check(not d, f"merged shards differ from the unsharded run: {d}")
     with h5py.File(p("merged.h5"), "r") as f:
         check("batch_shard" not in f.attrs and f.attrs["batch_assembled"] == "5", "merged root attributes")
+        check(list(f.attrs.get("varied_options", [])) == ["obstacle.stiffness"], "merged varied_options")
         check(sorted(k for k in f["timing"].keys()) == [f"case-{i:04d}" for i in range(5)], "merged /timing union")
         check(f["timing/case-0003"].attrs["wall_time_s"] > 0, "per-case timing kept")
         check(f["runs/case-0001/q"].compression == "gzip", "copied datasets keep their compression")

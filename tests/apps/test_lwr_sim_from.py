@@ -77,6 +77,13 @@ with tempfile.TemporaryDirectory() as tmp:
     sampled = os.path.join(tmp, "sampled.h5")
     r = run(batch, "--grid", grid, "--save", "series", "-o", sampled, "-j", "1", "-q", cwd=tmp)
     check(r.returncode == 0, f"lwr-batch exits 0 ({r.stderr})")
+    with h5py.File(sampled, "r") as f:
+        for name, expected in [("varied_options", []),
+                               ("sampled_options", ["obstacle.stiffness", "obstacle.center"]),
+                               ("parameter_columns", ["paper_test", "obstacle.stiffness"]),
+                               ("parameter_units", ["-", "N/m^n"])]:
+            check(name in f.attrs and [str(x) for x in f.attrs[name]] == expected,
+                  f"sampled batch: root attribute {name} = {list(f.attrs.get(name, []))}, expected {expected}")
     case = os.path.join(tmp, "case.h5")
     r = run(sim, "--from", sampled, "--run", "case-0001", "-o", case, cwd=tmp)
     check(r.returncode == 0, f"lwr-sim --from a batch case exits 0 ({r.stderr})")
