@@ -34,6 +34,7 @@ lwr_gtest(test_options SOURCES experiments/scenario/test_options.cpp LIBS lwr_op
 lwr_gtest(test_simulator SOURCES experiments/sim/test_simulator.cpp LIBS lwr_simulator)
 lwr_gtest(test_observer SOURCES experiments/sim/test_observer.cpp LIBS lwr_simulator)
 lwr_gtest(test_paper_tests SOURCES experiments/sim/test_paper_tests.cpp LIBS lwr_runner)
+lwr_gtest(test_app_main SOURCES apps/test_app_main.cpp LIBS lwr_options lwr_model)
 lwr_gtest(test_grid SOURCES experiments/batch/test_grid.cpp LIBS lwr_batch)
 target_compile_definitions(test_grid PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

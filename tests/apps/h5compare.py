@@ -14,7 +14,9 @@ def attrs_equal(a, b):
     for k in a.keys():
         x, y = a[k], b[k]
         if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
-            if not np.array_equal(np.asarray(x), np.asarray(y), equal_nan=True):
+            xa, ya = np.asarray(x), np.asarray(y)
+            numeric = xa.dtype.kind in "fc" and ya.dtype.kind in "fc"  # NaN == NaN; strings compare as they are
+            if xa.shape != ya.shape or not np.array_equal(xa, ya, equal_nan=numeric):
                 return False
         elif isinstance(x, float) and np.isnan(x):
             if not (isinstance(y, float) and np.isnan(y)):

@@ -80,8 +80,8 @@ with tempfile.TemporaryDirectory() as tmp:
     with h5py.File(sampled, "r") as f:
         for name, expected in [("varied_options", []),
                                ("sampled_options", ["obstacle.stiffness", "obstacle.center"]),
-                               ("parameter_columns", ["paper_test", "obstacle.stiffness"]),
-                               ("parameter_units", ["-", "N/m^n"])]:
+                               ("parameter_columns", ["obstacle.stiffness"]),  # paper_test = 2: not varied
+                               ("parameter_units", ["N/m^n"])]:
             check(name in f.attrs and [str(x) for x in f.attrs[name]] == expected,
                   f"sampled batch: root attribute {name} = {list(f.attrs.get(name, []))}, expected {expected}")
     case = os.path.join(tmp, "case.h5")
