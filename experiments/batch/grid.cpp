@@ -242,8 +242,10 @@ class Expander {
     for (const Axis& a : p_.axes_) {
       if (a.option != kPaperTest) continue;
       const std::string& v = valueOf(a, digit);
-      s = paperTests(s)[static_cast<std::size_t>(std::stoi(v) - 1)];
-      c.extra_parameters.emplace_back(kPaperTest, static_cast<double>(std::stoi(v)));
+      const int test = std::stoi(v);
+      require(test >= 1 && test <= 3, "grid: paper_test '" + v + "' passed paperTestLine");
+      s = paperTests(s)[static_cast<std::size_t>(test - 1)];
+      c.extra_parameters.emplace_back(kPaperTest, static_cast<double>(test));
     }
     for (const Axis& a : p_.axes_) {
       const std::string& v = valueOf(a, digit);
