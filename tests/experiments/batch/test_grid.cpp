@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <clocale>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -191,22 +192,32 @@ TEST(Grid, NumbersAreDecimalNeverHex) {
   EXPECT_EQ(parseGridText("[obstacle]\nradius = +0.03:0.01:0.05\n", "g.ini").cases.size(), 3u);
 }
 
+// A C locale with a decimal comma: an installed one, or one compiled with
+// localedef into a temporary LOCPATH (glibc reads LOCPATH at setlocale).
+bool setCommaLocale() {
+  const char* const names[] = {"de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8"};
+  auto comma = [&] {
+    for (const char* name : names)
+      if (std::setlocale(LC_ALL, name) && std::string(std::localeconv()->decimal_point) == ",") return true;
+    return false;
+  };
+  if (comma()) return true;
+  const std::string dir = testing::TempDir() + "lwr_grid_locales";
+  const std::string make = "mkdir -p '" + dir + "' && localedef -i de_DE -f UTF-8 '" + dir +
+                           "/de_DE.UTF-8' >/dev/null 2>&1";
+  if (std::system(make.c_str()) != 0) return false;
+  setenv("LOCPATH", dir.c_str(), 1);
+  return comma();
+}
+
 // The text of generated values and the numbers read do not follow the C
 // locale: a locale with a decimal comma changes nothing. (Skipped where no
-// such locale is installed; `localedef -i de_DE -f UTF-8 DIR/de_DE.UTF-8`
-// and LOCPATH=DIR provide one.)
+// such locale exists and localedef cannot make one.)
 TEST(Grid, ValuesDoNotDependOnTheLocale) {
   const std::string text = "[obstacle]\nradius = 0.03:0.005:0.04\n[sample]\nn = 2\nseed = 3\n"
                            "obstacle.stiffness = uniform(5e3, 2.5e4)\n";
   const Grid c_locale = parseGridText(text, "g.ini");
-  const char* const names[] = {"de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8"};
-  bool comma = false;
-  for (const char* name : names)
-    if (std::setlocale(LC_ALL, name) && std::string(std::localeconv()->decimal_point) == ",") {
-      comma = true;
-      break;
-    }
-  if (!comma) {
+  if (!setCommaLocale()) {
     std::setlocale(LC_ALL, "C");
     GTEST_SKIP() << "no locale with a decimal comma installed";
   }
