@@ -34,7 +34,9 @@ lwr_gtest(test_options SOURCES experiments/scenario/test_options.cpp LIBS lwr_op
 lwr_gtest(test_simulator SOURCES experiments/sim/test_simulator.cpp LIBS lwr_simulator)
 lwr_gtest(test_observer SOURCES experiments/sim/test_observer.cpp LIBS lwr_simulator)
 lwr_gtest(test_paper_tests SOURCES experiments/sim/test_paper_tests.cpp LIBS lwr_runner)
+lwr_gtest(test_app_main SOURCES apps/test_app_main.cpp LIBS lwr_options lwr_model)
 lwr_gtest(test_grid SOURCES experiments/batch/test_grid.cpp LIBS lwr_batch)
+target_compile_definitions(test_grid PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Layering (tests/check_layering.py): strategies/ sees only what a real controller sees, no
 # Simbody and no contact/, not even through a header; and the whole include graph of the layers.
@@ -55,6 +57,7 @@ lwr_pytest(scripts.checks scripts/test_checks.py ${CMAKE_CURRENT_SOURCE_DIR})
 # The programs end to end: exit codes, no half-written file, what they write.
 lwr_pytest(apps.lwr_dynamics apps/test_lwr_dynamics.py $<TARGET_FILE:lwr-dynamics>)
 lwr_pytest(apps.lwr_sim apps/test_lwr_sim.py $<TARGET_FILE:lwr-sim>)
+lwr_pytest(apps.lwr_sim_from apps/test_lwr_sim_from.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>)
 lwr_pytest(apps.lwr_report apps/test_lwr_report.py $<TARGET_FILE:lwr-sim> ${CMAKE_BINARY_DIR}/bin/lwr-report)
 lwr_pytest(apps.lwr_report_batch apps/test_lwr_report_batch.py $<TARGET_FILE:lwr-batch> ${CMAKE_BINARY_DIR}/bin/lwr-report)
 lwr_pytest(apps.lwr_report_integrators apps/test_lwr_report_integrators.py $<TARGET_FILE:lwr-batch> ${CMAKE_BINARY_DIR}/bin/lwr-report)
