@@ -2,8 +2,8 @@
 
 #include "analysis/hdf5_handle.h"
 
-// The HDF5 C API, as in experiments/io/hdf5_writer.cpp (the small Handle and
-// ErrorCapture helpers are repeated there; both are private to their file).
+// The HDF5 C API with the RAII handle of analysis/hdf5_handle.h, as the
+// writer (experiments/io/hdf5_objects.cpp).
 #include <hdf5.h>
 
 #include <algorithm>
@@ -234,6 +234,20 @@ std::string unitOf(hid_t ds) {
   return text ? *text : std::string();
 }
 
+// A dataset named as a field of the run record must have its shape.
+void checkRecordShape(const std::string& name, const H5Array& array) {
+  for (const RecordField& field : kRecordFields) {
+    if (name != field.name) continue;
+    bool ok = array.shape.size() == 1 + field.rank;
+    for (std::size_t d = 0; ok && d < field.rank; ++d) ok = array.shape[1 + d] == field.dims[d];
+    if (ok) return;
+    std::string got, want = "N";
+    for (std::size_t n : array.shape) got += (got.empty() ? "" : "x") + std::to_string(n);
+    for (std::size_t d = 0; d < field.rank; ++d) want += "x" + std::to_string(field.dims[d]);
+    throw std::runtime_error("dataset '" + name + "' has shape [" + got + "], the schema says [" + want + "]");
+  }
+}
+
 void readGroupMember(hid_t group, const std::string& name, H5RunData& run) {
   const Handle object(H5Oopen(group, name.c_str(), H5P_DEFAULT), H5Oclose, "cannot open '" + name + "'");
   if (H5Iget_type(object.id()) != H5I_DATASET) return;
@@ -242,12 +256,54 @@ void readGroupMember(hid_t group, const std::string& name, H5RunData& run) {
   if (name == "events" && type_class == H5T_COMPOUND) {
     run.events = readEvents(object.id());
   } else if (type_class == H5T_FLOAT || type_class == H5T_INTEGER) {
-    run.datasets[name] = readNumericDataset(object.id());
+    H5Array array = readNumericDataset(object.id());
+    checkRecordShape(name, array);
+    run.datasets[name] = std::move(array);
     run.units[name] = unitOf(object.id());
   }
 }
 
+// A 1-D array of variable-length or fixed-length strings.
+std::vector<std::string> readStringList(hid_t attr) {
+  const Handle type(H5Aget_type(attr), H5Tclose, "H5Aget_type failed");
+  const Handle space(H5Aget_space(attr), H5Sclose, "H5Aget_space failed");
+  if (H5Tget_class(type.id()) != H5T_STRING || H5Sget_simple_extent_ndims(space.id()) != 1)
+    throw std::runtime_error("not a 1-D array of strings");
+  const auto n = static_cast<std::size_t>(check(H5Sget_simple_extent_npoints(space.id()), "npoints failed"));
+  std::vector<std::string> out;
+  if (n == 0) return out;
+  if (check(H5Tis_variable_str(type.id()), "H5Tis_variable_str failed") > 0) {
+    const Handle memory_type(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy failed");
+    check(H5Tset_size(memory_type.id(), H5T_VARIABLE), "H5Tset_size failed");
+    check(H5Tset_cset(memory_type.id(), H5Tget_cset(type.id())), "H5Tset_cset failed");
+    std::vector<char*> text(n, nullptr);
+    check(H5Aread(attr, memory_type.id(), text.data()), "cannot read the strings");
+    for (char* t : text) {
+      out.emplace_back(t ? t : "");
+      H5free_memory(t);
+    }
+    return out;
+  }
+  const std::size_t width = H5Tget_size(type.id());
+  std::vector<char> buffer(n * width);
+  check(H5Aread(attr, type.id(), buffer.data()), "cannot read the strings");
+  for (std::size_t i = 0; i < n; ++i) {
+    const char* first = buffer.data() + i * width;
+    out.emplace_back(first, std::find(first, first + width, '\0'));
+  }
+  return out;
+}
+
 }  // namespace
+
+std::vector<std::string> readStringListAttribute(const std::string& path, const std::string& object_path,
+                                                 const std::string& name) {
+  return withFile(path, "attribute '" + name + "' of '" + object_path + "'", [&](hid_t file) {
+    const Handle attr(H5Aopen_by_name(file, object_path.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                      "no attribute '" + name + "'");
+    return readStringList(attr.id());
+  });
+}
 
 std::vector<double> H5Summary::column(const std::string& field) const {
   auto pick = [&](const std::vector<std::string>& names, bool metrics) -> std::optional<std::vector<double>> {
@@ -302,7 +358,7 @@ H5Summary readSummary(const std::string& path) {
     summary.rows.resize(name.strings.size());
     for (std::size_t r = 0; r < summary.rows.size(); ++r) {
       summary.rows[r].name = name.strings[r];
-      summary.rows[r].status = status.strings[r];
+      summary.rows[r].status = RunStatus::parse(status.strings[r]);
     }
     bool after_status = false;
     for (const TableColumn& c : columns) {

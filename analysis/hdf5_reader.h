@@ -1,5 +1,5 @@
 #pragma once
-// Reads back the HDF5 files of experiments/io/hdf5_writer.h (design.md sec. 7):
+// Reads back the HDF5 files of experiments/io/hdf5_writer.h (docs/schema.md):
 // root attributes, one run's attributes, datasets and events, and /summary.
 // Every function opens the file read-only, reads and closes it again; errors
 // throw std::runtime_error naming the file (and the run, when there is one).
@@ -23,7 +23,9 @@ struct H5RunData {
   // Parameters, `status` and metrics: float64 scalars -> double, 1-D float64
   // -> vector<double>, strings -> string. Integer attributes become double.
   std::map<std::string, AttributeValue> attributes;
-  std::map<std::string, H5Array> datasets;       // every numeric dataset of the run group
+  // Every numeric dataset of the run group; those named as a field of
+  // analysis/run_record.h are checked to have its shape [N, row dims...].
+  std::map<std::string, H5Array> datasets;
   std::map<std::string, std::string> units;      // dataset name -> its `unit` attribute
   std::vector<RunEvent> events;                  // the `events` table, in file order
 };
@@ -31,7 +33,7 @@ struct H5RunData {
 struct H5SummaryRow {
   std::string name;
   std::vector<double> parameters;  // aligned with H5Summary::parameter_names
-  std::string status;
+  RunStatus status;
   std::vector<double> metrics;     // aligned with H5Summary::metric_names
   std::vector<std::string> text_metrics;  // aligned with H5Summary::text_metric_names
 };
@@ -59,5 +61,13 @@ std::vector<std::string> listRuns(const std::string& path);
 H5RunData readRun(const std::string& path, const std::string& run_name);
 
 H5Summary readSummary(const std::string& path);
+
+// The attribute `name` of the object at `object_path` ("/" for the root
+// group, "/runs/test1/mode" for a dataset) that is a 1-D array of strings:
+// the `names` of the mode dataset (names[v] = name of mode value v), the root
+// lists of lwr-batch (varied_options, ...). Throws std::runtime_error when
+// it is absent or not such an array.
+std::vector<std::string> readStringListAttribute(const std::string& path, const std::string& object_path,
+                                                 const std::string& name);
 
 }  // namespace lwr

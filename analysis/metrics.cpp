@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "model/mode.h"
+
 namespace lwr {
 
 namespace {
@@ -13,8 +15,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTaskPositionTolerance_m = 1e-3;             // design.md sec. 7
 constexpr double kTaskOrientationTolerance_rad = kPi / 180.0;  // 1°
-constexpr int kModeRelaxed = 2;
-constexpr int kModeAborted = 3;
+constexpr int kModeRelaxed = static_cast<int>(Mode::Relaxed);  // run.mode holds Mode values
+constexpr int kModeAborted = static_cast<int>(Mode::Aborted);
 
 template <class T>
 bool hasRows(const std::vector<T>& series, std::size_t n) {
@@ -272,7 +274,7 @@ double taskCompleted(const RunResult& run, double final_pos_err, double final_or
   if (std::isnan(final_pos_err) || std::isnan(final_ori_err) || !hasRows(run.mode, run.numTicks())) return kNaN;
   const bool aborted = std::find(run.mode.begin(), run.mode.end(), kModeAborted) != run.mode.end();
   const bool done = final_pos_err < kTaskPositionTolerance_m && final_ori_err < kTaskOrientationTolerance_rad &&
-                    !aborted && run.status == "ok";
+                    !aborted && run.status.ok();
   return done ? 1.0 : 0.0;
 }
 

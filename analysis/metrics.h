@@ -68,7 +68,7 @@
 //                            (assumes q_min_j < 0 < q_max_j, as on the LWR).
 //  task_completed            1 when final_position_error_m < 1 mm,
 //                            final_orientation_error_rad < 1°, no tick has
-//                            mode 3 (aborted) and run.status == "ok"; else 0;
+//                            mode Mode::Aborted and run.status.ok(); else 0;
 //                            NaN when a final error is NaN (e.g. empty run).
 //  peak_contact_link         (extra) 1..7 of the peak force, NaN without contact.
 //  peak_contact_time_s       (extra) t of the peak force, NaN without contact.

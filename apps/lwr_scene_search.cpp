@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   free.obstacle_enabled = false;
   free.strategy = "none";
   const lwr::RunResult nominal = lwr::simulateRun(free, params, params);
-  if (nominal.status != "ok" || lwr::metricValue(nominal.metrics, "max_position_error_m") > 1e-2) continue;
+  if (!nominal.status.ok() || lwr::metricValue(nominal.metrics, "max_position_error_m") > 1e-2) continue;
 
   const std::vector<double> times = quick   ? std::vector<double>{0.30, 0.36}
                                    : poses ? std::vector<double>{0.30, 0.36, 0.42}

@@ -42,7 +42,7 @@ void printTable(const std::vector<lwr::RunResult>& runs) {
                 metric(r, "peak_contact_force_N"), metric(r, "impact_speed_m_per_s"), text(r, "links_hit").c_str(),
                 metric(r, "num_impacts"), 1e3 * metric(r, "max_position_error_m"),
                 metric(r, "max_orientation_error_rad") * 180.0 / M_PI, metric(r, "relax_time_s"),
-                metric(r, "abort_time_s"), metric(r, "rest_time_s"), r.status.c_str());
+                metric(r, "abort_time_s"), metric(r, "rest_time_s"), r.status.text().c_str());
   }
 }
 
@@ -176,7 +176,7 @@ int simMain(int argc, char** argv) {
   if (scenario_file.empty() && test == 0) printPaperComparison(runs);
   std::printf("\nwrote %s\n", output.c_str());
   for (const lwr::RunResult& r : runs)
-    if (r.status != "ok") return kRunFailed;
+    if (!r.status.ok()) return kRunFailed;
   return kOk;
 }
 

@@ -7,7 +7,8 @@ target_include_directories(lwr_trajectory PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_trajectory PUBLIC Eigen3::Eigen PRIVATE lwr_warnings)
 
 # HDF5 output of run results (design.md sec. 7).
-add_library(lwr_hdf5 io/hdf5_writer.cpp io/atomic_file.cpp ${PROJECT_SOURCE_DIR}/analysis/hdf5_reader.cpp)
+add_library(lwr_hdf5 io/hdf5_writer.cpp io/hdf5_assemble.cpp io/hdf5_file_parts.cpp io/hdf5_objects.cpp
+            io/atomic_file.cpp ${PROJECT_SOURCE_DIR}/analysis/hdf5_reader.cpp)
 target_include_directories(lwr_hdf5 PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_hdf5 PUBLIC Eigen3::Eigen hdf5::hdf5 hdf5::hdf5_cpp lwr_version PRIVATE lwr_warnings)
 
@@ -39,7 +40,7 @@ target_link_libraries(lwr_cvode PRIVATE SUNDIALS::cvode_static lwr_warnings)
 target_link_options(lwr_cvode INTERFACE "LINKER:--exclude-libs,ALL")
 
 # One run: Simbody plant + contact + events + digital controller.
-add_library(lwr_simulator sim/simulator.cpp sim/inverse_kinematics.cpp sim/sensors.cpp)
+add_library(lwr_simulator sim/simulator.cpp sim/recorder.cpp sim/inverse_kinematics.cpp sim/sensors.cpp)
 target_include_directories(lwr_simulator PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_simulator PUBLIC lwr_cvode lwr_contact lwr_strategies lwr_trajectory PRIVATE lwr_warnings)
 

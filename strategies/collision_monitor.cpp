@@ -1,19 +1,10 @@
 #include "strategies/collision_monitor.h"
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace lwr {
-
-const char* modeName(Mode mode) {
-  switch (mode) {
-    case Mode::Tracking: return "tracking";
-    case Mode::Reacting: return "reacting";
-    case Mode::Relaxed: return "relaxed";
-    case Mode::Aborted: return "aborted";
-    case Mode::Stopped: return "stopped";
-  }
-  return "?";
-}
 
 CollisionMonitor::CollisionMonitor(const MonitorThresholds& t) : th_(t) {
   if (!(t.r_low_Nm.minCoeff() > 0.0)) throw std::invalid_argument("monitor.r_low: every joint's must be > 0 N*m");
@@ -29,7 +20,7 @@ CollisionMonitor::CollisionMonitor(const MonitorThresholds& t) : th_(t) {
   if (!(t.relax_hysteresis_Nm >= 0.0)) throw std::invalid_argument("monitor.relax_hysteresis: must be >= 0 N*m");
 }
 
-Mode CollisionMonitor::update(double t_s, const Vec7& r, std::vector<RunEvent>* events) {
+Mode CollisionMonitor::update(double t_s, const Vec7& r) {
   int j_cd = 0, j_rcd = 0;
   CD_ = (r.cwiseAbs().cwiseQuotient(th_.r_low_Nm)).maxCoeff(&j_cd);  // eq. (23)
   r_CD_ = r.cwiseAbs().maxCoeff(&j_rcd);                              // eq. (25)
@@ -53,7 +44,8 @@ Mode CollisionMonitor::update(double t_s, const Vec7& r, std::vector<RunEvent>* 
   } else {
     next = Mode::Tracking;
   }
-  if (next != mode_ && events) events->push_back({t_s, std::string("mode_") + modeName(next), joint + 1, value});
+  last_change_.reset();
+  if (next != mode_) last_change_ = ModeChange{t_s, next, joint + 1, value};
   mode_ = next;
   return mode_;
 }

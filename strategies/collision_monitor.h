@@ -4,18 +4,24 @@
 // Modes (design.md sec. 4): reacting while CD > 1; relaxed while r_CD > r_relax
 // (and, with a hysteresis band b, until r_CD falls below r_relax − b);
 // aborted once r_CD > r_abort (latched). r_relax and r_abort are optional
-// (0 = none). Every mode change is an event with the time, the joint that
-// triggered it (1..7) and its |r_j|.
-#include <string>
-#include <vector>
+// (0 = none). Every mode change is reported (lastChange) with the time, the
+// joint that triggered it (1..7) and its |r_j|; the simulator turns it into a
+// run event (experiments/sim/recorder.cpp).
+#include <optional>
 
-#include "analysis/run_result.h"
+#include "model/mode.h"
 #include "model/types.h"
 
 namespace lwr {
 
-enum class Mode : int { Tracking = 0, Reacting = 1, Relaxed = 2, Aborted = 3, Stopped = 4 };
-const char* modeName(Mode mode);
+// The monitor entered `mode` at t_s, decided by joint `joint` (1..7) whose
+// |r_j| was `value` (N*m; r_CD for relaxed and aborted).
+struct ModeChange {
+  double t_s = 0.0;
+  Mode mode = Mode::Tracking;
+  int joint = 0;
+  double value = 0.0;
+};
 
 struct MonitorThresholds {
   Vec7 r_low_Nm = Vec7::Constant(1.0);
@@ -30,10 +36,12 @@ class CollisionMonitor {
   // but <= max r_low, r_abort set but <= r_relax (when set), band < 0.
   explicit CollisionMonitor(const MonitorThresholds& thresholds);
 
-  // One tick; appends an event to `events` when the mode changes.
-  Mode update(double t_s, const Vec7& r, std::vector<RunEvent>* events = nullptr);
+  // One tick: the new mode; lastChange() tells whether this tick changed it.
+  Mode update(double t_s, const Vec7& r);
 
   Mode mode() const { return mode_; }
+  // The change made by the last update(), none when the mode stayed.
+  const std::optional<ModeChange>& lastChange() const { return last_change_; }
   double CD() const { return CD_; }
   double rCD() const { return r_CD_; }
   bool detected() const { return detected_; }  // CD > 1 at least once
@@ -43,6 +51,7 @@ class CollisionMonitor {
   Mode mode_ = Mode::Tracking;
   double CD_ = 0.0, r_CD_ = 0.0;
   bool detected_ = false;
+  std::optional<ModeChange> last_change_;
 };
 
 }  // namespace lwr

@@ -213,7 +213,7 @@ MergeReport mergeShards(const std::string& output, const std::vector<std::string
   report.shards = n;
   for (const ShardFile& f : files)
     for (const H5SummaryRow& row : readSummary(f.path).rows)
-      if (row.status != "ok") ++report.failed;
+      if (!row.status.ok()) ++report.failed;
   return report;
 }
 

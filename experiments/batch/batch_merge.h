@@ -29,7 +29,7 @@ namespace lwr {
 struct MergeReport {
   std::size_t cases = 0;   // in the grid (= in OUT)
   std::size_t shards = 0;  // N
-  std::size_t failed = 0;  // runs whose status is not "ok"
+  std::size_t failed = 0;  // runs whose status is not ok
 };
 
 // Merges `shards` (any order) into `output`. Refusals (see above) throw

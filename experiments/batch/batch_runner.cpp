@@ -63,14 +63,14 @@ std::optional<std::size_t> parseCount(const std::string& s) {
   return static_cast<std::size_t>(std::stoul(s));
 }
 
-// A part counts as done when it opens and its one run has status "ok"; a
+// A part counts as done when it opens and its one run has status ok; a
 // failed or unreadable part is run again.
 bool partIsOk(const std::string& path, const std::string& name) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return false;
   try {
     const H5Summary s = readSummary(path);
-    return s.rows.size() == 1 && s.rows[0].name == name && s.rows[0].status == "ok";
+    return s.rows.size() == 1 && s.rows[0].name == name && s.rows[0].status.ok();
   } catch (const std::exception&) {
     return false;
   }
@@ -99,7 +99,7 @@ RunResult runCase(const GridCase& c, bool series) {
   } catch (const std::exception& e) {
     run = RunResult{};
     run.name = c.name;
-    run.status = std::string("failed: ") + e.what();
+    run.status = RunStatus::failure(e.what());
     run.parameters = scenarioAttributes(c.scenario);
   }
   run.name = c.name;
@@ -317,7 +317,7 @@ BatchReport runBatch(const Grid& grid, const BatchOptions& options) {
                                       {"worker", static_cast<double>(f.worker)},
                                       {"host", host},
                                       {"jobs", static_cast<double>(jobs)}};
-    if (f.run.status != "ok") ++report.failed;
+    if (!f.run.status.ok()) ++report.failed;
     const auto io_start = Clock::now();
     writeRunsToHdf5(part_paths[f.case_index], {f.run}, FileInfo{options.command_line, ""}, summary_parameters,
                     part_options);

@@ -11,7 +11,7 @@
 //    rebuilt in case order) into OUT.tmp and renamed, every
 //    `checkpoint_every` finished cases and at the end. A SIGKILL at any point
 //    leaves the last assembled OUT plus the parts;
-//  - `resume` skips the cases whose part exists with status "ok" and runs the
+//  - `resume` skips the cases whose part exists with status ok and runs the
 //    rest; OUT.parts/manifest.txt (grid text, software version, save mode)
 //    must match, or the parts belong to another batch and resume is refused.
 //
@@ -71,7 +71,7 @@ struct BatchReport {
   std::size_t selected = 0;  // this call's cases: the shard's, or all of them
   std::size_t reused = 0;  // taken from existing parts (resume)
   std::size_t ran = 0;     // run by this call
-  std::size_t failed = 0;  // cases whose status is not "ok" (ran by this call)
+  std::size_t failed = 0;  // cases whose status is not ok (ran by this call)
   unsigned jobs = 0;
   double wall_s = 0.0;
   double io_s = 0.0;       // HDF5: part files and assemblies (the writer thread)

@@ -1,36 +1,9 @@
 #pragma once
-// HDF5 output of run results: the file layout of design.md sec. 7 (a
-// contract), written atomically as sec. 8 requires (temporary name, rename
-// when complete). Read back with analysis/hdf5_reader.h.
-//
-// File layout (schema_version "1"):
-//   /                 attributes software_version, git_commit, created_utc,
-//                     command_line, schema_version (strings)
-//   /runs/<name>/     one group per run, in the order given (link creation
-//                     order is tracked). Attributes: every run parameter
-//                     (double -> float64 scalar, string -> UTF-8 string,
-//                     vector<double> -> 1-D float64), `status`, every metric
-//                     (float64 scalar). Per-tick datasets, one row per tick N,
-//                     float64 unless noted, each with string attributes `unit`
-//                     and `description`:
-//                       t [N]; q, qd, tau, tau_cmd, tau_ext, r [N×7];
-//                       CD, r_CD [N]; x, x_d [N×6]; e_pos, e_ori [N×3];
-//                       contact_force, contact_point [N×7×3];
-//                       penetration, penetration_rate, contact_point_speed [N×7];
-//                       contact_force_total [N×3]; contact_link, mode [N] int32;
-//                       q_meas, qd_meas [N×7] only when sensors are simulated.
-//                     docs/schema.md is the full reference (units, rows).
-//                     Chunked (up to 1024 rows) with shuffle + deflate 4 when
-//                     N ≥ 1; an empty run (N = 0) has contiguous empty datasets.
-//                     `events`: compound table (t float64 [s], kind fixed-length
-//                     string, index int32 [link or joint 1..7, 0 none], value
-//                     float64), one row per RunEvent, possibly none.
-//   /summary          compound table, one row per run in the order given:
-//                     name, one float64 field per summary parameter, status,
-//                     one float64 field per metric (union over runs, first-seen
-//                     order). NaN where a run lacks the value. Deterministic:
-//                     no wall times.
-//   /timing           group for wall times (not part of any equality check).
+// HDF5 output of run results, written atomically (temporary name, rename
+// when complete). The file layout is a contract, described in docs/schema.md
+// (checked against real files by tests/apps/test_schema_doc.py); the per-tick
+// datasets are the fields of analysis/run_record.h. Read back with
+// analysis/hdf5_reader.h.
 #include <string>
 #include <vector>
 
@@ -71,6 +44,10 @@ struct WriteOptions {
   bool time_series = true;
   // Extra root string attributes (e.g. grid_file), after the standard ones.
   std::vector<std::pair<std::string, std::string>> root_attributes;
+  // Extra root attributes that are 1-D arrays of variable-length UTF-8
+  // strings (shape (0,) when empty), after root_attributes, e.g.
+  // varied_options.
+  std::vector<std::pair<std::string, std::vector<std::string>>> root_string_lists;
   // Attributes of /timing (wall times, host, worker ids): never compared.
   std::vector<std::pair<std::string, AttributeValue>> timing_attributes;
   // Root software_version and git_commit; empty: this build's. Set when runs
@@ -90,7 +67,8 @@ void writeRunsToHdf5(const std::string& path, const std::vector<RunResult>& runs
 // text-metric columns: union, first-seen order, NaN or "" where missing; the
 // summary parameters must be the same in every part), and each part's
 // /timing group becomes /timing/<its first run name>. Root attributes as
-// writeRunsToHdf5 with `options.root_attributes`; `options.time_series` is
+// writeRunsToHdf5 with `options.root_attributes` and
+// `options.root_string_lists`; `options.time_series` is
 // ignored (the parts decide). Throws std::invalid_argument for duplicate run
 // names or differing summary parameters, std::runtime_error naming the file
 // when reading or writing fails (`path` is then left untouched).

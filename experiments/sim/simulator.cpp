@@ -7,6 +7,7 @@
 
 #include "contact/obstacle_contact.h"
 #include "experiments/sim/cvode_solver.h"
+#include "experiments/sim/recorder.h"
 #include "experiments/sim/sensors.h"
 #include "experiments/sim/trajectory.h"
 #include "model/kinematics.h"
@@ -119,7 +120,7 @@ void controllerTick(RunContext& c, SimTK::State& s) {
   const Vec7 f = ctl.friction_model.isZero() ? Vec7::Zero() : ctl.friction_model.torque(qd);
   const Vec7 tau_seen = ctl.ideal_sensors ? ctl.tau_applied_prev : ctl.sensors.measuredTorque(ctl.tau_applied_prev);
   const Vec7 r = ctl.observer.update(ctl.terms.M, ctl.terms.CTqd, ctl.terms.g, qd, tau_seen, f);
-  ctl.monitor.update(t, r, &c.out.events);
+  ctl.monitor.update(t, r);
   const ControlInput in{t, q, qd, r, ctl.monitor, ctl.terms};
   const Vec7 tau_cmd = ctl.strategy->torque(in);
   const Vec7 tau = c.sc.saturation ? Vec7(tau_cmd.cwiseMax(-c.tau_max).cwiseMin(c.tau_max)) : tau_cmd;
@@ -133,42 +134,9 @@ void controllerTick(RunContext& c, SimTK::State& s) {
   }
   c.plant.setJointTorques(s, tau);  // after reading the state: invalidates Dynamics only
 
-  RunResult& o = c.out;
-  o.t.push_back(t);
-  o.q.push_back(q_true);
-  o.qd.push_back(qd_true);
-  if (!ctl.ideal_sensors) {
-    o.q_meas.push_back(q);
-    o.qd_meas.push_back(qd);
-  }
-  o.tau.push_back(tau);
-  o.tau_cmd.push_back(tau_cmd);
-  o.tau_ext.push_back(tau_ext);
-  o.r.push_back(r);
-  o.CD.push_back(ctl.monitor.CD());
-  o.r_CD.push_back(ctl.monitor.rCD());
-  o.x.push_back(ctl.task.x());
-  o.x_d.push_back(ctl.task.xDesired());
-  o.e_pos.push_back(ctl.task.error().head<3>());
-  o.e_ori.push_back(ctl.task.error().tail<3>());
-  std::array<Vec3, kNumJoints> force{}, point{};
-  Vec7 pen = Vec7::Zero(), pen_rate = Vec7::Zero(), speed = Vec7::Zero();
-  for (int j = 0; j < kNumJoints; ++j) {
-    const LinkContact& lc = snap.links[j];
-    force[j] = lc.force_N;
-    point[j] = lc.point_m;
-    pen[j] = lc.penetration_m;
-    pen_rate[j] = lc.penetration_rate_m_per_s;
-    speed[j] = lc.active ? lc.point_velocity_m_per_s.norm() : 0.0;
-  }
-  o.contact_force.push_back(force);
-  o.contact_point.push_back(point);
-  o.penetration.push_back(pen);
-  o.penetration_rate.push_back(pen_rate);
-  o.contact_point_speed.push_back(speed);
-  o.contact_force_total.push_back(snap.total_force_N);
-  o.contact_link.push_back(snap.strongest_link + 1);
-  o.mode.push_back(static_cast<int>(ctl.strategy->mode(in)));
+  recordTick({t, q_true, qd_true, q, qd, !ctl.ideal_sensors, tau, tau_cmd, tau_ext, r, ctl.monitor, ctl.task, snap,
+              ctl.strategy->mode(in)},
+             c.out);
 }
 
 class ControllerHandler : public SimTK::PeriodicEventHandler {
@@ -442,7 +410,7 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
   controllerTick(ctx, s);  // tick 0
   if (cvode) {
     integrateWithCvode(ctx, s, contact_events, stats);
-    if (!ctx.failure.empty()) out.status = "failed: " + ctx.failure;
+    if (!ctx.failure.empty()) out.status = RunStatus::failure(ctx.failure);
     return out;
   }
 
@@ -458,7 +426,7 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
   if (ctx.failure.empty() && integ->isSimulationOver() &&
       integ->getTerminationReason() == SimTK::Integrator::AnUnrecoverableErrorOccurred)
     ctx.failure = "integrator: unrecoverable error";
-  if (!ctx.failure.empty()) out.status = "failed: " + ctx.failure;
+  if (!ctx.failure.empty()) out.status = RunStatus::failure(ctx.failure);
   if (stats) {
     stats->steps = integ->getNumStepsTaken();
     stats->realizations = integ->getNumRealizations();

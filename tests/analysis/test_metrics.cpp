@@ -372,7 +372,7 @@ TEST(Metrics, TaskNotCompletedWhenAbortedOrFailed) {
   EXPECT_EQ(metric(computeMetrics(run, testContext()), "task_completed"), 0.0);
 
   run = completedRun();
-  run.status = "failed: integrator";
+  run.status = RunStatus::failure("integrator");
   EXPECT_EQ(metric(computeMetrics(run, testContext()), "task_completed"), 0.0);
 }
 

@@ -6,7 +6,9 @@ summary-only, paper_test, and a shard and its merge when lwr-batch has
 dataset attribute, events field, /summary field, /timing attribute and run
 attribute must be named in docs/schema.md (run parameters: a row of
 docs/options.md). The per-tick table's shapes, dtypes and units are compared
-with the datasets' own.
+with the datasets' own, and with the field list of analysis/run_record.h
+(names, order, shapes, dtypes, units; the datasets' `unit` and `description`
+are the list's text); the `names` of `mode` are those of model/mode.h.
 
 Usage: test_schema_doc.py LWR-SIM LWR-BATCH SOURCE-DIR"""
 import os
@@ -39,9 +41,51 @@ tick_table = {m.group(1): (m.group(2), m.group(3), m.group(4)) for m in TICK_ROW
 check(len(tick_table) >= 20, f"per-tick table parsed ({sorted(tick_table)})")
 
 
+# The field list: X(name, type, "unit", "description", presence, value_names).
+SHAPE_OF_TYPE = {"double": ("N", False), "int": ("N", True), "Vec3": ("N×3", False), "Vec6": ("N×6", False),
+                 "Vec7": ("N×7", False), "LinkVec3": ("N×7×3", False)}
+with open(os.path.join(src, "analysis", "run_record.h"), encoding="utf-8") as fh:
+    header = fh.read()
+start = header.index("#define LWR_RUN_RECORD_FIELDS(X)")
+lines = []
+for line in header[start:].splitlines()[1:]:
+    lines.append(line.rstrip().rstrip("\\"))
+    if not line.rstrip().endswith("\\"):
+        break
+body = " ".join(lines)
+FIELD = re.compile(r'X\(\s*(\w+)\s*,\s*(\w+)\s*,\s*"([^"]*)"\s*,\s*"([^"]*)"\s*,\s*(\w+)\s*,\s*(\w+)\s*\)')
+record = [m.groups() for m in FIELD.finditer(body)]
+check(len(record) == body.count("X(") and len(record) >= 20, f"run_record.h field list parsed ({len(record)} fields)")
+record_by_name = {r[0]: r for r in record}
+check(list(record_by_name) == list(tick_table),
+      f"per-tick table of schema.md {list(tick_table)} != field list of run_record.h {list(record_by_name)}")
+with open(os.path.join(src, "model", "mode.h"), encoding="utf-8") as fh:
+    mode_names = re.findall(r'"(\w+)"', re.search(r"kModeNames = \{([^}]*)\}", fh.read()).group(1))
+check(len(mode_names) == 5, f"model/mode.h kModeNames parsed ({mode_names})")
+
+
 def norm_unit(u):
     u = u.replace("·", "*").replace(" ", "")
     return "1" if u in ("-", "") else u
+
+
+for name, ctype, unit, _, presence, value_names in record:
+    if name not in tick_table:
+        continue
+    shape, is_int, doc_unit = tick_table[name]
+    check(SHAPE_OF_TYPE.get(ctype) == (shape, bool(is_int)),
+          f"{name}: run_record.h type {ctype}, schema.md says [{shape}] {is_int or ''}")
+    check(norm_unit(unit) == norm_unit(doc_unit), f"{name}: run_record.h unit '{unit}', schema.md says '{doc_unit}'")
+    check(presence in ("Always", "WithSensors"), f"{name}: presence {presence}")
+    check(value_names in ("kNoValueNames", "kModeNames"), f"{name}: value names {value_names}")
+
+
+def is_vlen_utf8_list(obj, name):
+    """A 1-D attribute of variable-length UTF-8 strings."""
+    aid = h5py.h5a.open(obj.id, name.encode())
+    t = aid.get_type()
+    return (isinstance(t, h5py.h5t.TypeStringID) and t.is_variable_str() and t.get_cset() == h5py.h5t.CSET_UTF8
+            and len(aid.shape) == 1)
 
 
 def doc(name, where):
@@ -53,6 +97,8 @@ def walk(path):
         where = os.path.basename(path)
         for k in f.attrs:
             doc(k, f"{where} root attribute")
+            if not isinstance(f.attrs[k], str):
+                check(is_vlen_utf8_list(f, k), f"{where} root attribute '{k}': a string or a 1-D list of strings")
         for k in f:
             doc(f"/{k}" if f"/{k}" in documented else k, f"{where} top-level object")
         summary = f["summary"]
@@ -79,6 +125,9 @@ def walk(path):
                 else:
                     check(k in options or k in documented, f"{where} run attribute '{k}': not in options.md or schema.md")
             n = g["t"].shape[0] if "t" in g else None
+            if n is not None:
+                for name, _, _, _, presence, _ in record:
+                    check(name in g or presence == "WithSensors", f"{where} {run}: field '{name}' not written")
             for ds_name, ds in g.items():
                 doc(ds_name, f"{where} run dataset")
                 for k in ds.attrs:
@@ -98,6 +147,16 @@ def walk(path):
                 check((ds.dtype == "<i4") if is_int else (ds.dtype == "<f8"), f"{where} {run}/{ds_name}: dtype {ds.dtype}")
                 check(norm_unit(ds.attrs["unit"]) == norm_unit(unit),
                       f"{where} {run}/{ds_name}: unit '{ds.attrs['unit']}', schema.md says '{unit}'")
+                field = record_by_name.get(ds_name)
+                if field:
+                    check(ds.attrs["unit"] == field[2] and ds.attrs["description"] == field[3],
+                          f"{where} {run}/{ds_name}: unit/description are not those of run_record.h")
+                    want_names = mode_names if field[5] == "kModeNames" else None
+                    check(("names" in ds.attrs) == (want_names is not None), f"{where} {run}/{ds_name}: `names`")
+                    if want_names is not None and "names" in ds.attrs:
+                        check(is_vlen_utf8_list(ds, "names"), f"{where} {run}/{ds_name}: names is a vlen UTF-8 list")
+                        check(list(ds.attrs["names"]) == want_names,
+                              f"{where} {run}/{ds_name}: names {list(ds.attrs['names'])} != {want_names}")
             if "status" in g.attrs:
                 check(g.attrs["status"] == "ok" or g.attrs["status"].startswith("failed: "), f"{where} {run} status")
         check(f.attrs["schema_version"] == "1", f"{where}: schema_version 1 (the version schema.md describes)")
@@ -135,6 +194,8 @@ with tempfile.TemporaryDirectory() as tmp:
             failures.append(f"{path} not written")
     with h5py.File(sim_h5, "r") as f:
         check("q_meas" in f["runs/test2"], "the sensor model adds q_meas (so the walk saw it)")
+        for name, _, _, _, presence, _ in record:
+            check(name in f["runs/test2"], f"the sensor run writes every field of run_record.h ({name})")
     with h5py.File(files[1], "r") as f:
         check("paper_test" in f["summary"].dtype.names, "the grid's paper_test column was seen")
 

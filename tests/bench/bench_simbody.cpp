@@ -172,7 +172,7 @@ void scene(benchmark::State& st, const std::string& integrator, const std::strin
   std::string status;
   for (auto _ : st) {
     const RunResult r = simulateRun(sc, params(), params(), &stats);
-    status = r.status;
+    status = r.status.text();
     benchmark::DoNotOptimize(r.q.back().data());
   }
   st.counters["steps"] = static_cast<double>(stats.steps);

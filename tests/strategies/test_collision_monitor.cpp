@@ -26,9 +26,12 @@ Vec7 on(int j, double value) {
   return r;
 }
 
-std::vector<Mode> run(CollisionMonitor& m, const std::vector<Vec7>& signal, std::vector<RunEvent>* events) {
+std::vector<Mode> run(CollisionMonitor& m, const std::vector<Vec7>& signal, std::vector<ModeChange>* changes) {
   std::vector<Mode> modes;
-  for (std::size_t k = 0; k < signal.size(); ++k) modes.push_back(m.update(1e-3 * k, signal[k], events));
+  for (std::size_t k = 0; k < signal.size(); ++k) {
+    modes.push_back(m.update(1e-3 * k, signal[k]));
+    if (changes && m.lastChange()) changes->push_back(*m.lastChange());
+  }
   return modes;
 }
 
@@ -45,7 +48,7 @@ TEST(CollisionMonitor, DetectionIsPerJointRelativeToItsThreshold) {
 
 TEST(CollisionMonitor, UpAndDownThroughEveryThreshold) {
   CollisionMonitor m(paperThresholds(3, 4));
-  std::vector<RunEvent> ev;
+  std::vector<ModeChange> ev;
   const std::vector<Vec7> signal = {on(1, 0.5), on(1, 2.5), on(1, 3.5), on(1, 2.5), on(1, 0.5),
                                     on(1, 3.5), on(1, 4.5), on(1, 0.0), on(1, 2.5)};
   const std::vector<Mode> expected = {Mode::Tracking, Mode::Reacting, Mode::Relaxed, Mode::Reacting, Mode::Tracking,
@@ -53,11 +56,12 @@ TEST(CollisionMonitor, UpAndDownThroughEveryThreshold) {
   EXPECT_EQ(run(m, signal, &ev), expected);
   // One event per change: reacting, relaxed, reacting, tracking, relaxed, aborted.
   ASSERT_EQ(ev.size(), 6u);
-  EXPECT_EQ(ev[0].kind, "mode_reacting");
-  EXPECT_EQ(ev[0].index, 2);  // joint 2, 1-based
+  EXPECT_EQ(ev[0].mode, Mode::Reacting);
+  EXPECT_STREQ(modeName(ev[0].mode), "reacting");
+  EXPECT_EQ(ev[0].joint, 2);  // joint 2, 1-based
   EXPECT_DOUBLE_EQ(ev[0].value, 2.5);
   EXPECT_DOUBLE_EQ(ev[1].t_s, 2e-3);
-  EXPECT_EQ(ev[5].kind, "mode_aborted");
+  EXPECT_EQ(ev[5].mode, Mode::Aborted);
   EXPECT_DOUBLE_EQ(ev[5].value, 4.5);
 }
 
@@ -67,6 +71,23 @@ TEST(CollisionMonitor, RelaxHysteresisBand) {
   // Relaxed above 3; stays relaxed down to 2.5; then only reacting, and 2.8 < 3 does not re-enter.
   const std::vector<Mode> expected = {Mode::Relaxed, Mode::Relaxed, Mode::Relaxed, Mode::Reacting, Mode::Reacting};
   EXPECT_EQ(run(m, signal, nullptr), expected);
+}
+
+TEST(CollisionMonitor, LastChangeOnlyOnTheTickThatChanged) {
+  CollisionMonitor m(paperThresholds(0, 0));
+  m.update(0.0, on(0, 3.0));
+  ASSERT_TRUE(m.lastChange().has_value());
+  m.update(1e-3, on(0, 3.0));
+  EXPECT_FALSE(m.lastChange().has_value());
+}
+
+TEST(Mode, NamesAreTheFileContract) {
+  EXPECT_EQ(kModeNames.size(), 5u);
+  EXPECT_STREQ(modeName(Mode::Tracking), "tracking");
+  EXPECT_STREQ(modeName(Mode::Relaxed), "relaxed");
+  EXPECT_STREQ(modeName(Mode::Stopped), "stopped");
+  EXPECT_EQ(static_cast<int>(Mode::Aborted), 3);
+  EXPECT_STREQ(modeName(static_cast<Mode>(9)), "?");
 }
 
 TEST(CollisionMonitor, WithoutThresholdsOnlyReacting) {

@@ -14,6 +14,7 @@
 #include <random>
 #include <regex>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "analysis/hdf5_reader.h"
@@ -57,35 +58,29 @@ class Filler {
   std::mt19937_64 rng_;
 };
 
+// Every field of analysis/run_record.h that is always recorded (the sensor
+// fields stay empty, as with ideal sensors); t is 1 kHz ticks.
 void fillTicks(RunResult& run, std::size_t n, Filler& f) {
-  for (std::size_t k = 0; k < n; ++k) run.t.push_back(0.001 * static_cast<double>(k));
-  run.q = f.rows<Vec7>(n);
-  run.qd = f.rows<Vec7>(n);
-  run.tau = f.rows<Vec7>(n);
-  run.tau_cmd = f.rows<Vec7>(n);
-  run.tau_ext = f.rows<Vec7>(n);
-  run.r = f.rows<Vec7>(n);
-  run.CD = f.scalars(n);
-  run.r_CD = f.scalars(n);
-  run.x = f.rows<Vec6>(n);
-  run.x_d = f.rows<Vec6>(n);
-  run.e_pos = f.rows<Vec3>(n);
-  run.e_ori = f.rows<Vec3>(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    std::array<Vec3, kNumJoints> force, point;
-    for (int l = 0; l < kNumJoints; ++l) {
-      force[static_cast<std::size_t>(l)] = f.vec<Vec3>();
-      point[static_cast<std::size_t>(l)] = f.vec<Vec3>();
-    }
-    run.contact_force.push_back(force);
-    run.contact_point.push_back(point);
-    run.contact_link.push_back(f.integer(0, 7));
-    run.mode.push_back(f.integer(0, 4));
-  }
-  run.penetration = f.rows<Vec7>(n);
-  run.penetration_rate = f.rows<Vec7>(n);
-  run.contact_point_speed = f.rows<Vec7>(n);
-  run.contact_force_total = f.rows<Vec3>(n);
+  forEachRecordField(
+      [&](const RecordField& field, auto& series) {
+        using Row = typename std::decay_t<decltype(series)>::value_type;
+        if (field.presence != Presence::Always) return;
+        for (std::size_t k = 0; k < n; ++k) {
+          Row row = RecordElement<Row>::zero();
+          // row is ours and not const: its scalars may be written.
+          auto* scalars = const_cast<typename RecordElement<Row>::Scalar*>(RecordElement<Row>::scalars(row));
+          for (std::size_t i = 0; i < field.rowSize(); ++i) {
+            if constexpr (std::is_same_v<typename RecordElement<Row>::Scalar, int>) {
+              scalars[i] = f.integer(0, 4);
+            } else {
+              scalars[i] = f.real();
+            }
+          }
+          series.push_back(row);
+        }
+      },
+      run);
+  for (std::size_t k = 0; k < n; ++k) run.t[k] = 0.001 * static_cast<double>(k);
 }
 
 // Values whose bits a lossy or converting path would change.
@@ -103,7 +98,7 @@ RunResult makeFullRun() {
   Filler f(20081013u);
   RunResult run;
   run.name = "test2";
-  run.status = "ok";
+  run.status = RunStatus();
   run.parameters = {{"obstacle.stiffness", 5000.0},
                     {"strategy", std::string("reflex")},
                     {"observer.K_I", std::vector<double>{25, 26, 27, 28, 29, 30, 31}},
@@ -123,7 +118,7 @@ RunResult makeFullRun() {
 RunResult makeEmptyRun() {
   RunResult run;
   run.name = "test10";
-  run.status = "failed: " + std::string(100, 'x');  // longer than the 64-byte minimum width
+  run.status = RunStatus::failure(std::string(100, 'x'));  // longer than the 64-byte minimum width
   run.parameters = {{"obstacle.stiffness", std::string("soft")}, {"other", 1.0}};
   run.metrics = {{"peak_contact_force_N", 0.0}, {"rest_time_s", 1.5}};
   return run;
@@ -152,57 +147,79 @@ std::uint64_t bits(double x) {
   return ::testing::AssertionSuccess();
 }
 
-template <class Vec>
-std::vector<double> expectFlat(const std::vector<Vec>& rows) {
-  std::vector<double> out;
-  for (const Vec& v : rows) {
-    for (int i = 0; i < v.size(); ++i) out.push_back(v[i]);
-  }
-  return out;
-}
-
-std::vector<double> expectFlat(const std::vector<std::array<Vec3, kNumJoints>>& rows) {
-  std::vector<double> out;
-  for (const auto& links : rows) {
-    for (const Vec3& v : links) out.insert(out.end(), {v.x(), v.y(), v.z()});
-  }
-  return out;
-}
-
-std::vector<double> expectFlat(const std::vector<int>& values) { return {values.begin(), values.end()}; }
-std::vector<double> expectFlat(const std::vector<double>& values) { return values; }
-
 struct ExpectedDataset {
   std::vector<std::size_t> shape;
   std::vector<double> values;
   std::string unit;
 };
 
+// What the writer must store for every field of the list (sensor fields only
+// when recorded): [N, row dims...], the rows' scalars in order, the unit.
 std::map<std::string, ExpectedDataset> expectedDatasets(const RunResult& run) {
-  const std::size_t n = run.numTicks();
-  return {
-      {"t", {{n}, expectFlat(run.t), "s"}},
-      {"q", {{n, 7}, expectFlat(run.q), "rad"}},
-      {"qd", {{n, 7}, expectFlat(run.qd), "rad/s"}},
-      {"tau", {{n, 7}, expectFlat(run.tau), "N*m"}},
-      {"tau_cmd", {{n, 7}, expectFlat(run.tau_cmd), "N*m"}},
-      {"tau_ext", {{n, 7}, expectFlat(run.tau_ext), "N*m"}},
-      {"r", {{n, 7}, expectFlat(run.r), "N*m"}},
-      {"CD", {{n}, expectFlat(run.CD), "1"}},
-      {"r_CD", {{n}, expectFlat(run.r_CD), "N*m"}},
-      {"x", {{n, 6}, expectFlat(run.x), "m,m,m,rad,rad,rad"}},
-      {"x_d", {{n, 6}, expectFlat(run.x_d), "m,m,m,rad,rad,rad"}},
-      {"e_pos", {{n, 3}, expectFlat(run.e_pos), "m"}},
-      {"e_ori", {{n, 3}, expectFlat(run.e_ori), "rad"}},
-      {"contact_force", {{n, 7, 3}, expectFlat(run.contact_force), "N"}},
-      {"contact_point", {{n, 7, 3}, expectFlat(run.contact_point), "m"}},
-      {"penetration", {{n, 7}, expectFlat(run.penetration), "m"}},
-      {"penetration_rate", {{n, 7}, expectFlat(run.penetration_rate), "m/s"}},
-      {"contact_point_speed", {{n, 7}, expectFlat(run.contact_point_speed), "m/s"}},
-      {"contact_force_total", {{n, 3}, expectFlat(run.contact_force_total), "N"}},
-      {"contact_link", {{n}, expectFlat(run.contact_link), "1"}},
-      {"mode", {{n}, expectFlat(run.mode), "1"}},
+  std::map<std::string, ExpectedDataset> out;
+  forEachRecordField(
+      [&](const RecordField& field, const auto& series) {
+        using Row = typename std::decay_t<decltype(series)>::value_type;
+        if (field.presence == Presence::WithSensors && series.empty()) return;
+        ExpectedDataset e{{series.size()}, {}, field.unit};
+        for (std::size_t d = 0; d < field.rank; ++d) e.shape.push_back(field.dims[d]);
+        for (const Row& row : series) {
+          const auto* scalars = RecordElement<Row>::scalars(row);
+          for (std::size_t i = 0; i < field.rowSize(); ++i) e.values.push_back(static_cast<double>(scalars[i]));
+        }
+        out.emplace(field.name, std::move(e));
+      },
+      run);
+  return out;
+}
+
+// The per-tick datasets of schema_version 1 (docs/schema.md): the list may
+// grow, but these stay, in this order, with these shapes and units.
+TEST(RunRecord, FieldListKeepsSchemaVersion1) {
+  struct Pinned {
+    const char* name;
+    std::vector<std::size_t> row_dims;
+    const char* unit;
+    bool is_int;
   };
+  const std::vector<Pinned> pinned = {
+      {"t", {}, "s", false},
+      {"q", {7}, "rad", false},
+      {"qd", {7}, "rad/s", false},
+      {"q_meas", {7}, "rad", false},
+      {"qd_meas", {7}, "rad/s", false},
+      {"tau", {7}, "N*m", false},
+      {"tau_cmd", {7}, "N*m", false},
+      {"tau_ext", {7}, "N*m", false},
+      {"r", {7}, "N*m", false},
+      {"CD", {}, "1", false},
+      {"r_CD", {}, "N*m", false},
+      {"x", {6}, "m,m,m,rad,rad,rad", false},
+      {"x_d", {6}, "m,m,m,rad,rad,rad", false},
+      {"e_pos", {3}, "m", false},
+      {"e_ori", {3}, "rad", false},
+      {"contact_force", {7, 3}, "N", false},
+      {"contact_point", {7, 3}, "m", false},
+      {"penetration", {7}, "m", false},
+      {"penetration_rate", {7}, "m/s", false},
+      {"contact_point_speed", {7}, "m/s", false},
+      {"contact_force_total", {3}, "N", false},
+      {"contact_link", {}, "1", true},
+      {"mode", {}, "1", true},
+  };
+  std::size_t next = 0;  // pinned fields keep their relative order
+  for (const Pinned& p : pinned) {
+    std::size_t i = next;
+    while (i < kNumRecordFields && std::string(kRecordFields[i].name) != p.name) ++i;
+    ASSERT_LT(i, kNumRecordFields) << p.name << " missing or out of order";
+    const RecordField& field = kRecordFields[i];
+    EXPECT_EQ(std::vector<std::size_t>(field.dims.begin(), field.dims.begin() + field.rank), p.row_dims) << p.name;
+    EXPECT_STREQ(field.unit, p.unit) << p.name;
+    EXPECT_EQ(field.type == ElementType::Int32, p.is_int) << p.name;
+    EXPECT_EQ(field.presence == Presence::WithSensors, std::string(p.name).find("_meas") != std::string::npos)
+        << p.name;
+    next = i + 1;
+  }
 }
 
 ::testing::AssertionResult sameValue(const AttributeValue& actual, const AttributeValue& expected) {
@@ -219,7 +236,7 @@ std::map<std::string, ExpectedDataset> expectedDatasets(const RunResult& run) {
 void expectRunRoundTrip(const H5RunData& data, const RunResult& run) {
   // Attributes: parameters, status, metrics, and nothing else.
   std::map<std::string, AttributeValue> expected_attributes(run.parameters.begin(), run.parameters.end());
-  expected_attributes.emplace("status", run.status);
+  expected_attributes.emplace("status", run.status.text());
   for (const auto& [name, value] : run.metrics) expected_attributes.emplace(name, value);
   for (const auto& [name, value] : run.text_metrics) expected_attributes.emplace(name, value);
   ASSERT_EQ(data.attributes.size(), expected_attributes.size());
@@ -293,6 +310,58 @@ TEST_F(Hdf5Writer, RootAttributes) {
   EXPECT_EQ(readRootAttributes(p), expected);
 }
 
+TEST_F(Hdf5Writer, ModeDatasetNamesItsValues) {
+  const std::string p = writeStandard("mode_names.h5");
+  const std::vector<std::string> names = {"tracking", "reacting", "relaxed", "aborted", "stopped"};
+  EXPECT_EQ(readStringListAttribute(p, "/runs/test2/mode", "names"), names);
+  EXPECT_EQ(readStringListAttribute(p, "/runs/test10/mode", "names"), names);  // also without rows
+  for (std::size_t v = 0; v < names.size(); ++v) EXPECT_EQ(modeName(static_cast<Mode>(v)), names[v]);
+  // Only mode's values are named.
+  EXPECT_THROW(readStringListAttribute(p, "/runs/test2/contact_link", "names"), std::runtime_error);
+}
+
+// The `names` attribute: a 1-D array of variable-length UTF-8 strings, read
+// with the plain C API (the contract the Python and MATLAB readers rely on).
+TEST_F(Hdf5Writer, ModeNamesAreVariableLengthUtf8) {
+  const std::string p = writeStandard("mode_names_type.h5");
+  const hid_t file = H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t attr = H5Aopen_by_name(file, "/runs/test2/mode", "names", H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t type = H5Aget_type(attr);
+  const hid_t space = H5Aget_space(attr);
+  EXPECT_EQ(H5Tget_class(type), H5T_STRING);
+  EXPECT_GT(H5Tis_variable_str(type), 0);
+  EXPECT_EQ(H5Tget_cset(type), H5T_CSET_UTF8);
+  hsize_t dims[2] = {0, 0};
+  EXPECT_EQ(H5Sget_simple_extent_ndims(space), 1);
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  EXPECT_EQ(dims[0], 5u);
+  H5Sclose(space);
+  H5Tclose(type);
+  H5Aclose(attr);
+  H5Fclose(file);
+}
+
+TEST_F(Hdf5Writer, RootStringListsAfterTheRootAttributes) {
+  const std::string p = path("lists.h5");
+  WriteOptions options;
+  options.root_attributes = {{"grid_file", "x = 1, 2"}};
+  options.root_string_lists = {{"varied_options", {"obstacle.stiffness", "δ̇ UTF-8"}}, {"sampled_options", {}}};
+  writeRunsToHdf5(p, {makeFullRun()}, {"lwr-batch", "2008-05-19T09:00:00Z"}, {}, options);
+  EXPECT_EQ(readStringListAttribute(p, "/", "varied_options"),
+            (std::vector<std::string>{"obstacle.stiffness", "δ̇ UTF-8"}));
+  EXPECT_TRUE(readStringListAttribute(p, "/", "sampled_options").empty());  // shape (0,)
+  EXPECT_EQ(readRootAttributes(p).at("grid_file"), "x = 1, 2");  // the scalar strings are as before
+
+  // Carried through by the assembler.
+  const std::string merged = path("lists_merged.h5");
+  assembleRunFiles(merged, {p}, {"lwr-batch merge", ""}, options);
+  EXPECT_EQ(readStringListAttribute(merged, "/", "varied_options"),
+            (std::vector<std::string>{"obstacle.stiffness", "δ̇ UTF-8"}));
+  EXPECT_TRUE(readStringListAttribute(merged, "/", "sampled_options").empty());
+  EXPECT_EQ(readStringListAttribute(merged, "/runs/test2/mode", "names"),
+            readStringListAttribute(p, "/runs/test2/mode", "names"));
+}
+
 TEST_F(Hdf5Writer, CreatedUtcFilledWhenEmpty) {
   const std::string p = path("utc.h5");
   writeRunsToHdf5(p, {}, {"lwr-sim", ""}, {});
@@ -307,11 +376,12 @@ TEST_F(Hdf5Writer, SummaryRowsWithNaNWhereMissing) {
                                                       "num_impacts", "rest_time_s"}));
   ASSERT_EQ(s.rows.size(), 2u);
   EXPECT_EQ(s.rows[0].name, "test2");
-  EXPECT_EQ(s.rows[0].status, "ok");
+  EXPECT_TRUE(s.rows[0].status.ok()) << s.rows[0].status.text();
   EXPECT_TRUE(sameBits(s.rows[0].parameters, {5000.0, 0.001, kNaN}));
   EXPECT_TRUE(sameBits(s.rows[0].metrics, {41.5, kNaN, 2.0, kNaN}));
   EXPECT_EQ(s.rows[1].name, "test10");
   EXPECT_EQ(s.rows[1].status, makeEmptyRun().status);                 // not truncated
+  EXPECT_EQ(s.rows[1].status.text(), "failed: " + std::string(100, 'x'));
   EXPECT_TRUE(sameBits(s.rows[1].parameters, {kNaN, kNaN, kNaN}));    // string, missing, missing
   EXPECT_TRUE(sameBits(s.rows[1].metrics, {0.0, kNaN, kNaN, 1.5}));
   EXPECT_TRUE(sameBits(s.column("rest_time_s"), {kNaN, 1.5}));

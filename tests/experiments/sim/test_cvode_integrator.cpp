@@ -144,8 +144,8 @@ RunResult* CvodeScene::rk = nullptr;
 RunResult* CvodeScene::cvode = nullptr;
 
 TEST_F(CvodeScene, TheSameRecordAsTheSimbodyIntegrators) {
-  ASSERT_EQ(rk->status, "ok");
-  ASSERT_EQ(cvode->status, "ok");
+  ASSERT_TRUE(rk->status.ok()) << rk->status.text();
+  ASSERT_TRUE(cvode->status.ok()) << cvode->status.text();
   ASSERT_EQ(cvode->numTicks(), rk->numTicks());
   for (std::size_t k = 0; k < rk->numTicks(); ++k) ASSERT_EQ(cvode->t[k], rk->t[k]);
   EXPECT_EQ(cvode->tau.size(), rk->tau.size());
@@ -208,10 +208,10 @@ TEST_F(CvodeScene, RootsWithin1e6OfBisection) {
 // CVODE (6.x) again, each giving the scene's peak force.
 TEST_F(CvodeScene, SimbodysCPodesStillWorksInTheSameBinary) {
   const RunResult cp = simulateRun(sceneWith("cpodes", 1e-6), test::defaultParams(), test::defaultParams());
-  ASSERT_EQ(cp.status, "ok");
+  ASSERT_TRUE(cp.status.ok()) << cp.status.text();
   EXPECT_NEAR(peakForce(cp), peakForce(*rk), 0.01 * peakForce(*rk));
   const RunResult adams = simulateRun(sceneWith("cvode-adams", 1e-7), test::defaultParams(), test::defaultParams());
-  ASSERT_EQ(adams.status, "ok");
+  ASSERT_TRUE(adams.status.ok()) << adams.status.text();
   EXPECT_NEAR(peakForce(adams), peakForce(*rk), 0.01 * peakForce(*rk));
 }
 
@@ -222,7 +222,7 @@ TEST(CvodeStiffContact, ChatterGivesAlternatingEventsAndNoFailure) {
   Scenario sc = sceneWith("cvode", 1e-5);
   sc.obstacle_stiffness_N_per_mn = 1e9;
   const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_TRUE(r.status.ok()) << r.status.text();
   const std::vector<RunEvent> events = contactEvents(r);
   EXPECT_GT(events.size(), 10u);  // it does chatter
   std::map<int, std::string> last;

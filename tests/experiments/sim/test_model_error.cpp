@@ -39,7 +39,7 @@ TEST(ModelError, TenPercentMassErrorGivesTheMismatchResidual) {
   Scenario sc = freeMotion();
   sc.controller_mass_scale = 1.1;
   const RunResult run = runScenario(sc);
-  ASSERT_EQ(run.status, "ok");
+  ASSERT_TRUE(run.status.ok()) << run.status.text();
   // ΔM q̈ + ΔC q̇ + Δg = 0.1 (M_link q̈ + C q̇ + g): the link-only inverse dynamics.
   LwrParameters link_only = loadScenarioModel(sc);
   link_only.rotor_inertia_kg_m2.setZero();
@@ -78,7 +78,7 @@ TEST(ModelError, InconsistentGazSetForTheControllerOnly) {
   Scenario sc = freeMotion();
   sc.controller_dynamics_set = "gaz2016_verbatim";
   const RunResult run = runScenario(sc);
-  EXPECT_EQ(run.status, "ok");
+  EXPECT_TRUE(run.status.ok()) << run.status.text();
   EXPECT_GT(metricValue(run.metrics, "max_abs_residual_Nm"), 1e-3);
   // The plant never takes that set: its loader refuses it without the flag.
   LoadOptions plant;
@@ -95,7 +95,7 @@ TEST(ModelError, FrictionSeenByTheObserverAndCompensated) {
   sc.friction_coulomb_Nm.setConstant(1.0);
   sc.friction_smoothing_rad_per_s = 0.1;
   const RunResult bare = runScenario(sc);
-  ASSERT_EQ(bare.status, "ok");
+  ASSERT_TRUE(bare.status.ok()) << bare.status.text();
   const JointFriction f{sc.friction_viscous_Nms_per_rad, sc.friction_coulomb_Nm, sc.friction_smoothing_rad_per_s};
   const double dt = sc.controlPeriod();
   Vec7 filtered = Vec7::Zero();

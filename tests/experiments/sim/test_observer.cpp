@@ -37,7 +37,7 @@ std::vector<Vec7> betaOf(const RunResult& r) {
 TEST(Observer, FreeMotionResidualTrapezoid) {
   const Scenario sc = freeScenario();
   const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_TRUE(r.status.ok()) << r.status.text();
   Vec7 worst = Vec7::Zero();
   for (const Vec7& rk : r.r) worst = worst.cwiseMax(rk.cwiseAbs());
   std::printf("free motion, trapezoid: max |r_j| / r_low,j = %.2e\n", worst.cwiseQuotient(sc.r_low_Nm).maxCoeff());
@@ -48,7 +48,7 @@ TEST(Observer, FreeMotionResidualRectangleWithinItsBias) {
   Scenario sc = freeScenario();
   sc.observer_quadrature = "rectangle";
   const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_TRUE(r.status.ok()) << r.status.text();
   const std::vector<Vec7> beta = betaOf(r);
   const double dt = sc.controlPeriod();
   Vec7 beta_rate = Vec7::Zero(), worst = Vec7::Zero();
@@ -73,7 +73,7 @@ TEST_P(ObserverStep, FirstOrderResponseToAConstantJointTorque) {
   sc.disturbance_torque_Nm << 0, 5.0, 0, -3.0, 0, 0, 0;  // joints 2 and 4
   sc.disturbance_start_s = 0.05;                           // a tick
   const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_TRUE(r.status.ok()) << r.status.text();
   const double dt = sc.controlPeriod();
   const Vec7 d = sc.disturbance_torque_Nm;
 
@@ -128,7 +128,7 @@ TEST(Observer, TracksTheTorqueOfAConstantForceOnLink4) {
   sc.disturbance_point_m = Vec3(0.0, 0.0, 0.1);  // on the forearm's axis, 0.1 m from the elbow
   sc.disturbance_start_s = 0.2;
   const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_TRUE(r.status.ok()) << r.status.text();
   const Model model = buildModel(test::defaultParams());
   Data data;
   std::vector<Vec7> tauK;
@@ -169,7 +169,7 @@ double excitationEffect(double rate_Hz, const char* projector) {
   const RunResult quiet = simulateRun(sc, test::defaultParams(), test::defaultParams());
   sc.excitation_amplitude_Nm = 20.0;
   const RunResult excited = simulateRun(sc, test::defaultParams(), test::defaultParams());
-  EXPECT_EQ(excited.status, "ok");
+  EXPECT_TRUE(excited.status.ok()) << excited.status.text();
   double worst = 0.0;
   for (std::size_t k = 0; k < quiet.numTicks(); ++k) {
     Vec6 d;
@@ -200,7 +200,7 @@ TEST(Observer, DetectionDelayOfAStep) {
     sc.disturbance_start_s = 0.05;
     sc.rest_before_s = 0.2;
     const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
-    ASSERT_EQ(r.status, "ok");
+    ASSERT_TRUE(r.status.ok()) << r.status.text();
     const double eps = sc.r_low_Nm[3], K = sc.K_I_per_s[3];
     const double predicted = -std::log(1 - eps / A) / K;
     std::size_t k = 0;

@@ -26,7 +26,7 @@ class PaperTests : public ::testing::Test {
 std::vector<RunResult>* PaperTests::runs = nullptr;
 
 TEST_F(PaperTests, AllRunsSucceed) {
-  for (int i = 1; i <= 3; ++i) EXPECT_EQ(run(i).status, "ok") << "test " << i;
+  for (int i = 1; i <= 3; ++i) EXPECT_TRUE(run(i).status.ok()) << run(i).status.text() << " test " << i;
 }
 
 TEST_F(PaperTests, Test1FirstImpactOnLink4AndTaskCompleted) {

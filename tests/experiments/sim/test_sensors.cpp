@@ -68,7 +68,7 @@ TEST(Sensors, SeededNoise) {
   noisy.sensors_velocity_filter_Hz = 100.0;
   noisy.sensors_encoder_bits = 20;
   const RunResult a = runScenario(noisy), b = runScenario(noisy);
-  ASSERT_EQ(a.status, "ok");
+  ASSERT_TRUE(a.status.ok()) << a.status.text();
   EXPECT_TRUE(sameRun(a, b));
   EXPECT_FALSE(sameRun(a, ideal));
   noisy.sensors_seed = 2;
@@ -95,7 +95,7 @@ TEST(Sensors, ThresholdScaleEqualsScaledThresholds) {
   explicit_low.r_low_scale = 1.0;
   explicit_low.r_low_Nm = 0.25 * scaled.r_low_Nm;
   const RunResult a = runScenario(scaled), b = runScenario(explicit_low);
-  ASSERT_EQ(a.status, "ok");
+  ASSERT_TRUE(a.status.ok()) << a.status.text();
   EXPECT_TRUE(sameRun(a, b));
   auto metric = [](const RunResult& r, const std::string& name) {
     for (const auto& [n, v] : r.metrics)

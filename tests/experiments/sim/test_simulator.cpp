@@ -48,7 +48,7 @@ double decayDeviation(double rate_Hz) {
   sc.start_offset_m = Vec3(0.01, -0.008, 0.005);
   const LwrParameters& p = test::defaultParams();
   const RunResult r = simulateRun(sc, p, p);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_TRUE(r.status.ok()) << r.status.text();
   double worst = 0.0;
   for (std::size_t k = 0; k < r.numTicks() && r.t[k] <= sc.rest_before_s; ++k) {
     const Vec3 predicted = sc.start_offset_m * closedLoopError(sc.Kp_per_s2, sc.Kd_per_s, r.t[k]);
@@ -71,7 +71,7 @@ TEST(Simulator, TracksTheLineWithoutObstacle) {
   sc.obstacle_enabled = false;
   const LwrParameters& p = test::defaultParams();
   const RunResult r = simulateRun(sc, p, p);
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_TRUE(r.status.ok()) << r.status.text();
   ASSERT_EQ(r.numTicks(), 1101u);
   EXPECT_NEAR(r.t.back(), 1.1, 1e-12);
   double worst = 0.0;
@@ -98,7 +98,7 @@ Scenario* SceneWithContact::scenario = nullptr;
 RunResult* SceneWithContact::run = nullptr;
 
 TEST_F(SceneWithContact, HitsTheSphere) {
-  ASSERT_EQ(run->status, "ok");
+  ASSERT_TRUE(run->status.ok()) << run->status.text();
   double peak = 0.0;
   for (const Vec3& f : run->contact_force_total) peak = std::max(peak, f.norm());
   EXPECT_GT(peak, 10.0);
@@ -149,7 +149,7 @@ TEST_F(SceneWithContact, EveryIntegratorAgreesOnThePeakForce) {
     // tick; see the integrator study in the README): 1e-5 gives 2.5 %.
     if (sc.integrator.rfind("cvode", 0) == 0) sc.accuracy = 1e-7;
     const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
-    ASSERT_EQ(r.status, "ok") << method;
+    ASSERT_TRUE(r.status.ok()) << r.status.text() << method;
     EXPECT_NEAR(peakForce(r), peak, 0.02 * peak) << method;
   }
   Scenario sc = *scenario;

@@ -1,0 +1,63 @@
+#pragma once
+// The parts every result file has, whether written in one go
+// (experiments/io/hdf5_writer.cpp) or assembled from parts and shards
+// (experiments/io/hdf5_assemble.cpp): root attributes, /summary, /timing, and
+// the write-to-temporary-then-rename step. Private to experiments/io/; the
+// layout is docs/schema.md.
+#include <hdf5.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "analysis/hdf5_handle.h"
+#include "analysis/run_result.h"
+#include "experiments/io/atomic_file.h"
+#include "experiments/io/hdf5_writer.h"
+
+namespace lwr::h5 {
+
+constexpr const char* kSchemaVersion = "1";
+
+// software_version, git_commit, created_utc, command_line, schema_version,
+// then options.root_attributes and options.root_string_lists in their order.
+void writeRootAttributes(hid_t file, const FileInfo& info, const WriteOptions& options);
+
+// Metric names over all runs, each once, in first-seen order.
+std::vector<std::string> metricUnion(const std::vector<RunResult>& runs);
+
+// One row per run: name, the summary parameters (double values, NaN where
+// missing or not a double), status, the metrics (union, NaN where missing),
+// the text metrics (union, "" where missing).
+void writeSummary(hid_t file, const std::vector<RunResult>& runs, const std::vector<std::string>& summary_parameters);
+
+// /timing with its description and options.timing_attributes.
+Handle createTimingGroup(hid_t file, const WriteOptions& options);
+
+// Removes a temporary file left by a failed write (only a regular file: if
+// something else holds the name, it is not ours).
+void removeTemporary(const std::string& tmp);
+
+// `write(tmp)` into path + ".tmp", then replaceDurably. Any failure removes the
+// temporary; bad input (invalid_argument) passes through as it is, every
+// other error becomes "<who>: cannot write '<path>': ..." with HDF5's first
+// message.
+template <class Write>
+void writeDurably(const std::string& path, const char* who, Write write) {
+  const std::string tmp = path + ".tmp";
+  const ErrorCapture capture;
+  try {
+    write(tmp);
+    replaceDurably(tmp, path);
+  } catch (const std::invalid_argument&) {
+    removeTemporary(tmp);
+    throw;
+  } catch (const std::exception& e) {
+    removeTemporary(tmp);
+    std::string message = std::string(who) + ": cannot write '" + path + "': " + e.what();
+    if (!capture.firstError().empty()) message += " [HDF5: " + capture.firstError() + "]";
+    throw std::runtime_error(message);
+  }
+}
+
+}  // namespace lwr::h5

@@ -1,0 +1,171 @@
+#include "experiments/io/hdf5_objects.h"
+
+#include <algorithm>
+#include <cstring>
+
+namespace lwr::h5 {
+namespace {
+
+constexpr hsize_t kChunkRows = 1024;  // 1024 × 7 × 3 float64 = 168 KiB, under the 1 MiB chunk cache
+constexpr unsigned kDeflateLevel = 4;
+
+Handle simpleSpace(const std::vector<hsize_t>& shape) {
+  return Handle(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
+                "H5Screate_simple failed");
+}
+
+Handle scalarSpace() { return Handle(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate failed"); }
+
+Handle datasetCreation(const std::vector<hsize_t>& shape) {
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "H5Pcreate failed");
+  if (shape[0] == 0) return dcpl;
+  std::vector<hsize_t> chunk = shape;
+  chunk[0] = std::min(shape[0], kChunkRows);
+  check(H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data()), "H5Pset_chunk failed");
+  check(H5Pset_shuffle(dcpl.id()), "H5Pset_shuffle failed");  // before deflate: byte planes compress better
+  check(H5Pset_deflate(dcpl.id(), kDeflateLevel), "H5Pset_deflate failed");
+  return dcpl;
+}
+
+}  // namespace
+
+Handle copyType(hid_t predefined) { return Handle(H5Tcopy(predefined), H5Tclose, "H5Tcopy failed"); }
+
+Handle stringType(std::size_t width_or_variable) {
+  Handle type = copyType(H5T_C_S1);
+  check(H5Tset_size(type.id(), width_or_variable), "H5Tset_size failed");
+  check(H5Tset_cset(type.id(), H5T_CSET_UTF8), "H5Tset_cset failed");
+  if (width_or_variable != H5T_VARIABLE) check(H5Tset_strpad(type.id(), H5T_STR_NULLTERM), "H5Tset_strpad failed");
+  return type;
+}
+
+Handle createGroup(hid_t parent, const std::string& name) {
+  const Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "H5Pcreate failed");
+  const unsigned order = H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED;
+  check(H5Pset_link_creation_order(gcpl.id(), order), "H5Pset_link_creation_order failed");
+  check(H5Pset_attr_creation_order(gcpl.id(), order), "H5Pset_attr_creation_order failed");
+  return Handle(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, gcpl.id(), H5P_DEFAULT), H5Gclose,
+                "cannot create group '" + name + "'");
+}
+
+Handle createFile(const std::string& file_path) {
+  const Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "H5Pcreate failed");
+  check(H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_SEMI), "H5Pset_fclose_degree failed");
+  return Handle(H5Fcreate(file_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()), H5Fclose,
+                "cannot create '" + file_path + "'");
+}
+
+void writeStringAttribute(hid_t loc, const std::string& name, const std::string& value) {
+  const Handle type = stringType(H5T_VARIABLE);
+  const Handle space = scalarSpace();
+  const Handle attr(H5Acreate2(loc, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                    "cannot create attribute '" + name + "'");
+  const char* data = value.c_str();
+  check(H5Awrite(attr.id(), type.id(), &data), "cannot write attribute '" + name + "'");
+}
+
+void writeStringListAttribute(hid_t loc, const std::string& name, const std::vector<std::string>& values) {
+  const Handle type = stringType(H5T_VARIABLE);
+  const Handle space = simpleSpace({values.size()});
+  const Handle attr(H5Acreate2(loc, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                    "cannot create attribute '" + name + "'");
+  std::vector<const char*> data;
+  for (const std::string& v : values) data.push_back(v.c_str());
+  if (!data.empty()) check(H5Awrite(attr.id(), type.id(), data.data()), "cannot write attribute '" + name + "'");
+}
+
+void writeDoubleAttribute(hid_t loc, const std::string& name, const std::vector<hsize_t>& shape,
+                          const double* values) {
+  const Handle space = shape.empty() ? scalarSpace() : simpleSpace(shape);
+  const Handle attr(H5Acreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                    "cannot create attribute '" + name + "'");
+  if (shape.empty() || shape[0] > 0) {
+    check(H5Awrite(attr.id(), H5T_NATIVE_DOUBLE, values), "cannot write attribute '" + name + "'");
+  }
+}
+
+void writeAttribute(hid_t loc, const std::string& name, const AttributeValue& value) {
+  if (const auto* d = std::get_if<double>(&value)) {
+    writeDoubleAttribute(loc, name, {}, d);
+  } else if (const auto* s = std::get_if<std::string>(&value)) {
+    writeStringAttribute(loc, name, *s);
+  } else {
+    const auto& v = std::get<std::vector<double>>(value);
+    writeDoubleAttribute(loc, name, {v.size()}, v.data());
+  }
+}
+
+Handle createDataset(hid_t loc, const std::string& name, hid_t file_type, const std::vector<hsize_t>& shape) {
+  const Handle space = simpleSpace(shape);
+  const Handle dcpl = datasetCreation(shape);
+  return Handle(H5Dcreate2(loc, name.c_str(), file_type, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
+                H5Dclose, "cannot create dataset '" + name + "'");
+}
+
+// ---------------------------------------------------------------------------
+// Table
+
+void Table::addDouble(const std::string& name, std::vector<double> values) {
+  columns_.push_back({name, Kind::kDouble, sizeof(double), std::move(values), {}, {}});
+}
+
+void Table::addInt(const std::string& name, std::vector<int> values) {
+  columns_.push_back({name, Kind::kInt, sizeof(int), {}, std::move(values), {}});
+}
+
+void Table::addString(const std::string& name, std::vector<std::string> values, std::size_t min_width) {
+  std::size_t width = min_width;
+  for (const std::string& v : values) width = std::max(width, v.size() + 1);
+  columns_.push_back({name, Kind::kString, width, {}, {}, std::move(values)});
+}
+
+void Table::write(hid_t loc, const std::string& name, const std::string& description) const {
+  std::size_t row_size = 0;
+  for (const Column& c : columns_) row_size += c.width;
+  const Handle file_type(H5Tcreate(H5T_COMPOUND, row_size), H5Tclose, "H5Tcreate failed");
+  const Handle memory_type(H5Tcreate(H5T_COMPOUND, row_size), H5Tclose, "H5Tcreate failed");
+  std::size_t offset = 0;
+  for (const Column& c : columns_) {
+    check(H5Tinsert(file_type.id(), c.name.c_str(), offset, memberType(c, true).id()),
+          "cannot add field '" + c.name + "'");
+    check(H5Tinsert(memory_type.id(), c.name.c_str(), offset, memberType(c, false).id()),
+          "cannot add field '" + c.name + "'");
+    offset += c.width;
+  }
+  const std::vector<unsigned char> buffer = pack(row_size);
+  const Handle ds = createDataset(loc, name, file_type.id(), {rows_});
+  if (rows_ > 0) {
+    check(H5Dwrite(ds.id(), memory_type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()),
+          "cannot write dataset '" + name + "'");
+  }
+  writeStringAttribute(ds.id(), "description", description);
+}
+
+Handle Table::memberType(const Column& c, bool in_file) {
+  switch (c.kind) {
+    case Kind::kDouble: return copyType(in_file ? H5T_IEEE_F64LE : H5T_NATIVE_DOUBLE);
+    case Kind::kInt: return copyType(in_file ? H5T_STD_I32LE : H5T_NATIVE_INT);
+    case Kind::kString: break;
+  }
+  return stringType(c.width);
+}
+
+// Rows back to back; string fields NUL-padded to their width.
+std::vector<unsigned char> Table::pack(std::size_t row_size) const {
+  std::vector<unsigned char> buffer(rows_ * row_size, 0);
+  std::size_t offset = 0;
+  for (const Column& c : columns_) {
+    for (std::size_t r = 0; r < rows_; ++r) {
+      unsigned char* dst = buffer.data() + r * row_size + offset;
+      switch (c.kind) {
+        case Kind::kDouble: std::memcpy(dst, &c.doubles[r], sizeof(double)); break;
+        case Kind::kInt: std::memcpy(dst, &c.ints[r], sizeof(int)); break;
+        case Kind::kString: std::memcpy(dst, c.strings[r].data(), c.strings[r].size()); break;
+      }
+    }
+    offset += c.width;
+  }
+  return buffer;
+}
+
+}  // namespace lwr::h5
