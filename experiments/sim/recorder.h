@@ -12,6 +12,7 @@ namespace lwr {
 class CartesianInverseDynamics;
 class CollisionMonitor;
 struct ContactSnapshot;
+struct ModeChange;
 
 // What the controller tick knows at t_k.
 struct TickSample {
