@@ -30,6 +30,7 @@ lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp LIBS lwr_metrics)
 # experiments/
 lwr_gtest(test_trajectory SOURCES experiments/sim/test_trajectory.cpp LIBS lwr_trajectory)
 lwr_gtest(test_hdf5_writer SOURCES experiments/io/test_hdf5_writer.cpp LIBS lwr_hdf5)
+lwr_gtest(test_hdf5_record SOURCES experiments/io/test_hdf5_record.cpp LIBS lwr_hdf5)
 lwr_gtest(test_options SOURCES experiments/scenario/test_options.cpp LIBS lwr_options)
 lwr_gtest(test_simulator SOURCES experiments/sim/test_simulator.cpp LIBS lwr_simulator)
 lwr_gtest(test_observer SOURCES experiments/sim/test_observer.cpp LIBS lwr_simulator)

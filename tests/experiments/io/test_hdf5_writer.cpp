@@ -20,132 +20,13 @@
 #include "analysis/hdf5_reader.h"
 #include "experiments/io/hdf5_writer.h"
 #include "lwr_version.h"
+#include "tests/experiments/io/hdf5_test_runs.h"
 
 namespace lwr {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// ---------------------------------------------------------------------------
-// Deterministic test data: every field filled, seeded, so failures reproduce.
-
-class Filler {
- public:
-  explicit Filler(unsigned seed) : rng_(seed) {}
-  double real() { return std::uniform_real_distribution<double>(-10.0, 10.0)(rng_); }
-  int integer(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng_); }
-  template <class Vec>
-  Vec vec() {
-    Vec v;
-    for (int i = 0; i < v.size(); ++i) v[i] = real();
-    return v;
-  }
-  template <class Vec>
-  std::vector<Vec> rows(std::size_t n) {
-    std::vector<Vec> out;
-    for (std::size_t k = 0; k < n; ++k) out.push_back(vec<Vec>());
-    return out;
-  }
-  std::vector<double> scalars(std::size_t n) {
-    std::vector<double> out;
-    for (std::size_t k = 0; k < n; ++k) out.push_back(real());
-    return out;
-  }
-
- private:
-  std::mt19937_64 rng_;
-};
-
-// Every field of analysis/run_record.h that is always recorded (the sensor
-// fields stay empty, as with ideal sensors); t is 1 kHz ticks.
-void fillTicks(RunResult& run, std::size_t n, Filler& f) {
-  forEachRecordField(
-      [&](const RecordField& field, auto& series) {
-        using Row = typename std::decay_t<decltype(series)>::value_type;
-        if (field.presence != Presence::Always) return;
-        for (std::size_t k = 0; k < n; ++k) {
-          Row row = RecordElement<Row>::zero();
-          // row is ours and not const: its scalars may be written.
-          auto* scalars = const_cast<typename RecordElement<Row>::Scalar*>(RecordElement<Row>::scalars(row));
-          for (std::size_t i = 0; i < field.rowSize(); ++i) {
-            if constexpr (std::is_same_v<typename RecordElement<Row>::Scalar, int>) {
-              scalars[i] = f.integer(0, 4);
-            } else {
-              scalars[i] = f.real();
-            }
-          }
-          series.push_back(row);
-        }
-      },
-      run);
-  for (std::size_t k = 0; k < n; ++k) run.t[k] = 0.001 * static_cast<double>(k);
-}
-
-// Values whose bits a lossy or converting path would change.
-void plantSpecialValues(RunResult& run) {
-  run.q[0] << kNaN, std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), -0.0,
-      std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max(),
-      std::numeric_limits<double>::lowest();
-  run.contact_link[1] = 0;
-  run.mode[2] = 4;
-}
-
-// N = 5, everything filled. Named "test2" so that creation order (test2,
-// test10) differs from alphabetical order.
-RunResult makeFullRun() {
-  Filler f(20081013u);
-  RunResult run;
-  run.name = "test2";
-  run.status = RunStatus();
-  run.parameters = {{"obstacle.stiffness", 5000.0},
-                    {"strategy", std::string("reflex")},
-                    {"observer.K_I", std::vector<double>{25, 26, 27, 28, 29, 30, 31}},
-                    {"empty_list", std::vector<double>{}},
-                    {"dt_s", 0.001}};
-  run.metrics = {{"peak_contact_force_N", 41.5}, {"impact_speed_m_per_s", kNaN}, {"num_impacts", 2.0}};
-  run.text_metrics = {{"links_hit", "4,5"}};
-  fillTicks(run, 5, f);
-  plantSpecialValues(run);
-  run.events = {{0.002, "contact_onset", 4, 1.25},
-                {0.003, "a_kind_name_longer_than_thirty_two_characters", 0, -0.5},
-                {0.004, "contact_loss", 7, kNaN}};
-  return run;
-}
-
-// N = 0, failed, a string where the other run has a double.
-RunResult makeEmptyRun() {
-  RunResult run;
-  run.name = "test10";
-  run.status = RunStatus::failure(std::string(100, 'x'));  // longer than the 64-byte minimum width
-  run.parameters = {{"obstacle.stiffness", std::string("soft")}, {"other", 1.0}};
-  run.metrics = {{"peak_contact_force_N", 0.0}, {"rest_time_s", 1.5}};
-  return run;
-}
-
-const std::vector<std::string> kSummaryParameters = {"obstacle.stiffness", "dt_s", "missing"};
-
-// ---------------------------------------------------------------------------
-// Comparison helpers.
-
-std::uint64_t bits(double x) {
-  std::uint64_t b;
-  std::memcpy(&b, &x, sizeof b);
-  return b;
-}
-
-::testing::AssertionResult sameBits(const std::vector<double>& actual, const std::vector<double>& expected) {
-  if (actual.size() != expected.size()) {
-    return ::testing::AssertionFailure() << "size " << actual.size() << " != " << expected.size();
-  }
-  for (std::size_t i = 0; i < actual.size(); ++i) {
-    if (bits(actual[i]) != bits(expected[i])) {
-      return ::testing::AssertionFailure() << "element " << i << ": " << actual[i] << " != " << expected[i];
-    }
-  }
-  return ::testing::AssertionSuccess();
-}
+using namespace test_runs;  // NOLINT: the shared test runs and helpers
 
 struct ExpectedDataset {
   std::vector<std::size_t> shape;
@@ -171,55 +52,6 @@ std::map<std::string, ExpectedDataset> expectedDatasets(const RunResult& run) {
       },
       run);
   return out;
-}
-
-// The per-tick datasets of schema_version 1 (docs/schema.md): the list may
-// grow, but these stay, in this order, with these shapes and units.
-TEST(RunRecord, FieldListKeepsSchemaVersion1) {
-  struct Pinned {
-    const char* name;
-    std::vector<std::size_t> row_dims;
-    const char* unit;
-    bool is_int;
-  };
-  const std::vector<Pinned> pinned = {
-      {"t", {}, "s", false},
-      {"q", {7}, "rad", false},
-      {"qd", {7}, "rad/s", false},
-      {"q_meas", {7}, "rad", false},
-      {"qd_meas", {7}, "rad/s", false},
-      {"tau", {7}, "N*m", false},
-      {"tau_cmd", {7}, "N*m", false},
-      {"tau_ext", {7}, "N*m", false},
-      {"r", {7}, "N*m", false},
-      {"CD", {}, "1", false},
-      {"r_CD", {}, "N*m", false},
-      {"x", {6}, "m,m,m,rad,rad,rad", false},
-      {"x_d", {6}, "m,m,m,rad,rad,rad", false},
-      {"e_pos", {3}, "m", false},
-      {"e_ori", {3}, "rad", false},
-      {"contact_force", {7, 3}, "N", false},
-      {"contact_point", {7, 3}, "m", false},
-      {"penetration", {7}, "m", false},
-      {"penetration_rate", {7}, "m/s", false},
-      {"contact_point_speed", {7}, "m/s", false},
-      {"contact_force_total", {3}, "N", false},
-      {"contact_link", {}, "1", true},
-      {"mode", {}, "1", true},
-  };
-  std::size_t next = 0;  // pinned fields keep their relative order
-  for (const Pinned& p : pinned) {
-    std::size_t i = next;
-    while (i < kNumRecordFields && std::string(kRecordFields[i].name) != p.name) ++i;
-    ASSERT_LT(i, kNumRecordFields) << p.name << " missing or out of order";
-    const RecordField& field = kRecordFields[i];
-    EXPECT_EQ(std::vector<std::size_t>(field.dims.begin(), field.dims.begin() + field.rank), p.row_dims) << p.name;
-    EXPECT_STREQ(field.unit, p.unit) << p.name;
-    EXPECT_EQ(field.type == ElementType::Int32, p.is_int) << p.name;
-    EXPECT_EQ(field.presence == Presence::WithSensors, std::string(p.name).find("_meas") != std::string::npos)
-        << p.name;
-    next = i + 1;
-  }
 }
 
 ::testing::AssertionResult sameValue(const AttributeValue& actual, const AttributeValue& expected) {
@@ -269,30 +101,6 @@ std::string fileBytes(const std::string& path) {
 
 // ---------------------------------------------------------------------------
 
-// Each test gets its own directory: ctest may run them in parallel.
-class Hdf5Writer : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("lwr_test_hdf5_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  // Writes the two standard runs to `file` and returns its path.
-  std::string writeStandard(const std::string& file) {
-    const std::string p = path(file);
-    writeRunsToHdf5(p, {makeFullRun(), makeEmptyRun()}, {"lwr-sim --test 1 # δ̇ UTF-8", "2008-05-19T09:00:00Z"},
-                    kSummaryParameters);
-    return p;
-  }
-
-  fs::path dir_;
-};
-
 TEST_F(Hdf5Writer, RunsRoundTripBitExactly) {
   const std::string p = writeStandard("runs.h5");
   EXPECT_EQ(listRuns(p), (std::vector<std::string>{"test2", "test10"}));  // order written
@@ -308,58 +116,6 @@ TEST_F(Hdf5Writer, RootAttributes) {
                                                        {"command_line", "lwr-sim --test 1 # δ̇ UTF-8"},
                                                        {"schema_version", "1"}};
   EXPECT_EQ(readRootAttributes(p), expected);
-}
-
-TEST_F(Hdf5Writer, ModeDatasetNamesItsValues) {
-  const std::string p = writeStandard("mode_names.h5");
-  const std::vector<std::string> names = {"tracking", "reacting", "relaxed", "aborted", "stopped"};
-  EXPECT_EQ(readStringListAttribute(p, "/runs/test2/mode", "names"), names);
-  EXPECT_EQ(readStringListAttribute(p, "/runs/test10/mode", "names"), names);  // also without rows
-  for (std::size_t v = 0; v < names.size(); ++v) EXPECT_EQ(modeName(static_cast<Mode>(v)), names[v]);
-  // Only mode's values are named.
-  EXPECT_THROW(readStringListAttribute(p, "/runs/test2/contact_link", "names"), std::runtime_error);
-}
-
-// The `names` attribute: a 1-D array of variable-length UTF-8 strings, read
-// with the plain C API (the contract the Python and MATLAB readers rely on).
-TEST_F(Hdf5Writer, ModeNamesAreVariableLengthUtf8) {
-  const std::string p = writeStandard("mode_names_type.h5");
-  const hid_t file = H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  const hid_t attr = H5Aopen_by_name(file, "/runs/test2/mode", "names", H5P_DEFAULT, H5P_DEFAULT);
-  const hid_t type = H5Aget_type(attr);
-  const hid_t space = H5Aget_space(attr);
-  EXPECT_EQ(H5Tget_class(type), H5T_STRING);
-  EXPECT_GT(H5Tis_variable_str(type), 0);
-  EXPECT_EQ(H5Tget_cset(type), H5T_CSET_UTF8);
-  hsize_t dims[2] = {0, 0};
-  EXPECT_EQ(H5Sget_simple_extent_ndims(space), 1);
-  H5Sget_simple_extent_dims(space, dims, nullptr);
-  EXPECT_EQ(dims[0], 5u);
-  H5Sclose(space);
-  H5Tclose(type);
-  H5Aclose(attr);
-  H5Fclose(file);
-}
-
-TEST_F(Hdf5Writer, RootStringListsAfterTheRootAttributes) {
-  const std::string p = path("lists.h5");
-  WriteOptions options;
-  options.root_attributes = {{"grid_file", "x = 1, 2"}};
-  options.root_string_lists = {{"varied_options", {"obstacle.stiffness", "δ̇ UTF-8"}}, {"sampled_options", {}}};
-  writeRunsToHdf5(p, {makeFullRun()}, {"lwr-batch", "2008-05-19T09:00:00Z"}, {}, options);
-  EXPECT_EQ(readStringListAttribute(p, "/", "varied_options"),
-            (std::vector<std::string>{"obstacle.stiffness", "δ̇ UTF-8"}));
-  EXPECT_TRUE(readStringListAttribute(p, "/", "sampled_options").empty());  // shape (0,)
-  EXPECT_EQ(readRootAttributes(p).at("grid_file"), "x = 1, 2");  // the scalar strings are as before
-
-  // Carried through by the assembler.
-  const std::string merged = path("lists_merged.h5");
-  assembleRunFiles(merged, {p}, {"lwr-batch merge", ""}, options);
-  EXPECT_EQ(readStringListAttribute(merged, "/", "varied_options"),
-            (std::vector<std::string>{"obstacle.stiffness", "δ̇ UTF-8"}));
-  EXPECT_TRUE(readStringListAttribute(merged, "/", "sampled_options").empty());
-  EXPECT_EQ(readStringListAttribute(merged, "/runs/test2/mode", "names"),
-            readStringListAttribute(p, "/runs/test2/mode", "names"));
 }
 
 TEST_F(Hdf5Writer, CreatedUtcFilledWhenEmpty) {
