@@ -14,7 +14,9 @@ def attrs_equal(a, b):
     for k in a.keys():
         x, y = a[k], b[k]
         if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
-            if not np.array_equal(np.asarray(x), np.asarray(y), equal_nan=True):
+            x, y = np.asarray(x), np.asarray(y)
+            numeric = x.dtype.kind in "fc" and y.dtype.kind in "fc"  # NaN == NaN only where NaN exists
+            if not np.array_equal(x, y, equal_nan=numeric):  # lists of strings (mode names) too
                 return False
         elif isinstance(x, float) and np.isnan(x):
             if not (isinstance(y, float) and np.isnan(y)):
