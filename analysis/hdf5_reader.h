@@ -1,5 +1,5 @@
 #pragma once
-// Reads back the HDF5 files of experiments/io/hdf5_writer.h (design.md sec. 7):
+// Reads back the HDF5 files of experiments/io/hdf5_writer.h (docs/schema.md):
 // root attributes, one run's attributes, datasets and events, and /summary.
 // Every function opens the file read-only, reads and closes it again; errors
 // throw std::runtime_error naming the file (and the run, when there is one).
@@ -24,7 +24,9 @@ struct H5RunData {
   // Parameters, `status` and metrics: float64 scalars -> double, 1-D float64
   // -> vector<double>, strings -> string. Integer attributes become double.
   std::map<std::string, AttributeValue> attributes;
-  std::map<std::string, H5Array> datasets;       // every numeric dataset of the run group
+  // Every numeric dataset of the run group; those named as a field of
+  // analysis/run_record.h are checked to have its shape [N, row dims...].
+  std::map<std::string, H5Array> datasets;
   std::map<std::string, std::string> units;      // dataset name -> its `unit` attribute
   std::vector<RunEvent> events;                  // the `events` table, in file order
 };
@@ -32,7 +34,7 @@ struct H5RunData {
 struct H5SummaryRow {
   std::string name;
   std::vector<double> parameters;  // aligned with H5Summary::parameter_names
-  std::string status;
+  RunStatus status;
   std::vector<double> metrics;     // aligned with H5Summary::metric_names
   std::vector<std::string> text_metrics;  // aligned with H5Summary::text_metric_names
 };
@@ -54,8 +56,8 @@ struct H5Summary {
 // created_utc, command_line, schema_version). Non-string ones are skipped.
 std::map<std::string, std::string> readRootAttributes(const std::string& path);
 
-// The root attribute `name` as a list of strings: a 1-D array of strings
-// (WriteOptions::root_string_lists); nullopt when it is absent or another kind.
+// The root attribute `name` as a list of strings (WriteOptions::root_string_lists);
+// nullopt when it is absent. Throws as readStringListAttribute when it is not such a list.
 std::optional<std::vector<std::string>> readRootStringList(const std::string& path, const std::string& name);
 
 // The run names under /runs, in the order they were written.
@@ -64,5 +66,13 @@ std::vector<std::string> listRuns(const std::string& path);
 H5RunData readRun(const std::string& path, const std::string& run_name);
 
 H5Summary readSummary(const std::string& path);
+
+// The attribute `name` of the object at `object_path` ("/" for the root
+// group, "/runs/test1/mode" for a dataset) that is a 1-D array of strings:
+// the `names` of the mode dataset (names[v] = name of mode value v), the root
+// lists of lwr-batch (varied_options, ...). Throws std::runtime_error when
+// it is absent or not such an array.
+std::vector<std::string> readStringListAttribute(const std::string& path, const std::string& object_path,
+                                                 const std::string& name);
 
 }  // namespace lwr

@@ -96,7 +96,7 @@ void addCandidates(const lwr::Scenario& base, const lwr::LwrParameters& params, 
   free.obstacle_enabled = false;
   free.strategy = "none";
   const lwr::RunResult nominal = lwr::simulateRun(free, params, params);
-  if (nominal.status != "ok" || lwr::metricValue(nominal.metrics, "max_position_error_m") > 1e-2) return;
+  if (!nominal.status.ok() || lwr::metricValue(nominal.metrics, "max_position_error_m") > 1e-2) return;
   lwr::Data d;
   for (double t : grid.times)
     for (double s : grid.dists)

@@ -53,7 +53,7 @@ void printTable(const std::vector<lwr::RunResult>& runs) {
                 metric(r, "peak_contact_force_N"), metric(r, "impact_speed_m_per_s"), text(r, "links_hit").c_str(),
                 metric(r, "num_impacts"), 1e3 * metric(r, "max_position_error_m"),
                 metric(r, "max_orientation_error_rad") * kDeg, metric(r, "relax_time_s"), metric(r, "abort_time_s"),
-                metric(r, "rest_time_s"), r.status.c_str());
+                metric(r, "rest_time_s"), r.status.text().c_str());
   }
 }
 
@@ -210,7 +210,7 @@ int simMain(int argc, char** argv) {
   if (plan.paperTests() && plan.test == 0) printPaperComparison(runs);
   std::printf("\nwrote %s\n", plan.output.c_str());
   for (const lwr::RunResult& r : runs)
-    if (r.status != "ok") return kRunFailed;
+    if (!r.status.ok()) return kRunFailed;
   return kOk;
 }
 

@@ -72,7 +72,7 @@ bool partIsOk(const std::string& path, const std::string& name) {
   if (!fs::is_regular_file(path, ec)) return false;
   try {
     const H5Summary s = readSummary(path);
-    return s.rows.size() == 1 && s.rows[0].name == name && s.rows[0].status == "ok";
+    return s.rows.size() == 1 && s.rows[0].name == name && s.rows[0].status.ok();
   } catch (const std::exception&) {
     return false;
   }
@@ -85,7 +85,7 @@ RunResult runCase(const GridCase& c, bool series) {
   } catch (const std::exception& e) {
     run = RunResult{};
     run.name = c.name;
-    run.status = std::string("failed: ") + e.what();
+    run.status = RunStatus::failure(e.what());
     run.parameters = scenarioAttributes(c.scenario);
   }
   run.name = c.name;

@@ -163,7 +163,7 @@ class BatchRun {
                                       {"worker", static_cast<double>(f.worker)},
                                       {"host", host_},
                                       {"jobs", static_cast<double>(report_.jobs)}};
-    if (f.run.status != "ok") ++report_.failed;
+    if (!f.run.status.ok()) ++report_.failed;
     const auto io_start = Clock::now();
     writeRunsToHdf5(part_paths_[f.case_index], {f.run}, FileInfo{options_.command_line, ""},
                     summaryParameters(grid_), part_options);

@@ -172,13 +172,13 @@ void scene(benchmark::State& st, const std::string& integrator, const std::strin
   std::string status;
   for (auto _ : st) {
     const RunResult r = simulateRun(sc, params(), params(), &stats);
-    status = r.status;
+    status = r.status.text();
     benchmark::DoNotOptimize(r.q.back().data());
   }
   st.counters["steps"] = static_cast<double>(stats.steps);
   st.counters["realizations"] = static_cast<double>(stats.realizations);
   st.counters["realtime_factor"] = benchmark::Counter(sc.duration() * st.iterations(), benchmark::Counter::kIsRate);
-  if (status != "ok") st.SetLabel(status);
+  if (status != RunStatus().text()) st.SetLabel(status);
 }
 void BM_Scene_RKMerson(benchmark::State& st) { scene(st, "rk-merson", "implicit", 1.0); }
 void BM_Scene_RK3(benchmark::State& st) { scene(st, "rk3", "implicit", 1.0); }

@@ -14,163 +14,19 @@
 #include <random>
 #include <regex>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "analysis/hdf5_reader.h"
 #include "experiments/io/hdf5_writer.h"
 #include "lwr_version.h"
+#include "tests/experiments/io/hdf5_test_runs.h"
 
 namespace lwr {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// ---------------------------------------------------------------------------
-// Deterministic test data: every field filled, seeded, so failures reproduce.
-
-class Filler {
- public:
-  explicit Filler(unsigned seed) : rng_(seed) {}
-  double real() { return std::uniform_real_distribution<double>(-10.0, 10.0)(rng_); }
-  int integer(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng_); }
-  template <class Vec>
-  Vec vec() {
-    Vec v;
-    for (int i = 0; i < v.size(); ++i) v[i] = real();
-    return v;
-  }
-  template <class Vec>
-  std::vector<Vec> rows(std::size_t n) {
-    std::vector<Vec> out;
-    for (std::size_t k = 0; k < n; ++k) out.push_back(vec<Vec>());
-    return out;
-  }
-  std::vector<double> scalars(std::size_t n) {
-    std::vector<double> out;
-    for (std::size_t k = 0; k < n; ++k) out.push_back(real());
-    return out;
-  }
-
- private:
-  std::mt19937_64 rng_;
-};
-
-void fillTicks(RunResult& run, std::size_t n, Filler& f) {
-  for (std::size_t k = 0; k < n; ++k) run.t.push_back(0.001 * static_cast<double>(k));
-  run.q = f.rows<Vec7>(n);
-  run.qd = f.rows<Vec7>(n);
-  run.tau = f.rows<Vec7>(n);
-  run.tau_cmd = f.rows<Vec7>(n);
-  run.tau_ext = f.rows<Vec7>(n);
-  run.r = f.rows<Vec7>(n);
-  run.CD = f.scalars(n);
-  run.r_CD = f.scalars(n);
-  run.x = f.rows<Vec6>(n);
-  run.x_d = f.rows<Vec6>(n);
-  run.e_pos = f.rows<Vec3>(n);
-  run.e_ori = f.rows<Vec3>(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    std::array<Vec3, kNumJoints> force, point;
-    for (int l = 0; l < kNumJoints; ++l) {
-      force[static_cast<std::size_t>(l)] = f.vec<Vec3>();
-      point[static_cast<std::size_t>(l)] = f.vec<Vec3>();
-    }
-    run.contact_force.push_back(force);
-    run.contact_point.push_back(point);
-    run.contact_link.push_back(f.integer(0, 7));
-    run.mode.push_back(f.integer(0, 4));
-  }
-  run.penetration = f.rows<Vec7>(n);
-  run.penetration_rate = f.rows<Vec7>(n);
-  run.contact_point_speed = f.rows<Vec7>(n);
-  run.contact_force_total = f.rows<Vec3>(n);
-}
-
-// Values whose bits a lossy or converting path would change.
-void plantSpecialValues(RunResult& run) {
-  run.q[0] << kNaN, std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), -0.0,
-      std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max(),
-      std::numeric_limits<double>::lowest();
-  run.contact_link[1] = 0;
-  run.mode[2] = 4;
-}
-
-// N = 5, everything filled. Named "test2" so that creation order (test2,
-// test10) differs from alphabetical order.
-RunResult makeFullRun() {
-  Filler f(20081013u);
-  RunResult run;
-  run.name = "test2";
-  run.status = "ok";
-  run.parameters = {{"obstacle.stiffness", 5000.0},
-                    {"strategy", std::string("reflex")},
-                    {"observer.K_I", std::vector<double>{25, 26, 27, 28, 29, 30, 31}},
-                    {"empty_list", std::vector<double>{}},
-                    {"dt_s", 0.001}};
-  run.metrics = {{"peak_contact_force_N", 41.5}, {"impact_speed_m_per_s", kNaN}, {"num_impacts", 2.0}};
-  run.text_metrics = {{"links_hit", "4,5"}};
-  fillTicks(run, 5, f);
-  plantSpecialValues(run);
-  run.events = {{0.002, "contact_onset", 4, 1.25},
-                {0.003, "a_kind_name_longer_than_thirty_two_characters", 0, -0.5},
-                {0.004, "contact_loss", 7, kNaN}};
-  return run;
-}
-
-// N = 0, failed, a string where the other run has a double.
-RunResult makeEmptyRun() {
-  RunResult run;
-  run.name = "test10";
-  run.status = "failed: " + std::string(100, 'x');  // longer than the 64-byte minimum width
-  run.parameters = {{"obstacle.stiffness", std::string("soft")}, {"other", 1.0}};
-  run.metrics = {{"peak_contact_force_N", 0.0}, {"rest_time_s", 1.5}};
-  return run;
-}
-
-const std::vector<std::string> kSummaryParameters = {"obstacle.stiffness", "dt_s", "missing"};
-
-// ---------------------------------------------------------------------------
-// Comparison helpers.
-
-std::uint64_t bits(double x) {
-  std::uint64_t b;
-  std::memcpy(&b, &x, sizeof b);
-  return b;
-}
-
-::testing::AssertionResult sameBits(const std::vector<double>& actual, const std::vector<double>& expected) {
-  if (actual.size() != expected.size()) {
-    return ::testing::AssertionFailure() << "size " << actual.size() << " != " << expected.size();
-  }
-  for (std::size_t i = 0; i < actual.size(); ++i) {
-    if (bits(actual[i]) != bits(expected[i])) {
-      return ::testing::AssertionFailure() << "element " << i << ": " << actual[i] << " != " << expected[i];
-    }
-  }
-  return ::testing::AssertionSuccess();
-}
-
-template <class Vec>
-std::vector<double> expectFlat(const std::vector<Vec>& rows) {
-  std::vector<double> out;
-  for (const Vec& v : rows) {
-    for (int i = 0; i < v.size(); ++i) out.push_back(v[i]);
-  }
-  return out;
-}
-
-std::vector<double> expectFlat(const std::vector<std::array<Vec3, kNumJoints>>& rows) {
-  std::vector<double> out;
-  for (const auto& links : rows) {
-    for (const Vec3& v : links) out.insert(out.end(), {v.x(), v.y(), v.z()});
-  }
-  return out;
-}
-
-std::vector<double> expectFlat(const std::vector<int>& values) { return {values.begin(), values.end()}; }
-std::vector<double> expectFlat(const std::vector<double>& values) { return values; }
+using namespace test_runs;  // NOLINT: the shared test runs and helpers
 
 struct ExpectedDataset {
   std::vector<std::size_t> shape;
@@ -178,31 +34,24 @@ struct ExpectedDataset {
   std::string unit;
 };
 
+// What the writer must store for every field of the list (sensor fields only
+// when recorded): [N, row dims...], the rows' scalars in order, the unit.
 std::map<std::string, ExpectedDataset> expectedDatasets(const RunResult& run) {
-  const std::size_t n = run.numTicks();
-  return {
-      {"t", {{n}, expectFlat(run.t), "s"}},
-      {"q", {{n, 7}, expectFlat(run.q), "rad"}},
-      {"qd", {{n, 7}, expectFlat(run.qd), "rad/s"}},
-      {"tau", {{n, 7}, expectFlat(run.tau), "N*m"}},
-      {"tau_cmd", {{n, 7}, expectFlat(run.tau_cmd), "N*m"}},
-      {"tau_ext", {{n, 7}, expectFlat(run.tau_ext), "N*m"}},
-      {"r", {{n, 7}, expectFlat(run.r), "N*m"}},
-      {"CD", {{n}, expectFlat(run.CD), "1"}},
-      {"r_CD", {{n}, expectFlat(run.r_CD), "N*m"}},
-      {"x", {{n, 6}, expectFlat(run.x), "m,m,m,rad,rad,rad"}},
-      {"x_d", {{n, 6}, expectFlat(run.x_d), "m,m,m,rad,rad,rad"}},
-      {"e_pos", {{n, 3}, expectFlat(run.e_pos), "m"}},
-      {"e_ori", {{n, 3}, expectFlat(run.e_ori), "rad"}},
-      {"contact_force", {{n, 7, 3}, expectFlat(run.contact_force), "N"}},
-      {"contact_point", {{n, 7, 3}, expectFlat(run.contact_point), "m"}},
-      {"penetration", {{n, 7}, expectFlat(run.penetration), "m"}},
-      {"penetration_rate", {{n, 7}, expectFlat(run.penetration_rate), "m/s"}},
-      {"contact_point_speed", {{n, 7}, expectFlat(run.contact_point_speed), "m/s"}},
-      {"contact_force_total", {{n, 3}, expectFlat(run.contact_force_total), "N"}},
-      {"contact_link", {{n}, expectFlat(run.contact_link), "1"}},
-      {"mode", {{n}, expectFlat(run.mode), "1"}},
-  };
+  std::map<std::string, ExpectedDataset> out;
+  forEachRecordField(
+      [&](const RecordField& field, const auto& series) {
+        using Row = typename std::decay_t<decltype(series)>::value_type;
+        if (field.presence == Presence::WithSensors && series.empty()) return;
+        ExpectedDataset e{{series.size()}, {}, field.unit};
+        for (std::size_t d = 0; d < field.rank; ++d) e.shape.push_back(field.dims[d]);
+        for (const Row& row : series) {
+          const auto* scalars = RecordElement<Row>::scalars(row);
+          for (std::size_t i = 0; i < field.rowSize(); ++i) e.values.push_back(static_cast<double>(scalars[i]));
+        }
+        out.emplace(field.name, std::move(e));
+      },
+      run);
+  return out;
 }
 
 ::testing::AssertionResult sameValue(const AttributeValue& actual, const AttributeValue& expected) {
@@ -219,7 +68,7 @@ std::map<std::string, ExpectedDataset> expectedDatasets(const RunResult& run) {
 void expectRunRoundTrip(const H5RunData& data, const RunResult& run) {
   // Attributes: parameters, status, metrics, and nothing else.
   std::map<std::string, AttributeValue> expected_attributes(run.parameters.begin(), run.parameters.end());
-  expected_attributes.emplace("status", run.status);
+  expected_attributes.emplace("status", run.status.text());
   for (const auto& [name, value] : run.metrics) expected_attributes.emplace(name, value);
   for (const auto& [name, value] : run.text_metrics) expected_attributes.emplace(name, value);
   ASSERT_EQ(data.attributes.size(), expected_attributes.size());
@@ -252,30 +101,6 @@ std::string fileBytes(const std::string& path) {
 
 // ---------------------------------------------------------------------------
 
-// Each test gets its own directory: ctest may run them in parallel.
-class Hdf5Writer : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("lwr_test_hdf5_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  // Writes the two standard runs to `file` and returns its path.
-  std::string writeStandard(const std::string& file) {
-    const std::string p = path(file);
-    writeRunsToHdf5(p, {makeFullRun(), makeEmptyRun()}, {"lwr-sim --test 1 # δ̇ UTF-8", "2008-05-19T09:00:00Z"},
-                    kSummaryParameters);
-    return p;
-  }
-
-  fs::path dir_;
-};
-
 TEST_F(Hdf5Writer, RunsRoundTripBitExactly) {
   const std::string p = writeStandard("runs.h5");
   EXPECT_EQ(listRuns(p), (std::vector<std::string>{"test2", "test10"}));  // order written
@@ -307,11 +132,12 @@ TEST_F(Hdf5Writer, SummaryRowsWithNaNWhereMissing) {
                                                       "num_impacts", "rest_time_s"}));
   ASSERT_EQ(s.rows.size(), 2u);
   EXPECT_EQ(s.rows[0].name, "test2");
-  EXPECT_EQ(s.rows[0].status, "ok");
+  EXPECT_TRUE(s.rows[0].status.ok()) << s.rows[0].status.text();
   EXPECT_TRUE(sameBits(s.rows[0].parameters, {5000.0, 0.001, kNaN}));
   EXPECT_TRUE(sameBits(s.rows[0].metrics, {41.5, kNaN, 2.0, kNaN}));
   EXPECT_EQ(s.rows[1].name, "test10");
   EXPECT_EQ(s.rows[1].status, makeEmptyRun().status);                 // not truncated
+  EXPECT_EQ(s.rows[1].status.text(), "failed: " + std::string(100, 'x'));
   EXPECT_TRUE(sameBits(s.rows[1].parameters, {kNaN, kNaN, kNaN}));    // string, missing, missing
   EXPECT_TRUE(sameBits(s.rows[1].metrics, {0.0, kNaN, kNaN, 1.5}));
   EXPECT_TRUE(sameBits(s.column("rest_time_s"), {kNaN, 1.5}));
