@@ -37,6 +37,9 @@ def attrs_differ(ga, gb):
         va, vb = ga.attrs[k], gb.attrs[k]
         if x.dtype != y.dtype or x.shape != y.shape:
             out.append(k)
+        elif getattr(va, "dtype", None) is not None and va.dtype.kind == "O":  # string lists (mode names)
+            if list(va.flat) != list(vb.flat):
+                out.append(k)
         elif hasattr(va, "tobytes"):
             if not same_bits(va, vb):
                 out.append(k)
