@@ -41,6 +41,32 @@ add_library(lwr_version INTERFACE)
 target_include_directories(lwr_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
 add_dependencies(lwr_version lwr_version_header)
 
+# The scenario's section structs and option table, generated from the one
+# table in docs/options.md (cmake/gen_options.py; the Sections table there
+# says which header each struct goes to). Every library links lwr_sections
+# through lwr_model, so the headers exist before anything compiles.
+set(LWR_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+set(LWR_OPTIONS_DOC ${CMAKE_SOURCE_DIR}/docs/options.md)
+set(LWR_OPTIONS_GEN ${CMAKE_SOURCE_DIR}/cmake/gen_options.py)
+execute_process(COMMAND /usr/bin/python3 ${LWR_OPTIONS_GEN} ${LWR_OPTIONS_DOC} --list-outputs
+                OUTPUT_VARIABLE LWR_OPTION_FILES RESULT_VARIABLE LWR_GEN_RESULT
+                ERROR_VARIABLE LWR_GEN_ERROR OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT LWR_GEN_RESULT EQUAL 0)
+  message(FATAL_ERROR "docs/options.md: ${LWR_GEN_ERROR}")
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${LWR_OPTIONS_DOC} ${LWR_OPTIONS_GEN})
+list(TRANSFORM LWR_OPTION_FILES PREPEND ${LWR_GENERATED_DIR}/)
+add_custom_command(
+  OUTPUT ${LWR_OPTION_FILES}
+  COMMAND /usr/bin/python3 ${LWR_OPTIONS_GEN} ${LWR_OPTIONS_DOC} ${LWR_GENERATED_DIR}
+  DEPENDS ${LWR_OPTIONS_DOC} ${LWR_OPTIONS_GEN}
+  COMMENT "Generating the option table and the scenario sections from docs/options.md"
+  VERBATIM)
+add_custom_target(lwr_option_files DEPENDS ${LWR_OPTION_FILES})
+add_library(lwr_sections INTERFACE)
+target_include_directories(lwr_sections INTERFACE ${LWR_GENERATED_DIR})
+add_dependencies(lwr_sections lwr_option_files)
+
 set(LWR_DEFAULT_MODEL_FILE ${CMAKE_SOURCE_DIR}/model/lwr4_params.yaml)
 
 add_subdirectory(model)

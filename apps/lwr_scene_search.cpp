@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   const lwr::Model model = lwr::buildModel(params);
   // Start poses: the default, and (--poses) the flange at other start points
   // with the tool down and the elbow swung by the IK seed's joint 3.
-  std::vector<lwr::Vec7> starts{base.q_initial_rad};
+  std::vector<lwr::Vec7> starts{base.trajectory.q_initial};
   if (poses) {
     lwr::Mat3 down;
     down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
@@ -70,10 +70,10 @@ int main(int argc, char** argv) {
   }
   std::vector<Candidate> cands;
   for (std::size_t pose = 0; pose < starts.size(); ++pose) {
-  base.q_initial_rad = starts[pose];
+  base.trajectory.q_initial = starts[pose];
   lwr::Scenario free = base;
-  free.obstacle_enabled = false;
-  free.strategy = "none";
+  free.obstacle.enabled = false;
+  free.strategy.kind = "none";
   const lwr::RunResult nominal = lwr::simulateRun(free, params, params);
   if (nominal.status != "ok" || lwr::metricValue(nominal.metrics, "max_position_error_m") > 1e-2) continue;
 
@@ -106,12 +106,13 @@ int main(int argc, char** argv) {
         c.s_m = s;
         c.lift_m = lift;
         // Ahead of the link by the two radii (just touching at t*), and up.
-        c.center = p + v.normalized() * (base.obstacle_radius_m + 0.07) + lwr::Vec3(0, 0, lift);
+        c.center = p + v.normalized() * (base.obstacle.radius + 0.07) + lwr::Vec3(0, 0, lift);
         bool overlaps = false;
         for (int j = 0; j < lwr::kNumJoints; ++j) {
           const lwr::Pose X = lwr::linkPose(model, d, j);
           const lwr::CollisionCapsule& cap = params.capsules[j];
-          const lwr::SphereObstacle sphere{c.center, base.obstacle_radius_m, 1.0, 1.0, 0.0};
+          lwr::ObstacleConfig sphere = base.obstacle;  // only the geometry matters here
+          sphere.center = c.center;
           overlaps |= lwr::sphereCapsuleGeometry(sphere, X.p + X.R * cap.p0_m, X.p + X.R * cap.p1_m, cap.radius_m).gap_m < 0.0;
         }
         if (!overlaps) cands.push_back(c);
@@ -126,8 +127,8 @@ int main(int argc, char** argv) {
     Candidate& c = cands[idx];
     std::vector<lwr::Scenario> tests = lwr::paperTests(base);
     for (lwr::Scenario& sc : tests) {
-      sc.obstacle_center_m = c.center;
-      sc.q_initial_rad = c.q0;
+      sc.obstacle.center = c.center;
+      sc.trajectory.q_initial = c.q0;
     }
     const lwr::RunResult t1 = lwr::runScenario(tests[0]);
     const lwr::RunResult t2 = lwr::runScenario(tests[1]);
@@ -146,7 +147,7 @@ int main(int argc, char** argv) {
               (metric(t2, "max_position_error_m") <= 0.6 * c.pos_err1) +
               (metric(t2, "max_orientation_error_rad") >= 3 * metric(t1, "max_orientation_error_rad") &&
                metric(t2, "final_orientation_error_rad") < deg) +
-              (!std::isnan(metric(t3, "abort_time_s")) && metric(t3, "rest_time_s") < tests[2].duration()) +
+              (!std::isnan(metric(t3, "abort_time_s")) && metric(t3, "rest_time_s") < tests[2].totalDuration()) +
               (c.center.z() > t1.x.front()[2] + 0.05 &&
                (c.center.head<2>() - 0.5 * (t1.x_d.front().head<2>() + t1.x_d.back().head<2>())).norm() < 0.25);
     // Which links touch at the first contact tick.

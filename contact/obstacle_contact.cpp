@@ -8,7 +8,7 @@ SimTK::Vec3 toSimTK(const Vec3& v) { return SimTK::Vec3(v.x(), v.y(), v.z()); }
 
 }  // namespace
 
-ObstacleContact::ObstacleContact(const SimbodyPlant& plant, const LwrParameters& params, const SphereObstacle& sphere)
+ObstacleContact::ObstacleContact(const SimbodyPlant& plant, const LwrParameters& params, const ObstacleConfig& sphere)
     : plant_(plant), sphere_(sphere), capsules_(params.capsules) {}
 
 CapsuleGeometry ObstacleContact::geometry(const SimTK::State& state, int k) const {

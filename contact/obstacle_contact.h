@@ -34,9 +34,9 @@ struct ContactSnapshot {
 
 class ObstacleContact : public BodyForceSource {
  public:
-  ObstacleContact(const SimbodyPlant& plant, const LwrParameters& params, const SphereObstacle& sphere);
+  ObstacleContact(const SimbodyPlant& plant, const LwrParameters& params, const ObstacleConfig& sphere);
 
-  const SphereObstacle& sphere() const { return sphere_; }
+  const ObstacleConfig& sphere() const { return sphere_; }
 
   // Signed gap of link k's capsule (m); needs Position stage. The witness of
   // the contact onset/loss events.
@@ -57,7 +57,7 @@ class ObstacleContact : public BodyForceSource {
   static std::array<bool, kNumJoints> activeLinks(const std::array<double, kNumJoints>& gaps);
 
   const SimbodyPlant& plant_;
-  SphereObstacle sphere_;
+  ObstacleConfig sphere_;
   std::array<CollisionCapsule, kNumJoints> capsules_;
 };
 

@@ -5,31 +5,31 @@
 
 namespace lwr {
 
-CapsuleGeometry sphereCapsuleGeometry(const SphereObstacle& sphere, const Vec3& a_m, const Vec3& b_m, double radius_m) {
+CapsuleGeometry sphereCapsuleGeometry(const ObstacleConfig& sphere, const Vec3& a_m, const Vec3& b_m, double radius_m) {
   const Vec3 ab = b_m - a_m;
   const double len2 = ab.squaredNorm();
-  const double s = len2 > 0.0 ? std::clamp((sphere.center_m - a_m).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  const double s = len2 > 0.0 ? std::clamp((sphere.center - a_m).dot(ab) / len2, 0.0, 1.0) : 0.0;
   CapsuleGeometry g;
   g.axis_point_m = a_m + s * ab;
-  const Vec3 d = g.axis_point_m - sphere.center_m;
+  const Vec3 d = g.axis_point_m - sphere.center;
   const double dist = d.norm();
   g.normal = dist > 0.0 ? Vec3(d / dist) : Vec3::UnitZ();
-  g.gap_m = dist - sphere.radius_m - radius_m;
+  g.gap_m = dist - sphere.radius - radius_m;
   // The overlap along the normal spans [R - δ, R] from the sphere centre; its middle.
-  g.point_m = sphere.center_m + (sphere.radius_m + 0.5 * g.gap_m) * g.normal;
+  g.point_m = sphere.center + (sphere.radius + 0.5 * g.gap_m) * g.normal;
   return g;
 }
 
-double huntCrossleyForce(const SphereObstacle& sphere, double penetration_m, double penetration_rate_m_per_s) {
+double huntCrossleyForce(const ObstacleConfig& sphere, double penetration_m, double penetration_rate_m_per_s) {
   if (penetration_m <= 0.0) return 0.0;
-  const double f = sphere.stiffness_N_per_mn * std::pow(penetration_m, sphere.exponent) *
-                   (1.0 + 1.5 * sphere.damping_s_per_m * penetration_rate_m_per_s);
+  const double f = sphere.stiffness * std::pow(penetration_m, sphere.exponent) *
+                   (1.0 + 1.5 * sphere.damping * penetration_rate_m_per_s);
   return std::max(0.0, f);
 }
 
-double huntCrossleyPotential(const SphereObstacle& sphere, double penetration_m) {
+double huntCrossleyPotential(const ObstacleConfig& sphere, double penetration_m) {
   if (penetration_m <= 0.0) return 0.0;
-  return sphere.stiffness_N_per_mn * std::pow(penetration_m, sphere.exponent + 1.0) / (sphere.exponent + 1.0);
+  return sphere.stiffness * std::pow(penetration_m, sphere.exponent + 1.0) / (sphere.exponent + 1.0);
 }
 
 }  // namespace lwr

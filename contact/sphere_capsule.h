@@ -5,17 +5,14 @@
 // Hunt & Crossley, "Coefficient of restitution interpreted as damping in
 // vibroimpact", J. Appl. Mech. 42 (1975); the paper's obstacle is the linear,
 // undamped case n = 1, c = 0 ("radially elastic sphere", 1e4 N/m, sec. VI).
+#include "contact/obstacle_config.h"
 #include "model/types.h"
 
 namespace lwr {
 
-struct SphereObstacle {
-  Vec3 center_m = Vec3::Zero();
-  double radius_m = 0.04;
-  double stiffness_N_per_mn = 1e4;  // k, N/mⁿ
-  double exponent = 1.0;            // n >= 1
-  double damping_s_per_m = 0.0;     // c
-};
+// The sphere is the obstacle section of the scenario (docs/options.md):
+// center (m), radius (m), Hunt-Crossley stiffness k (N/mⁿ), exponent n >= 1,
+// damping c (s/m); `enabled` is the simulator's business.
 
 struct CapsuleGeometry {
   double gap_m = 0.0;          // signed distance between the surfaces (< 0: penetration δ = -gap)
@@ -27,12 +24,12 @@ struct CapsuleGeometry {
 // The capsule is the set of points within `radius_m` of the segment a-b
 // (world coordinates). If the sphere centre lies on the axis (normal
 // undefined), the normal falls back to the world z axis.
-CapsuleGeometry sphereCapsuleGeometry(const SphereObstacle& sphere, const Vec3& a_m, const Vec3& b_m, double radius_m);
+CapsuleGeometry sphereCapsuleGeometry(const ObstacleConfig& sphere, const Vec3& a_m, const Vec3& b_m, double radius_m);
 
 // Normal force magnitude (N) for penetration δ (m) and its rate δ̇ (m/s).
-double huntCrossleyForce(const SphereObstacle& sphere, double penetration_m, double penetration_rate_m_per_s);
+double huntCrossleyForce(const ObstacleConfig& sphere, double penetration_m, double penetration_rate_m_per_s);
 
 // Elastic potential of the undamped spring, k δⁿ⁺¹/(n+1) (J).
-double huntCrossleyPotential(const SphereObstacle& sphere, double penetration_m);
+double huntCrossleyPotential(const ObstacleConfig& sphere, double penetration_m);
 
 }  // namespace lwr

@@ -6,23 +6,28 @@
 // controller compensates it, by the observer's f hook (eq. 7).
 #include <cmath>
 
+#include "model/friction_config.h"
 #include "model/types.h"
 
 namespace lwr {
 
-struct JointFriction {
-  Vec7 viscous_Nms_per_rad = Vec7::Zero();
-  Vec7 coulomb_Nm = Vec7::Zero();
-  double smoothing_rad_per_s = 0.01;  // ε
+// The friction section of the scenario (docs/options.md): viscous F_v,
+// coulomb F_c, smoothing ε.
+inline bool isZeroFriction(const FrictionConfig& f) { return f.viscous.isZero() && f.coulomb.isZero(); }
 
-  bool isZero() const { return viscous_Nms_per_rad.isZero() && coulomb_Nm.isZero(); }
-  // f(q̇) (N·m): the torque friction takes from the joints.
-  Vec7 torque(const Vec7& qd) const {
-    Vec7 f;
-    for (int j = 0; j < kNumJoints; ++j)
-      f[j] = viscous_Nms_per_rad[j] * qd[j] + coulomb_Nm[j] * std::tanh(qd[j] / smoothing_rad_per_s);
-    return f;
-  }
-};
+// f(q̇) (N·m): the torque friction takes from the joints.
+inline Vec7 frictionTorque(const FrictionConfig& c, const Vec7& qd) {
+  Vec7 f;
+  for (int j = 0; j < kNumJoints; ++j) f[j] = c.viscous[j] * qd[j] + c.coulomb[j] * std::tanh(qd[j] / c.smoothing);
+  return f;
+}
+
+// The same law with F_v and F_c times `scale` (a controller's model of it).
+inline FrictionConfig scaledFriction(const FrictionConfig& c, double scale) {
+  FrictionConfig s = c;
+  s.viscous = scale * c.viscous;
+  s.coulomb = scale * c.coulomb;
+  return s;
+}
 
 }  // namespace lwr

@@ -126,6 +126,15 @@ class PlantForces : public SimTK::Force::Custom::Implementation {
 
 }  // namespace
 
+RotorModel parseRotorModel(const std::string& name) {
+  if (name == "implicit") return RotorModel::ImplicitArmature;
+  if (name == "constrained") return RotorModel::ConstrainedBodies;
+  throw std::invalid_argument("plant.rotor_model: '" + name + "' is not allowed; allowed: implicit, constrained");
+}
+
+SimbodyPlant::SimbodyPlant(const LwrParameters& params, const PlantConfig& plant)
+    : SimbodyPlant(params, parseRotorModel(plant.rotor_model)) {}
+
 SimbodyPlant::SimbodyPlant(const LwrParameters& params, RotorModel rotors)
     : matter_(system_),
       forces_(system_),

@@ -30,11 +30,14 @@
 #include <vector>
 
 #include "model/lwr_parameters.h"
+#include "model/plant_config.h"
 #include "model/types.h"
 
 namespace lwr {
 
 enum class RotorModel { ImplicitArmature, ConstrainedBodies };
+// The plant section's rotor_model: "implicit" | "constrained" (std::invalid_argument otherwise).
+RotorModel parseRotorModel(const std::string& name);
 
 // A source of applied forces (the contact model, a disturbance), evaluated by
 // the plant's force element at every dynamics realization.
@@ -51,6 +54,8 @@ class BodyForceSource {
 class SimbodyPlant {
  public:
   explicit SimbodyPlant(const LwrParameters& params, RotorModel rotors = RotorModel::ImplicitArmature);
+  // The plant section of the scenario (docs/options.md).
+  SimbodyPlant(const LwrParameters& params, const PlantConfig& plant);
   SimbodyPlant(const SimbodyPlant&) = delete;
   SimbodyPlant& operator=(const SimbodyPlant&) = delete;
 

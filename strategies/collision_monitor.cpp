@@ -15,23 +15,23 @@ const char* modeName(Mode mode) {
   return "?";
 }
 
-CollisionMonitor::CollisionMonitor(const MonitorThresholds& t) : th_(t) {
-  if (!(t.r_low_Nm.minCoeff() > 0.0)) throw std::invalid_argument("monitor.r_low: every joint's must be > 0 N*m");
-  const double low = t.r_low_Nm.maxCoeff();
-  if (t.r_relax_Nm < 0.0 || (t.r_relax_Nm > 0.0 && !(t.r_relax_Nm > low)))
-    throw std::invalid_argument("monitor.r_relax: " + std::to_string(t.r_relax_Nm) +
+CollisionMonitor::CollisionMonitor(const MonitorConfig& c) : config_(c), r_low_(detectionThresholds(c)) {
+  if (!(r_low_.minCoeff() > 0.0)) throw std::invalid_argument("monitor.r_low: every joint's must be > 0 N*m");
+  const double low = r_low_.maxCoeff();
+  if (c.r_relax < 0.0 || (c.r_relax > 0.0 && !(c.r_relax > low)))
+    throw std::invalid_argument("monitor.r_relax: " + std::to_string(c.r_relax) +
                                 " N*m; allowed: 0 (none) or > max monitor.r_low = " + std::to_string(low) + " N*m");
-  const double floor = t.r_relax_Nm > 0.0 ? t.r_relax_Nm : low;
-  if (t.r_abort_Nm < 0.0 || (t.r_abort_Nm > 0.0 && !(t.r_abort_Nm > floor)))
-    throw std::invalid_argument("monitor.r_abort: " + std::to_string(t.r_abort_Nm) +
+  const double floor = c.r_relax > 0.0 ? c.r_relax : low;
+  if (c.r_abort < 0.0 || (c.r_abort > 0.0 && !(c.r_abort > floor)))
+    throw std::invalid_argument("monitor.r_abort: " + std::to_string(c.r_abort) +
                                 " N*m; allowed: 0 (none) or > monitor.r_relax (or max monitor.r_low) = " +
                                 std::to_string(floor) + " N*m");
-  if (!(t.relax_hysteresis_Nm >= 0.0)) throw std::invalid_argument("monitor.relax_hysteresis: must be >= 0 N*m");
+  if (!(c.relax_hysteresis >= 0.0)) throw std::invalid_argument("monitor.relax_hysteresis: must be >= 0 N*m");
 }
 
 Mode CollisionMonitor::update(double t_s, const Vec7& r, std::vector<RunEvent>* events) {
   int j_cd = 0, j_rcd = 0;
-  CD_ = (r.cwiseAbs().cwiseQuotient(th_.r_low_Nm)).maxCoeff(&j_cd);  // eq. (23)
+  CD_ = (r.cwiseAbs().cwiseQuotient(r_low_)).maxCoeff(&j_cd);  // eq. (23)
   r_CD_ = r.cwiseAbs().maxCoeff(&j_rcd);                              // eq. (25)
   if (CD_ > 1.0) detected_ = true;
   Mode next;
@@ -39,12 +39,12 @@ Mode CollisionMonitor::update(double t_s, const Vec7& r, std::vector<RunEvent>* 
   double value = std::abs(r[j_cd]);
   if (mode_ == Mode::Aborted) {
     next = Mode::Aborted;
-  } else if (th_.r_abort_Nm > 0.0 && r_CD_ > th_.r_abort_Nm) {
+  } else if (config_.r_abort > 0.0 && r_CD_ > config_.r_abort) {
     next = Mode::Aborted;
     joint = j_rcd;
     value = r_CD_;
-  } else if (th_.r_relax_Nm > 0.0 &&
-             (r_CD_ > th_.r_relax_Nm || (mode_ == Mode::Relaxed && r_CD_ > th_.r_relax_Nm - th_.relax_hysteresis_Nm))) {
+  } else if (config_.r_relax > 0.0 &&
+             (r_CD_ > config_.r_relax || (mode_ == Mode::Relaxed && r_CD_ > config_.r_relax - config_.relax_hysteresis))) {
     next = Mode::Relaxed;
     joint = j_rcd;
     value = r_CD_;

@@ -11,24 +11,23 @@
 
 #include "analysis/run_result.h"
 #include "model/types.h"
+#include "strategies/monitor_config.h"
 
 namespace lwr {
 
 enum class Mode : int { Tracking = 0, Reacting = 1, Relaxed = 2, Aborted = 3, Stopped = 4 };
 const char* modeName(Mode mode);
 
-struct MonitorThresholds {
-  Vec7 r_low_Nm = Vec7::Constant(1.0);
-  double r_relax_Nm = 0.0;       // 0: no relaxation
-  double r_abort_Nm = 0.0;       // 0: no abort
-  double relax_hysteresis_Nm = 0.0;
-};
+// The thresholds the monitor and the metrics use, eq. (23): r_low_scale · r_low.
+inline Vec7 detectionThresholds(const MonitorConfig& monitor) { return monitor.r_low_scale * monitor.r_low; }
 
 class CollisionMonitor {
  public:
-  // Throws std::invalid_argument naming the option: r_low <= 0, r_relax set
-  // but <= max r_low, r_abort set but <= r_relax (when set), band < 0.
-  explicit CollisionMonitor(const MonitorThresholds& thresholds);
+  // The monitor section of the scenario (docs/options.md); detection uses
+  // detectionThresholds(config). Throws std::invalid_argument naming the
+  // option: r_low <= 0, r_relax set but <= max r_low, r_abort set but <=
+  // r_relax (when set), band < 0.
+  explicit CollisionMonitor(const MonitorConfig& config);
 
   // One tick; appends an event to `events` when the mode changes.
   Mode update(double t_s, const Vec7& r, std::vector<RunEvent>* events = nullptr);
@@ -39,7 +38,8 @@ class CollisionMonitor {
   bool detected() const { return detected_; }  // CD > 1 at least once
 
  private:
-  MonitorThresholds th_;
+  MonitorConfig config_;
+  Vec7 r_low_;  // detectionThresholds(config_)
   Mode mode_ = Mode::Tracking;
   double CD_ = 0.0, r_CD_ = 0.0;
   bool detected_ = false;

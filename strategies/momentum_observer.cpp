@@ -18,6 +18,9 @@ ObserverFilter parseObserverFilter(const std::string& name) {
   throw std::invalid_argument("observer.filter: '" + name + "' is not allowed; allowed: explicit, implicit, exact");
 }
 
+MomentumObserver::MomentumObserver(const ObserverConfig& config, double dt_s)
+    : MomentumObserver(config.K_I, dt_s, parseObserverQuadrature(config.quadrature), parseObserverFilter(config.filter)) {}
+
 MomentumObserver::MomentumObserver(const Vec7& K_I_per_s, double dt_s, ObserverQuadrature quadrature,
                                    ObserverFilter filter)
     : K_I_(K_I_per_s), dt_(dt_s), quadrature_(quadrature), filter_(filter) {

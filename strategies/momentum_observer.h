@@ -16,6 +16,7 @@
 #include <string>
 
 #include "model/types.h"
+#include "strategies/observer_config.h"
 
 namespace lwr {
 
@@ -29,6 +30,9 @@ class MomentumObserver {
  public:
   // Throws std::invalid_argument for K_I <= 0, dt <= 0, or the explicit form
   // with K_I Δt >= 2 (unstable).
+  // The observer section of the scenario (K_I, quadrature, filter; its
+  // friction_scale is the simulator's business) and the control period.
+  MomentumObserver(const ObserverConfig& config, double dt_s);
   MomentumObserver(const Vec7& K_I_per_s, double dt_s, ObserverQuadrature quadrature = ObserverQuadrature::Trapezoid,
                    ObserverFilter filter = ObserverFilter::Exact);
 

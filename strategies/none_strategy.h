@@ -9,7 +9,7 @@ class NoneStrategy : public Strategy {
   using Strategy::Strategy;
   std::string name() const override { return "none"; }
   Vec7 torque(const ControlInput& in) override {
-    return controller_.torque(in.terms, dampingTorque(in), TaskSpace::Full, gains_.projector);
+    return controller_.torque(in.terms, dampingTorque(in), TaskSpace::Full, projector_);
   }
   Mode mode(const ControlInput&) const override { return Mode::Tracking; }
 };

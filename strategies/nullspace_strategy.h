@@ -10,7 +10,7 @@ class NullspaceStrategy : public Strategy {
   using Strategy::Strategy;
   std::string name() const override { return "nullspace"; }
   Vec7 torque(const ControlInput& in) override {
-    return controller_.torque(in.terms, nullSpaceTorque(in), TaskSpace::Full, gains_.projector);
+    return controller_.torque(in.terms, nullSpaceTorque(in), TaskSpace::Full, projector_);
   }
   Mode mode(const ControlInput& in) const override {
     return in.monitor.CD() > 1.0 ? Mode::Reacting : Mode::Tracking;

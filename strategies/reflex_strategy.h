@@ -13,8 +13,8 @@ class ReflexStrategy : public Strategy {
   Vec7 torque(const ControlInput& in) override {
     if (in.monitor.CD() > 1.0) triggered_ = true;
     if (!triggered_)
-      return controller_.torque(in.terms, dampingTorque(in), TaskSpace::Full, gains_.projector);
-    return in.terms.g + gains_.K_R.cwiseProduct(in.r) - gains_.K_V_reflex.cwiseProduct(in.qd);  // eq. (9)
+      return controller_.torque(in.terms, dampingTorque(in), TaskSpace::Full, projector_);
+    return in.terms.g + config_.K_R.cwiseProduct(in.r) - config_.K_V_reflex.cwiseProduct(in.qd);  // eq. (9)
   }
   Mode mode(const ControlInput&) const override { return triggered_ ? Mode::Reacting : Mode::Tracking; }
 

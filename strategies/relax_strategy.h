@@ -14,11 +14,11 @@ class RelaxStrategy : public Strategy {
   Vec7 torque(const ControlInput& in) override {
     switch (in.monitor.mode()) {
       case Mode::Aborted:
-        return gains_.K_R.cwiseProduct(in.r) - gains_.K_V.cwiseProduct(in.qd) + in.terms.g;
+        return config_.K_R.cwiseProduct(in.r) - config_.K_V.cwiseProduct(in.qd) + in.terms.g;
       case Mode::Relaxed:
-        return controller_.torque(in.terms, nullSpaceTorque(in), TaskSpace::PositionOnly, gains_.projector);
+        return controller_.torque(in.terms, nullSpaceTorque(in), TaskSpace::PositionOnly, projector_);
       default:
-        return controller_.torque(in.terms, nullSpaceTorque(in), TaskSpace::Full, gains_.projector);
+        return controller_.torque(in.terms, nullSpaceTorque(in), TaskSpace::Full, projector_);
     }
   }
 };

@@ -12,8 +12,8 @@ class StopStrategy : public Strategy {
   Vec7 torque(const ControlInput& in) override {
     if (in.monitor.CD() > 1.0) stopped_ = true;
     if (!stopped_)
-      return controller_.torque(in.terms, dampingTorque(in), TaskSpace::Full, gains_.projector);
-    return in.terms.g - gains_.K_V.cwiseProduct(in.qd);
+      return controller_.torque(in.terms, dampingTorque(in), TaskSpace::Full, projector_);
+    return in.terms.g - config_.K_V.cwiseProduct(in.qd);
   }
   Mode mode(const ControlInput&) const override { return stopped_ ? Mode::Stopped : Mode::Tracking; }
 

@@ -10,13 +10,15 @@
 
 namespace lwr {
 
-std::unique_ptr<Strategy> makeStrategy(const std::string& name, const CartesianInverseDynamics& controller,
-                                       const StrategyGains& gains) {
-  if (name == "none") return std::make_unique<NoneStrategy>(controller, gains);
-  if (name == "reflex") return std::make_unique<ReflexStrategy>(controller, gains);
-  if (name == "nullspace") return std::make_unique<NullspaceStrategy>(controller, gains);
-  if (name == "relax") return std::make_unique<RelaxStrategy>(controller, gains);
-  if (name == "stop") return std::make_unique<StopStrategy>(controller, gains);
+std::unique_ptr<Strategy> makeStrategy(const StrategyConfig& config, const ControlConfig& control,
+                                       const CartesianInverseDynamics& controller) {
+  const std::string& name = config.kind;
+  const Vec7& K_V0 = control.K_V0;
+  if (name == "none") return std::make_unique<NoneStrategy>(controller, config, K_V0);
+  if (name == "reflex") return std::make_unique<ReflexStrategy>(controller, config, K_V0);
+  if (name == "nullspace") return std::make_unique<NullspaceStrategy>(controller, config, K_V0);
+  if (name == "relax") return std::make_unique<RelaxStrategy>(controller, config, K_V0);
+  if (name == "stop") return std::make_unique<StopStrategy>(controller, config, K_V0);
   throw std::invalid_argument("strategy: '" + name + "' is not allowed; allowed: none, reflex, nullspace, relax, stop");
 }
 

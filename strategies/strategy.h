@@ -15,21 +15,11 @@
 #include "model/rigid_body_model.h"
 #include "strategies/cartesian_controller.h"
 #include "strategies/collision_monitor.h"
+#include "strategies/control_config.h"
+#include "strategies/null_space.h"
+#include "strategies/strategy_config.h"
 
 namespace lwr {
-
-struct StrategyGains {
-  Vec7 K_V0 = (Vec7() << 25.0, 20.0, 15.0, 10.0, 7.5, 6.5, 5.0).finished();  // N·m·s/rad, eq. (24)
-  Vec7 K_R0 = Vec7::Constant(50.0);       // 1, eq. (24)
-  Vec7 K_R = Vec7::Constant(150.0);       // 1, eq. (26) and the reflex
-  Vec7 K_V = 2.0 * K_V0;                  // N·m·s/rad, eq. (26)
-  Vec7 K_V_reflex = 2.0 * K_V0;           // N·m·s/rad; 0 is the literal eq. (9)
-  NullProjector projector = NullProjector::Dynamic;
-  // A scripted self-motion excitation added to τ0: A sin(2π f t + j) on joint
-  // j (0-based), to see what dynamic consistency buys. 0 by default.
-  double excitation_amplitude_Nm = 0.0;
-  double excitation_frequency_Hz = 2.0;
-};
 
 struct ControlInput {
   double t_s;
@@ -43,8 +33,13 @@ struct ControlInput {
 class Strategy {
  public:
   // `controller` has had updateTask() for this tick.
-  Strategy(const CartesianInverseDynamics& controller, const StrategyGains& gains)
-      : controller_(controller), gains_(gains) {}
+  // The strategy section (gains K_R0, K_R, K_V, K_V_reflex, the projector,
+  // the excitation) and the null-space damping K_V0 of the control section.
+  Strategy(const CartesianInverseDynamics& controller, const StrategyConfig& config, const Vec7& K_V0)
+      : controller_(controller),
+        config_(config),
+        K_V0_(K_V0),
+        projector_(parseNullProjector(config.null_projector)) {}
   virtual ~Strategy() = default;
   virtual std::string name() const = 0;
   // τ_cmd before saturation (N·m).
@@ -55,24 +50,27 @@ class Strategy {
  protected:
   // τ0 = −K_V0 q̇ (eq. 24 without collision), plus the optional excitation.
   Vec7 dampingTorque(const ControlInput& in) const {
-    Vec7 tau0 = -gains_.K_V0.cwiseProduct(in.qd);
-    if (gains_.excitation_amplitude_Nm != 0.0)
+    Vec7 tau0 = -K_V0_.cwiseProduct(in.qd);
+    if (config_.excitation != 0.0)
       for (int j = 0; j < kNumJoints; ++j)
-        tau0[j] += gains_.excitation_amplitude_Nm * std::sin(2.0 * M_PI * gains_.excitation_frequency_Hz * in.t_s + j);
+        tau0[j] += config_.excitation * std::sin(2.0 * M_PI * config_.excitation_frequency * in.t_s + j);
     return tau0;
   }
   // Eq. (24): τ0 = K_R0 r − K_V0 q̇ while CD > 1, else −K_V0 q̇.
   Vec7 nullSpaceTorque(const ControlInput& in) const {
     Vec7 tau0 = dampingTorque(in);
-    if (in.monitor.CD() > 1.0) tau0 += gains_.K_R0.cwiseProduct(in.r);
+    if (in.monitor.CD() > 1.0) tau0 += config_.K_R0.cwiseProduct(in.r);
     return tau0;
   }
   const CartesianInverseDynamics& controller_;
-  StrategyGains gains_;
+  StrategyConfig config_;
+  Vec7 K_V0_;                // N·m·s/rad, eq. (24)
+  NullProjector projector_;  // of config_.null_projector
 };
 
-// By name: none | reflex | nullspace | relax | stop (std::invalid_argument otherwise).
-std::unique_ptr<Strategy> makeStrategy(const std::string& name, const CartesianInverseDynamics& controller,
-                                       const StrategyGains& gains);
+// By config.kind: none | reflex | nullspace | relax | stop (std::invalid_argument
+// otherwise), with the control section's K_V0.
+std::unique_ptr<Strategy> makeStrategy(const StrategyConfig& config, const ControlConfig& control,
+                                       const CartesianInverseDynamics& controller);
 
 }  // namespace lwr

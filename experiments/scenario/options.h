@@ -41,7 +41,7 @@ struct OptionSpec {
   int count;                 // DoubleVector: number of values; 0 otherwise
   bool broadcast;            // DoubleVector: one value may stand for all `count`
   const char* unit;          // SI; "-" when dimensionless
-  const char* default_text;  // as written in the table; equals the Scenario default
+  const char* default_text;  // as written in the table; the generated field default
   const char* range_text;    // as written in the table, quoted in messages
   double min, max;           // Double, Int, DoubleVector
   bool min_inclusive, max_inclusive;
@@ -94,10 +94,5 @@ void validateScenario(Scenario& s);
 // Every option's name and value, in table order, SI as stored: bool as 0/1,
 // vectors as std::vector<double>. These are the HDF5 run attributes.
 std::vector<std::pair<std::string, AttributeValue>> scenarioAttributes(const Scenario& s);
-
-// Empty when every table row is bound to a Scenario field of the row's type,
-// every binding has a row and no Scenario field is left unbound (checked from
-// the field layout); otherwise one line per problem (for the tests).
-std::vector<std::string> optionBindingErrors();
 
 }  // namespace lwr

@@ -13,16 +13,6 @@
 
 namespace lwr {
 
-CvodeMethod parseCvodeMethod(const std::string& integrator) {
-  if (integrator == "cvode") return CvodeMethod::Bdf;
-  if (integrator == "cvode-adams") return CvodeMethod::Adams;
-  throw std::invalid_argument("integrator: '" + integrator + "' is not a CVODE method; allowed: cvode, cvode-adams");
-}
-
-bool isCvodeIntegrator(const std::string& integrator) {
-  return integrator == "cvode" || integrator == "cvode-adams";
-}
-
 struct CvodeSolver::Impl {
   int n = 0, m = 0;
   CvodeOptions options;

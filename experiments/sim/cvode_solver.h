@@ -23,11 +23,10 @@
 
 namespace lwr {
 
+// BDF + Newton + dense, or Adams + fixed point (experiments/sim/integrator_choice.h
+// turns the integrator option into one).
 enum class CvodeMethod { Bdf, Adams };
 
-// "cvode" (BDF + Newton + dense) or "cvode-adams"; throws std::invalid_argument.
-CvodeMethod parseCvodeMethod(const std::string& integrator);
-bool isCvodeIntegrator(const std::string& integrator);
 
 struct CvodeOptions {
   CvodeMethod method = CvodeMethod::Bdf;

@@ -23,8 +23,10 @@ const Vec7& VelocityFilter::update(const Vec7& q) {
   return v_;
 }
 
-Sensors::Sensors(const SensorOptions& options, double dt_s)
-    : o_(options), filter_(options.velocity_filter_Hz, dt_s), state_(options.seed * 0x9E3779B97F4A7C15ull + 1) {}
+Sensors::Sensors(const SensorsConfig& config, double dt_s)
+    : o_(config),
+      filter_(config.velocity_filter, dt_s),
+      state_(static_cast<std::uint64_t>(config.seed) * 0x9E3779B97F4A7C15ull + 1) {}
 
 double Sensors::gaussian() {
   auto next = [this]() {  // splitmix64
@@ -40,16 +42,16 @@ double Sensors::gaussian() {
 
 void Sensors::measure(const Vec7& q_true, const Vec7& qd_true, Vec7& q_meas, Vec7& qd_meas) {
   for (int j = 0; j < kNumJoints; ++j) {
-    const double noisy = o_.q_noise_rad > 0.0 ? q_true[j] + o_.q_noise_rad * gaussian() : q_true[j];
+    const double noisy = o_.q_noise > 0.0 ? q_true[j] + o_.q_noise * gaussian() : q_true[j];
     q_meas[j] = quantizeAngle(noisy, o_.encoder_bits);
   }
-  qd_meas = o_.velocity_filter_Hz > 0.0 ? filter_.update(q_meas) : qd_true;
+  qd_meas = o_.velocity_filter > 0.0 ? filter_.update(q_meas) : qd_true;
 }
 
 Vec7 Sensors::measuredTorque(const Vec7& tau_applied) {
-  if (o_.tau_noise_Nm <= 0.0) return tau_applied;
+  if (o_.tau_noise <= 0.0) return tau_applied;
   Vec7 t = tau_applied;
-  for (int j = 0; j < kNumJoints; ++j) t[j] += o_.tau_noise_Nm * gaussian();
+  for (int j = 0; j < kNumJoints; ++j) t[j] += o_.tau_noise * gaussian();
   return t;
 }
 

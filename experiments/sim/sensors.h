@@ -6,21 +6,16 @@
 // the same seed gives the same run, bit for bit.
 #include <cstdint>
 
+#include "experiments/sim/sensors_config.h"
 #include "model/types.h"
 
 namespace lwr {
 
-struct SensorOptions {
-  int encoder_bits = 0;                 // 0: ideal (no quantisation)
-  double velocity_filter_Hz = 0.0;      // 0: the true q̇; else a first-order low-pass of differences
-  double q_noise_rad = 0.0;             // standard deviation
-  double tau_noise_Nm = 0.0;            // standard deviation, on the torque the observer sees
-  std::uint64_t seed = 1;
-
-  bool ideal() const {
-    return encoder_bits == 0 && velocity_filter_Hz == 0.0 && q_noise_rad == 0.0 && tau_noise_Nm == 0.0;
-  }
-};
+// The sensors section of the scenario (docs/options.md) measures nothing: the
+// controller sees the true q, q̇ and torque.
+inline bool idealSensors(const SensorsConfig& c) {
+  return c.encoder_bits == 0 && c.velocity_filter == 0.0 && c.q_noise == 0.0 && c.tau_noise == 0.0;
+}
 
 // Quantises an angle to the grid of 2^bits steps per turn (round to nearest).
 double quantizeAngle(double q_rad, int bits);
@@ -42,7 +37,9 @@ class VelocityFilter {
 
 class Sensors {
  public:
-  Sensors(const SensorOptions& options, double dt_s);
+  // The sensors section: encoder_bits, velocity_filter (Hz), q_noise (rad),
+  // tau_noise (N·m), seed.
+  Sensors(const SensorsConfig& config, double dt_s);
   // Measured q and q̇ from the true ones.
   void measure(const Vec7& q_true, const Vec7& qd_true, Vec7& q_meas, Vec7& qd_meas);
   // The applied torque as the observer sees it.
@@ -50,7 +47,7 @@ class Sensors {
 
  private:
   double gaussian();  // Box-Muller on splitmix64: the same numbers on every platform
-  SensorOptions o_;
+  SensorsConfig o_;
   VelocityFilter filter_;
   std::uint64_t state_;
 };

@@ -24,7 +24,7 @@ struct SimulationStats {
 RunResult simulateRun(const Scenario& scenario, const LwrParameters& plant, const LwrParameters& controller,
                       SimulationStats* stats = nullptr);
 
-// The parameters with the scenario's rotor-inertia scale applied.
-LwrParameters scaledParameters(const LwrParameters& params, const Scenario& scenario);
+// The parameters with the model section's rotor_inertia_scale applied.
+LwrParameters scaledParameters(const LwrParameters& params, const ModelConfig& model);
 
 }  // namespace lwr

@@ -137,13 +137,12 @@ CartesianReference LineTrajectory::at(double t_run_s) const {
   return r;
 }
 
-TrapezoidalAccelerationProfile makeProfile(const Scenario& scenario) {
-  return TrapezoidalAccelerationProfile(scenario.line_length_m, scenario.motion_time_s, scenario.ramp_fraction,
-                                        scenario.cruise_fraction);
+TrapezoidalAccelerationProfile makeProfile(const TrajectoryConfig& t) {
+  return TrapezoidalAccelerationProfile(t.length, t.duration, t.ramp_fraction, t.cruise_fraction);
 }
 
-LineTrajectory makeLineTrajectory(const Scenario& scenario, const Vec3& start_m) {
-  return LineTrajectory(start_m, scenario.line_direction, makeProfile(scenario), scenario.rest_before_s);
+LineTrajectory makeLineTrajectory(const TrajectoryConfig& t, const Vec3& start_m) {
+  return LineTrajectory(start_m, t.direction, makeProfile(t), t.rest_before);
 }
 
 }  // namespace lwr

@@ -21,7 +21,7 @@
 // (r = 1/3, c = 0): v_max = 2L/T ≈ 1.978 m/s, a_max ≈ 6.59 m/s².
 #include <vector>
 
-#include "experiments/scenario/scenario.h"
+#include "experiments/sim/trajectory_config.h"
 #include "model/types.h"
 
 namespace lwr {
@@ -40,8 +40,7 @@ struct ProfileSample {
 // accumulate along the profile.
 class TrapezoidalAccelerationProfile {
  public:
-  // Throws std::invalid_argument, naming the parameter (by its Scenario field
-  // name) and its allowed range, unless L and T are finite and > 0,
+  // Throws std::invalid_argument, naming the parameter and its allowed range, unless L and T are finite and > 0,
   // ramp_fraction ∈ (0, 0.5] and cruise_fraction ∈ [0, 1).
   TrapezoidalAccelerationProfile(double line_length_m, double motion_time_s, double ramp_fraction = 1.0 / 3.0,
                                  double cruise_fraction = 0.0);
@@ -116,11 +115,11 @@ class LineTrajectory {
   double rest_before_s_;
 };
 
-// The profile and line of a Scenario (line_length_m, motion_time_s,
-// ramp_fraction, cruise_fraction, line_direction, rest_before_s). start_m is
-// the flange position at q_initial_rad, which needs the model's forward
-// kinematics and so is the caller's to compute.
-TrapezoidalAccelerationProfile makeProfile(const Scenario& scenario);
-LineTrajectory makeLineTrajectory(const Scenario& scenario, const Vec3& start_m);
+// The profile and line of the trajectory section (length, duration,
+// ramp_fraction, cruise_fraction, direction, rest_before). start_m is the
+// line's start (the flange position at q_initial plus start_offset), which
+// needs the model's forward kinematics and so is the caller's to compute.
+TrapezoidalAccelerationProfile makeProfile(const TrajectoryConfig& trajectory);
+LineTrajectory makeLineTrajectory(const TrajectoryConfig& trajectory, const Vec3& start_m);
 
 }  // namespace lwr

@@ -1,0 +1,94 @@
+#include "experiments/scenario/option_fields.h"
+
+#include <stdexcept>
+
+namespace lwr {
+namespace {
+
+// The option type of each C++ field type, and its conversion to and from
+// the parser's AttributeValue.
+template <class T>
+struct FieldTraits;
+
+template <>
+struct FieldTraits<double> {
+  static constexpr OptionType type = OptionType::Double;
+  static constexpr int count = 0;
+  static void set(double& f, const AttributeValue& v) { f = std::get<double>(v); }
+  static AttributeValue get(double f) { return f; }
+};
+
+template <>
+struct FieldTraits<int> {
+  static constexpr OptionType type = OptionType::Int;
+  static constexpr int count = 0;
+  static void set(int& f, const AttributeValue& v) { f = static_cast<int>(std::get<double>(v)); }
+  static AttributeValue get(int f) { return static_cast<double>(f); }
+};
+
+template <>
+struct FieldTraits<bool> {
+  static constexpr OptionType type = OptionType::Bool;
+  static constexpr int count = 0;
+  static void set(bool& f, const AttributeValue& v) { f = std::get<double>(v) != 0.0; }
+  static AttributeValue get(bool f) { return f ? 1.0 : 0.0; }
+};
+
+template <>
+struct FieldTraits<std::string> {
+  static constexpr OptionType type = OptionType::String;
+  static constexpr int count = 0;
+  static void set(std::string& f, const AttributeValue& v) { f = std::get<std::string>(v); }
+  static AttributeValue get(const std::string& f) { return f; }
+};
+
+template <int N>
+struct FieldTraits<Eigen::Matrix<double, N, 1>> {
+  static constexpr OptionType type = OptionType::DoubleVector;
+  static constexpr int count = N;
+  static void set(Eigen::Matrix<double, N, 1>& f, const AttributeValue& v) {
+    f = Eigen::Map<const Eigen::Matrix<double, N, 1>>(std::get<std::vector<double>>(v).data());
+  }
+  static AttributeValue get(const Eigen::Matrix<double, N, 1>& f) {
+    return std::vector<double>(f.data(), f.data() + N);
+  }
+};
+
+// Calls act(field) on the one field named like `spec`, after checking that
+// its C++ type is the row's type. A row without such a field is a
+// programming error (the generator and Scenario::visit disagree), not input.
+template <class S, class Act>
+void withField(S& s, const OptionSpec& spec, Act&& act) {
+  int found = 0;
+  s.visit([&](const char* name, auto& field) {
+    using T = std::remove_const_t<std::remove_reference_t<decltype(field)>>;
+    if (std::string(name) != spec.name) return;
+    if (FieldTraits<T>::type != spec.type || FieldTraits<T>::count != spec.count)
+      throw std::logic_error(std::string("option '") + spec.name + "': its field's type differs from the row's");
+    act(field);
+    ++found;
+  });
+  if (found != 1)
+    throw std::logic_error(std::string("option '") + spec.name + "' of docs/options.md reaches " +
+                           std::to_string(found) + " Scenario fields (Scenario::visit)");
+}
+
+}  // namespace
+
+AttributeValue getField(const Scenario& s, const OptionSpec& spec) {
+  AttributeValue value;
+  withField(s, spec, [&](const auto& field) {
+    using T = std::remove_const_t<std::remove_reference_t<decltype(field)>>;
+    value = FieldTraits<T>::get(field);
+  });
+  return value;
+}
+
+void setField(Scenario& s, const OptionSpec& spec, const AttributeValue& value) {
+  withField(s, spec, [&](auto& field) {
+    using T = std::remove_reference_t<decltype(field)>;
+    FieldTraits<T>::set(field, value);
+  });
+}
+
+}  // namespace lwr

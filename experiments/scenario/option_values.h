@@ -1,0 +1,21 @@
+#pragma once
+// Internal to experiments/scenario/: the checks and formatting shared by the
+// value parser (option_values.cpp), the INI and command-line glue
+// (options.cpp) and the cross-field rules (validate_scenario.cpp).
+#include <string>
+
+#include "experiments/scenario/options.h"
+
+namespace lwr {
+
+std::string quoted(const std::string& s);
+// The shortest text that reads back as v.
+std::string formatNumber(double v);
+// "allowed: > 0 (N/m^n)", with the value count for vectors: the tail of
+// every message about a value, and of its --help line.
+std::string allowedText(const OptionSpec& spec);
+// A stored value (set in code or parsed) against the row's type and range;
+// throws OptionError naming the option.
+void checkStored(const OptionSpec& spec, const AttributeValue& value);
+
+}  // namespace lwr

@@ -1,0 +1,161 @@
+// The plant integrated by SUNDIALS CVODE instead of a Simbody integrator:
+// y = (q, q̇) of the joints, y' from Simbody's realize(Acceleration) (the
+// implicit-armature plant, so q̈ = (M + B)⁻¹(τ + τ_K − Cq̇ − g − f) with every
+// term from Simbody), contact onset and loss as root functions (the links'
+// signed gaps), and a re-initialisation at every controller tick, where the
+// held torque jumps. The ticks themselves run controllerTick() as the
+// periodic handler does on the Simbody path, so the record is the same.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "experiments/sim/cvode_solver.h"
+#include "experiments/sim/integrator_choice.h"
+#include "experiments/sim/run_context.h"
+
+namespace lwr {
+namespace {
+
+// Root j is link j's gap while the link is free (onset where it reaches
+// 0), and the gap minus kLossHysteresis_m while it touches (loss once it
+// has reopened by 1 nm, a few ns after the zero crossing). Each root
+// toggles the link and restarts CVODE, so every root function starts a
+// distance from zero: a stiff contact that chatters within roundoff of
+// gap = 0 cannot stop CVODE ("root found at and very near t") or be found
+// twice.
+constexpr double kLossHysteresis_m = 1e-9;
+
+// The plant as CVODE sees it: y = (q, u), its right-hand side and the
+// contact roots, evaluated in the run's one State.
+class CvodePlant {
+ public:
+  CvodePlant(RunContext& c, SimTK::State& s)
+      : c_(c), s_(s), sys_(c.plant.system()), nq_(s.getNQ()), nu_(s.getNU()) {
+    if (s.getNY() != nq_ + nu_ || nq_ != kNumJoints)
+      throw std::logic_error("cvode: the plant's state is not (q, u) of the 7 joints (rotor bodies?)");
+    const int m = numRoots();
+    touching_.resize(static_cast<std::size_t>(m));
+    if (c_.contact) {
+      sys_.realize(s_, SimTK::Stage::Position);
+      for (int j = 0; j < m; ++j) touching_[j] = c_.contact->gap(s_, j) < 0.0;
+    }
+  }
+  int size() const { return nq_ + nu_; }
+  int numRoots() const { return c_.contact ? kNumJoints : 0; }
+
+  void load(double t, const double* y) {
+    s_.setTime(t);
+    SimTK::Vector& q = s_.updQ();
+    for (int i = 0; i < nq_; ++i) q[i] = y[i];
+    SimTK::Vector& u = s_.updU();
+    for (int i = 0; i < nu_; ++i) u[i] = y[nq_ + i];
+  }
+  void store(double* y) const {
+    for (int i = 0; i < nq_; ++i) y[i] = s_.getQ()[i];
+    for (int i = 0; i < nu_; ++i) y[nq_ + i] = s_.getU()[i];
+  }
+  int rhs(double t, const double* y, double* ydot) {
+    try {
+      load(t, y);
+      sys_.realize(s_, SimTK::Stage::Acceleration);
+    } catch (const std::exception& e) {
+      callback_error = e.what();
+      return -1;
+    }
+    const SimTK::Vector& qdot = s_.getQDot();
+    const SimTK::Vector& udot = s_.getUDot();
+    for (int i = 0; i < nq_; ++i) ydot[i] = qdot[i];
+    for (int i = 0; i < nu_; ++i) ydot[nq_ + i] = udot[i];
+    return 0;
+  }
+  int roots(double t, const double* y, double* g) {
+    try {
+      load(t, y);
+      sys_.realize(s_, SimTK::Stage::Position);
+      for (int j = 0; j < numRoots(); ++j) g[j] = c_.contact->gap(s_, j) - (touching_[j] ? kLossHysteresis_m : 0.0);
+    } catch (const std::exception& e) {
+      callback_error = e.what();
+      return -1;
+    }
+    return 0;
+  }
+  // Link j (0-based) touches from now on if it did not, and the reverse.
+  bool toggle(int j) { return touching_[j] = !touching_[j]; }
+
+  std::string callback_error;  // the exception a callback swallowed (CVODE only sees -1)
+
+ private:
+  RunContext& c_;
+  SimTK::State& s_;
+  const SimTK::MultibodySystem& sys_;
+  int nq_, nu_;
+  std::vector<bool> touching_;
+};
+
+// Integrates [t_k, t_{k+1}], stopping at every contact root to log it and
+// restart, and leaves the state at t_{k+1} in `y`.
+void integrateTick(CvodeSolver& solver, CvodePlant& plant, RunContext& c, long k, double dt, std::vector<double>& y,
+                   long& contact_events) {
+  plant.store(y.data());
+  const double t1 = static_cast<double>(k + 1) * dt;
+  // The held torque jumped at t_k: restart at order 1. Half the step CVODE
+  // would have tried next is a good first step for it (measured on the
+  // scene: 10-40 % fewer right-hand sides than CVODE's own estimate).
+  solver.reinitialize(static_cast<double>(k) * dt, y.data(), k > 0 ? std::min(dt, 0.5 * solver.nextStep()) : 0.0);
+  for (;;) {
+    const CvodeSolver::Result r = solver.advance(t1, y.data());
+    if (!r.root) break;
+    solver.invalidateJacobian();  // the contact stiffness entered or left the Jacobian
+    for (int j = 0; j < plant.numRoots(); ++j) {
+      if (r.roots_found[j] == 0) continue;
+      const bool touching = plant.toggle(j);
+      c.out.events.push_back({r.t, touching ? "contact_onset" : "contact_loss", j + 1, 0.0});
+      ++contact_events;
+    }
+    // The root functions changed with the toggle, and the force law has
+    // a kink here: restart at the root.
+    solver.reinitialize(r.t, y.data());
+  }
+  plant.load(t1, y.data());
+}
+
+}  // namespace
+
+void integrateWithCvode(RunContext& c, SimulationStats* stats) {
+  SimTK::State s = initialState(c);
+  controllerTick(c, s);  // tick 0
+  CvodePlant plant(c, s);
+  const Scenario& sc = c.sc;
+  const double dt = sc.controlPeriod();
+  CvodeOptions options;
+  options.method = cvodeMethod(sc.integrator);
+  options.rel_tol = sc.integrator.accuracy;
+  options.abs_tol = sc.integrator.abs_tolerance > 0.0 ? sc.integrator.abs_tolerance : sc.integrator.accuracy;
+  options.max_step = maxStep(sc.integrator, dt);
+  CvodeSolver solver(
+      plant.size(), plant.numRoots(), options,
+      [&](double t, const double* y, double* ydot) { return plant.rhs(t, y, ydot); },
+      [&](double t, const double* y, double* g) { return plant.roots(t, y, g); });
+
+  std::vector<double> y(static_cast<std::size_t>(plant.size()));
+  const long last_tick = std::lround(sc.totalDuration() / dt);
+  long contact_events = 0;
+  try {
+    for (long k = c.last_tick; k < last_tick && c.failure.empty(); ++k) {
+      integrateTick(solver, plant, c, k, dt, y, contact_events);
+      controllerTick(c, s);
+    }
+  } catch (const std::exception& e) {
+    const std::string& detail = plant.callback_error;
+    c.failure = std::string("integrator: ") + e.what() + (detail.empty() ? "" : " (" + detail + ")");
+  }
+  if (stats) {
+    const CvodeCounters counters = solver.counters();
+    stats->steps = counters.steps;
+    stats->realizations = counters.rhs_evaluations;
+    stats->contact_events = contact_events;
+  }
+}
+
+}  // namespace lwr

@@ -1,0 +1,63 @@
+#pragma once
+// Internal to the simulator (experiments/sim/): what one run shares between
+// its assembly (simulator.cpp), the controller tick (controller_tick.cpp)
+// and the two integration loops (simbody_loop.cpp, cvode_loop.cpp).
+#include <memory>
+#include <string>
+
+#include "analysis/run_result.h"
+#include "contact/obstacle_contact.h"
+#include "experiments/scenario/scenario.h"
+#include "experiments/sim/sensors.h"
+#include "experiments/sim/simulator.h"
+#include "experiments/sim/trajectory.h"
+#include "model/simbody_plant.h"
+#include "strategies/cartesian_controller.h"
+#include "strategies/collision_monitor.h"
+#include "strategies/momentum_observer.h"
+#include "strategies/strategy.h"
+
+namespace lwr {
+
+// The controller side of one run: its model, the observer, the monitor and
+// the strategy, with its workspace (the controller sees nothing else).
+struct Controller {
+  const Model& model;
+  CartesianInverseDynamics task;
+  MomentumObserver observer;
+  CollisionMonitor monitor;
+  std::unique_ptr<Strategy> strategy;
+  Data terms;
+  Vec7 tau_applied_prev = Vec7::Zero();
+  FrictionConfig friction_model;  // the observer's f (eq. 7); zero: none
+  Sensors sensors;
+  bool ideal_sensors;
+};
+
+// Everything one run shares between the controller tick and the event handlers.
+struct RunContext {
+  const Scenario& sc;
+  SimbodyPlant& plant;
+  const ObstacleContact* contact;
+  const LineTrajectory& trajectory;
+  Controller& controller;
+  Vec7 tau_max;
+  RunResult& out;
+  long last_tick = -1;
+  std::string failure;
+};
+
+// The plant's initial state: at rest at trajectory.q_initial, realized to Position.
+SimTK::State initialState(RunContext& c);
+
+// The digital controller: samples the true q, q̇ at t_k, computes τ, saturates,
+// holds it (DiscreteForces), and records row k. A tick already taken is
+// skipped; a non-finite or runaway state sets c.failure.
+void controllerTick(RunContext& c, SimTK::State& s);
+
+// The two ways to integrate the plant between ticks, from the initial state
+// (tick 0 included); a failure is left in c.failure.
+void integrateWithSimbody(RunContext& c, SimulationStats* stats);
+void integrateWithCvode(RunContext& c, SimulationStats* stats);
+
+}  // namespace lwr
