@@ -164,10 +164,10 @@ void BM_Simbody_Plant_LinkOnly(benchmark::State& st) {
 void scene(benchmark::State& st, const std::string& integrator, const std::string& rotors, double rotor_scale,
            double stiffness_N_per_m = 1e4) {
   Scenario sc;
-  sc.integrator = integrator;
-  sc.obstacle_stiffness_N_per_mn = stiffness_N_per_m;
-  sc.rotor_model = rotors;
-  sc.rotor_inertia_scale = rotor_scale;
+  sc.integrator.kind = integrator;
+  sc.obstacle.stiffness = stiffness_N_per_m;
+  sc.plant.rotor_model = rotors;
+  sc.model.rotor_inertia_scale = rotor_scale;
   SimulationStats stats;
   std::string status;
   for (auto _ : st) {
@@ -177,7 +177,7 @@ void scene(benchmark::State& st, const std::string& integrator, const std::strin
   }
   st.counters["steps"] = static_cast<double>(stats.steps);
   st.counters["realizations"] = static_cast<double>(stats.realizations);
-  st.counters["realtime_factor"] = benchmark::Counter(sc.duration() * st.iterations(), benchmark::Counter::kIsRate);
+  st.counters["realtime_factor"] = benchmark::Counter(sc.totalDuration() * st.iterations(), benchmark::Counter::kIsRate);
   if (status != "ok") st.SetLabel(status);
 }
 void BM_Scene_RKMerson(benchmark::State& st) { scene(st, "rk-merson", "implicit", 1.0); }

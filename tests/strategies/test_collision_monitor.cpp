@@ -10,12 +10,12 @@
 namespace lwr {
 namespace {
 
-MonitorThresholds paperThresholds(double relax, double abort, double band = 0.0) {
-  MonitorThresholds t;
-  t.r_low_Nm << 2, 2, 1, 1, 1, 0.4, 0.4;
-  t.r_relax_Nm = relax;
-  t.r_abort_Nm = abort;
-  t.relax_hysteresis_Nm = band;
+MonitorConfig paperThresholds(double relax, double abort, double band = 0.0) {
+  MonitorConfig t;
+  t.r_low << 2, 2, 1, 1, 1, 0.4, 0.4;
+  t.r_relax = relax;
+  t.r_abort = abort;
+  t.relax_hysteresis = band;
   return t;
 }
 
@@ -80,9 +80,24 @@ TEST(CollisionMonitor, RejectsThresholdsOutOfOrder) {
   EXPECT_THROW(CollisionMonitor(paperThresholds(3, 2.5)), std::invalid_argument);  // r_abort < r_relax
   EXPECT_THROW(CollisionMonitor(paperThresholds(0, 1.0)), std::invalid_argument);  // r_abort <= max r_low
   EXPECT_THROW(CollisionMonitor(paperThresholds(3, 4, -1)), std::invalid_argument);
-  MonitorThresholds t = paperThresholds(0, 0);
-  t.r_low_Nm[3] = 0.0;
+  MonitorConfig t = paperThresholds(0, 0);
+  t.r_low[3] = 0.0;
   EXPECT_THROW(CollisionMonitor{t}, std::invalid_argument);
+}
+
+// The monitor section's defaults are the table's (docs/options.md): the
+// paper's thresholds, 1 % of the torque limits; r_low_scale scales them.
+TEST(CollisionMonitor, DefaultsAreThePapersAndTheScaleApplies) {
+  const MonitorConfig defaults;
+  EXPECT_EQ(defaults.r_low, paperThresholds(0, 0).r_low);
+  EXPECT_EQ(defaults.r_relax, 0.0);
+  EXPECT_EQ(defaults.r_abort, 0.0);
+  MonitorConfig scaled = defaults;
+  scaled.r_low_scale = 2.0;
+  EXPECT_EQ(detectionThresholds(scaled), 2.0 * defaults.r_low);
+  CollisionMonitor m(scaled);
+  EXPECT_EQ(m.update(0, on(3, 1.5)), Mode::Tracking);  // below 2 x r_low,4 = 2
+  EXPECT_DOUBLE_EQ(m.CD(), 0.75);
 }
 
 }  // namespace

@@ -17,6 +17,12 @@
 namespace lwr {
 namespace {
 
+// The strategy section with `kind` set (its gains as given, default: the table's).
+StrategyConfig kindOf(const char* kind, StrategyConfig config = {}) {
+  config.kind = kind;
+  return config;
+}
+
 // Simbody's view of one state: q̈ under τ, and the analytical task Jacobian and
 // bias built from Simbody's frame Jacobian of the flange.
 class SimbodyArm {
@@ -133,21 +139,21 @@ TEST_F(StrategiesVsSimbody, CartesianStrategiesImposeTheClosedLoop) {
       ref.pd_m_per_s = 0.3 * sampler.next().x.head<3>();
       ref.pdd_m_per_s2 = 2.0 * sampler.next().x.head<3>();
       task.updateTask(data, s.qd, ref);
-      MonitorThresholds th;
-      th.r_low_Nm.setConstant(0.1);
+      MonitorConfig th;
+      th.r_low.setConstant(0.1);
       CollisionMonitor monitor(th);
       const Vec7 r = 3.0 * sampler.next().x;
       monitor.update(0.0, r);  // CD > 1: nullspace reacts with K_R0 r
       ASSERT_GT(monitor.CD(), 1.0);
-      auto strategy = makeStrategy(name, task, StrategyGains{});
+      auto strategy = makeStrategy(kindOf(name), ControlConfig{}, task);
       const Vec7 tau = strategy->torque({0.0, s.q, s.qd, r, monitor, data});
       // The task check below cannot see a null-space term: the reaction itself
       // must be N K_R0 r (eq. 24), N from null_space.h on the task's J_A.
-      const Vec7 reaction = tau - makeStrategy("none", task, StrategyGains{})->torque({0.0, s.q, s.qd, r, monitor, data});
+      const Vec7 reaction = tau - makeStrategy(kindOf("none"), ControlConfig{}, task)->torque({0.0, s.q, s.qd, r, monitor, data});
       const Vec7 expected_reaction = std::string(name) == "none"
                                          ? Vec7::Zero()
                                          : Vec7(dynamicallyConsistentProjector<6>(data.M, task.analyticalJacobian()) *
-                                                StrategyGains{}.K_R0.cwiseProduct(r));
+                                                StrategyConfig{}.K_R0.cwiseProduct(r));
       ASSERT_TRUE(test::nearNormwise(reaction, expected_reaction, 1e-9)) << name << ", state " << n;
       if (std::string(name) == "nullspace") {
         ASSERT_GT(reaction.norm(), 1.0);
@@ -177,29 +183,29 @@ TEST_F(StrategiesVsSimbody, ReactionTorquesAreTheirEquations) {
     const Vec7 g = -plant.jointEntries(fg);
     CartesianInverseDynamics task(model, R0, 170.0, 20.0);
     task.updateTask(data, s.qd, TaskReference{});
-    const StrategyGains gains;
+    const StrategyConfig gains;
     const Vec7 r = 5.0 * sampler.next().x;
-    MonitorThresholds th;
-    th.r_low_Nm.setConstant(0.1);
-    th.r_relax_Nm = 0.5;
-    th.r_abort_Nm = 1e3;
+    MonitorConfig th;
+    th.r_low.setConstant(0.1);
+    th.r_relax = 0.5;
+    th.r_abort = 1e3;
     CollisionMonitor relaxed(th);
     ASSERT_EQ(relaxed.update(0.0, r), Mode::Relaxed);
-    th.r_abort_Nm = 0.6;
+    th.r_abort = 0.6;
     CollisionMonitor aborted(th);
     ASSERT_EQ(aborted.update(0.0, r), Mode::Aborted);
     const ControlInput in_aborted{0.0, s.q, s.qd, r, aborted, data};
     auto check = [&](const char* what, const Vec7& got, const Vec7& want) {
       ASSERT_TRUE(test::nearNormwise(got, want, 1e-9)) << what << ", state " << n;
     };
-    check("reflex, eq. (9) + damping", makeStrategy("reflex", task, gains)->torque(in_aborted),
+    check("reflex, eq. (9) + damping", makeStrategy(kindOf("reflex", gains), ControlConfig{}, task)->torque(in_aborted),
           g + gains.K_R.cwiseProduct(r) - gains.K_V_reflex.cwiseProduct(s.qd));
-    check("relax, aborted, eq. (26)", makeStrategy("relax", task, gains)->torque(in_aborted),
+    check("relax, aborted, eq. (26)", makeStrategy(kindOf("relax", gains), ControlConfig{}, task)->torque(in_aborted),
           gains.K_R.cwiseProduct(r) - gains.K_V.cwiseProduct(s.qd) + g);
-    check("stop", makeStrategy("stop", task, gains)->torque(in_aborted), g - gains.K_V.cwiseProduct(s.qd));
+    check("stop", makeStrategy(kindOf("stop", gains), ControlConfig{}, task)->torque(in_aborted), g - gains.K_V.cwiseProduct(s.qd));
     // Relaxed: the position-only task is imposed (Simbody's p̈ = p̈_d + K_P e_p + K_D ė_p) and the
     // orientation is free; the null-space torque of eq. (24) does not disturb the position.
-    const Vec7 tau_rel = makeStrategy("relax", task, gains)->torque({0.0, s.q, s.qd, r, relaxed, data});
+    const Vec7 tau_rel = makeStrategy(kindOf("relax", gains), ControlConfig{}, task)->torque({0.0, s.q, s.qd, r, relaxed, data});
     const Vec6 xdd = arm.taskAcceleration(arm.accelerations(tau_rel), R0);
     const Vec3 expected = 170.0 * task.error().head<3>() + 20.0 * task.errorRate().head<3>();
     ASSERT_LE((xdd.head<3>() - expected).cwiseAbs().maxCoeff(), 1e-9 * std::max(1.0, expected.cwiseAbs().maxCoeff()));

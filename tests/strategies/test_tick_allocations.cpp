@@ -25,12 +25,14 @@ TEST(ControllerTick, MakesNoHeapAllocation) {
                         Case{"reflex", 0, 0}, Case{"stop", 0, 0}}) {
     CartesianInverseDynamics task(model, Mat3::Identity(), 170.0, 20.0);
     MomentumObserver observer(Vec7::Constant(100.0), 1e-3);
-    MonitorThresholds th;
-    th.r_low_Nm << 2, 2, 1, 1, 1, 0.4, 0.4;
-    th.r_relax_Nm = c.r_relax;
-    th.r_abort_Nm = c.r_abort;
+    MonitorConfig th;
+    th.r_low << 2, 2, 1, 1, 1, 0.4, 0.4;
+    th.r_relax = c.r_relax;
+    th.r_abort = c.r_abort;
     CollisionMonitor monitor(th);
-    auto strategy = makeStrategy(c.strategy, task, StrategyGains{});
+    StrategyConfig config;
+    config.kind = c.strategy;
+    auto strategy = makeStrategy(config, ControlConfig{}, task);
     Data d;
     std::vector<test::RandomState> states;
     for (int i = 0; i < 64; ++i) states.push_back(sampler.next());

@@ -33,8 +33,8 @@ TEST(Grid, FixedValuesOnlyIsOneCase) {
   ASSERT_EQ(g.cases.size(), 1u);
   EXPECT_EQ(g.cases[0].name, "case-0000");
   EXPECT_EQ(g.cases[0].scenario.name, "case-0000");
-  EXPECT_EQ(g.cases[0].scenario.strategy, "stop");
-  EXPECT_EQ(g.cases[0].scenario.obstacle_stiffness_N_per_mn, 2e4);
+  EXPECT_EQ(g.cases[0].scenario.strategy.kind, "stop");
+  EXPECT_EQ(g.cases[0].scenario.obstacle.stiffness, 2e4);
   EXPECT_TRUE(g.cases[0].varied.empty());
   EXPECT_TRUE(g.varied_options.empty());
 }
@@ -51,9 +51,9 @@ TEST(Grid, ProductOrderFirstSlowestLastFastest) {
     const Scenario& s = g.cases[i].scenario;
     EXPECT_EQ(g.cases[i].index, i);
     EXPECT_EQ(s.strategy, i < 6 ? "relax" : "stop");
-    EXPECT_EQ(s.obstacle_stiffness_N_per_mn, (std::vector<double>{1e4, 2e4, 5e4})[(i / 2) % 3]);
-    EXPECT_EQ(s.obstacle_center_m.x(), i % 2 ? 0.40 : 0.38);
-    EXPECT_EQ(s.obstacle_center_m.y(), -0.05);
+    EXPECT_EQ(s.obstacle.stiffness, (std::vector<double>{1e4, 2e4, 5e4})[(i / 2) % 3]);
+    EXPECT_EQ(s.obstacle.center.x(), i % 2 ? 0.40 : 0.38);
+    EXPECT_EQ(s.obstacle.center.y(), -0.05);
   }
   EXPECT_EQ(value(g.cases[3], "obstacle.center"), "0.40,-0.05,0.56");
   // Strings and vectors are not /summary columns; doubles are.
@@ -64,7 +64,7 @@ TEST(Grid, RangesInclusiveWithinHalfAStep) {
   const Grid g = parseGridText("[obstacle]\ndamping = 0:0.1:0.3\n", "g.ini");
   ASSERT_EQ(g.cases.size(), 4u);
   EXPECT_EQ(value(g.cases[3], "obstacle.damping"), "0.3");  // not 0.30000000000000004
-  EXPECT_EQ(g.cases[3].scenario.obstacle_damping_s_per_m, 0.3);
+  EXPECT_EQ(g.cases[3].scenario.obstacle.damping, 0.3);
   EXPECT_EQ(parseGridText("[obstacle]\ndamping = 0:0.1:0.349\n", "g.ini").cases.size(), 4u);
   EXPECT_EQ(parseGridText("[obstacle]\ndamping = 0:0.1:0.351\n", "g.ini").cases.size(), 5u);
   EXPECT_EQ(parseGridText("[obstacle]\ndamping = 1:-0.5:0\n", "g.ini").cases.size(), 3u);
@@ -73,9 +73,9 @@ TEST(Grid, RangesInclusiveWithinHalfAStep) {
 TEST(Grid, Linspace) {
   const Grid g = parseGridText("[obstacle]\nstiffness = linspace(1e4, 2e4, 5)\n", "g.ini");
   ASSERT_EQ(g.cases.size(), 5u);
-  EXPECT_EQ(g.cases[0].scenario.obstacle_stiffness_N_per_mn, 1e4);
-  EXPECT_EQ(g.cases[1].scenario.obstacle_stiffness_N_per_mn, 12500);
-  EXPECT_EQ(g.cases[4].scenario.obstacle_stiffness_N_per_mn, 2e4);
+  EXPECT_EQ(g.cases[0].scenario.obstacle.stiffness, 1e4);
+  EXPECT_EQ(g.cases[1].scenario.obstacle.stiffness, 12500);
+  EXPECT_EQ(g.cases[4].scenario.obstacle.stiffness, 2e4);
   EXPECT_EQ(parseGridText("[obstacle]\nstiffness = linspace(1e4, 2e4, 1)\n", "g.ini").cases.size(), 1u);
 }
 
@@ -95,56 +95,56 @@ TEST(Grid, SamplesAreSeededPerCase) {
   std::set<double> seen;
   for (std::size_t i = 0; i < 20; ++i) {
     const Scenario& s = a.cases[i].scenario;
-    EXPECT_EQ(s.obstacle_stiffness_N_per_mn, b.cases[i].scenario.obstacle_stiffness_N_per_mn);
-    EXPECT_EQ(s.obstacle_center_m, b.cases[i].scenario.obstacle_center_m);
-    EXPECT_GE(s.obstacle_stiffness_N_per_mn, 5e3);
-    EXPECT_LE(s.obstacle_stiffness_N_per_mn, 2e4);
-    EXPECT_GE(s.obstacle_center_m.y(), -0.06);
-    EXPECT_LE(s.obstacle_center_m.y(), -0.04);
-    seen.insert(s.obstacle_stiffness_N_per_mn);
+    EXPECT_EQ(s.obstacle.stiffness, b.cases[i].scenario.obstacle.stiffness);
+    EXPECT_EQ(s.obstacle.center, b.cases[i].scenario.obstacle.center);
+    EXPECT_GE(s.obstacle.stiffness, 5e3);
+    EXPECT_LE(s.obstacle.stiffness, 2e4);
+    EXPECT_GE(s.obstacle.center.y(), -0.06);
+    EXPECT_LE(s.obstacle.center.y(), -0.04);
+    seen.insert(s.obstacle.stiffness);
   }
   EXPECT_EQ(seen.size(), 20u);  // different for different i
   // Case i depends on (seed, i) only: the first cases of a longer sample are the same.
   std::string longer = text;
   longer.replace(longer.find("n = 20"), 6, "n = 30");
-  EXPECT_EQ(parseGridText(longer, "g.ini").cases[5].scenario.obstacle_stiffness_N_per_mn,
-            a.cases[5].scenario.obstacle_stiffness_N_per_mn);
+  EXPECT_EQ(parseGridText(longer, "g.ini").cases[5].scenario.obstacle.stiffness,
+            a.cases[5].scenario.obstacle.stiffness);
   std::string other = text;
   other.replace(other.find("seed = 1"), 8, "seed = 2");
-  EXPECT_NE(parseGridText(other, "g.ini").cases[0].scenario.obstacle_stiffness_N_per_mn,
-            a.cases[0].scenario.obstacle_stiffness_N_per_mn);
+  EXPECT_NE(parseGridText(other, "g.ini").cases[0].scenario.obstacle.stiffness,
+            a.cases[0].scenario.obstacle.stiffness);
 }
 
 TEST(Grid, SamplesAfterTheProductCells) {
   const Grid g = parseGridText("strategy = relax, stop\n[sample]\nn = 3\nobstacle.radius = uniform(0.03, 0.05)\n",
                                "g.ini");
   ASSERT_EQ(g.cases.size(), 6u);
-  EXPECT_EQ(g.cases[2].scenario.strategy, "relax");
-  EXPECT_EQ(g.cases[3].scenario.strategy, "stop");
+  EXPECT_EQ(g.cases[2].scenario.strategy.kind, "relax");
+  EXPECT_EQ(g.cases[3].scenario.strategy.kind, "stop");
 }
 
 TEST(Grid, PaperTestAndStudies) {
   const Grid rotor = parseGridText(builtinStudyText("rotor"), "study rotor");
   ASSERT_EQ(rotor.cases.size(), 12u);
-  EXPECT_EQ(rotor.cases[2].scenario.r_abort_Nm, 4.0);  // test 3
-  EXPECT_EQ(rotor.cases[1].scenario.r_relax_Nm, 3.0);  // test 2
-  EXPECT_EQ(rotor.cases[3].scenario.rotor_inertia_scale, 1.0);
+  EXPECT_EQ(rotor.cases[2].scenario.monitor.r_abort, 4.0);  // test 3
+  EXPECT_EQ(rotor.cases[1].scenario.monitor.r_relax, 3.0);  // test 2
+  EXPECT_EQ(rotor.cases[3].scenario.model.rotor_inertia_scale, 1.0);
   EXPECT_EQ(summaryParameters(rotor), (std::vector<std::string>{"model.rotor_inertia_scale", "paper_test"}));
   const Grid thresholds = parseGridText(builtinStudyText("thresholds"), "study thresholds");
   // 3 gains x (5 r_relax x 6 r_abort minus r_abort = 4 under r_relax = 4, 4.5)
   EXPECT_EQ(thresholds.cases.size(), 84u);
   for (const GridCase& c : thresholds.cases)
-    if (c.scenario.r_abort_Nm != 0.0) EXPECT_GT(c.scenario.r_abort_Nm, c.scenario.r_relax_Nm);
+    if (c.scenario.monitor.r_abort != 0.0) EXPECT_GT(c.scenario.monitor.r_abort, c.scenario.monitor.r_relax);
   const Grid detection = parseGridText(builtinStudyText("detection"), "study detection");
   ASSERT_EQ(detection.cases.size(), 45u);
-  EXPECT_EQ(detection.cases[0].scenario.strategy, "none");
+  EXPECT_EQ(detection.cases[0].scenario.strategy.kind, "none");
   EXPECT_EQ(summaryParameters(detection), (std::vector<std::string>{"monitor.r_low_scale", "sensors.tau_noise"}));
   const Grid integrators = parseGridText(builtinStudyText("integrators"), "study integrators");
   ASSERT_EQ(integrators.cases.size(), 6u * 4u * 7u);
-  EXPECT_EQ(integrators.cases[0].scenario.integrator, "rk-merson");
-  EXPECT_EQ(integrators.cases.back().scenario.integrator, "cvode-adams");
-  EXPECT_EQ(integrators.cases.back().scenario.obstacle_stiffness_N_per_mn, 1e7);
-  EXPECT_EQ(integrators.cases[6].scenario.accuracy, 1e-10);
+  EXPECT_EQ(integrators.cases[0].scenario.integrator.kind, "rk-merson");
+  EXPECT_EQ(integrators.cases.back().scenario.integrator.kind, "cvode-adams");
+  EXPECT_EQ(integrators.cases.back().scenario.obstacle.stiffness, 1e7);
+  EXPECT_EQ(integrators.cases[6].scenario.integrator.accuracy, 1e-10);
   EXPECT_THROW(builtinStudyText("nope"), OptionError);
 }
 

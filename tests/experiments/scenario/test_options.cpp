@@ -83,13 +83,10 @@ void expectSameAttributes(const lwr::Scenario& a, const lwr::Scenario& b) {
 
 }  // namespace
 
-// --- the table and its bindings ----------------------------------------------
+// --- the table -------------------------------------------------------------
 
-TEST(OptionTable, EveryRowIsBoundAndEveryBindingHasARow) {
-  const std::vector<std::string> errors = lwr::optionBindingErrors();
-  for (const std::string& e : errors) ADD_FAILURE() << e;
-  EXPECT_TRUE(errors.empty());
-}
+// That every row reaches exactly one field of its type, and no field lacks a
+// row: test_option_sections.cpp.
 
 TEST(OptionTable, HasTheContractNames) {
   for (const char* name : {"name", "integrator", "obstacle.stiffness", "obstacle.center", "control.K_V0",
@@ -132,7 +129,7 @@ TEST(OptionTable, AttributesAreSiAsStored) {
   EXPECT_EQ(std::get<double>(value("obstacle.stiffness")), 1e4);
   EXPECT_EQ(std::get<double>(value("obstacle.enabled")), 1.0);  // bool as 0/1
   EXPECT_EQ(std::get<std::string>(value("integrator")), "rk-merson");
-  const lwr::Vec3 c = lwr::Scenario{}.obstacle_center_m;
+  const lwr::Vec3 c = lwr::Scenario{}.obstacle.center;
   EXPECT_EQ(std::get<std::vector<double>>(value("obstacle.center")), (std::vector<double>{c.x(), c.y(), c.z()}));
   EXPECT_EQ(std::get<std::vector<double>>(value("control.K_V0")).size(), 7u);
 }
@@ -157,52 +154,52 @@ TEST(Options, DefaultedValuesDoNotOverride) {
   const char* argv[] = {"app"};
   po::store(po::parse_command_line(1, argv, desc), vm);
   lwr::Scenario s;
-  s.obstacle_radius_m = 0.07;
+  s.obstacle.radius = 0.07;
   lwr::applyOptions(vm, s);
-  EXPECT_EQ(s.obstacle_radius_m, 0.07);
+  EXPECT_EQ(s.obstacle.radius, 0.07);
 }
 
 // --- the command line sets each type ------------------------------------------------
 
 TEST(Options, CommandLineSetsADouble) {
-  EXPECT_EQ(fromArgs({"--obstacle.stiffness", "2e4"}).obstacle_stiffness_N_per_mn, 2e4);
-  EXPECT_EQ(fromArgs({"--obstacle.stiffness=3.5e3"}).obstacle_stiffness_N_per_mn, 3.5e3);
-  EXPECT_EQ(fromArgs({"--trajectory.ramp_fraction", "0.5"}).ramp_fraction, 0.5);
+  EXPECT_EQ(fromArgs({"--obstacle.stiffness", "2e4"}).obstacle.stiffness, 2e4);
+  EXPECT_EQ(fromArgs({"--obstacle.stiffness=3.5e3"}).obstacle.stiffness, 3.5e3);
+  EXPECT_EQ(fromArgs({"--trajectory.ramp_fraction", "0.5"}).trajectory.ramp_fraction, 0.5);
 }
 
 TEST(Options, CommandLineSetsAVector) {
   const lwr::Scenario s = fromArgs({"--obstacle.center", "0.5,-0.1,0.8"});
-  EXPECT_EQ(s.obstacle_center_m, lwr::Vec3(0.5, -0.1, 0.8));
+  EXPECT_EQ(s.obstacle.center, lwr::Vec3(0.5, -0.1, 0.8));
   const lwr::Scenario q = fromArgs({"--trajectory.q_initial=-0.1,0.5,0,-1.4,0,1.1,0.2"});
-  EXPECT_EQ(q.q_initial_rad[0], -0.1);
-  EXPECT_EQ(q.q_initial_rad[6], 0.2);
+  EXPECT_EQ(q.trajectory.q_initial[0], -0.1);
+  EXPECT_EQ(q.trajectory.q_initial[6], 0.2);
   // A leading '-' after a space is a value, not an option.
-  EXPECT_EQ(fromArgs({"--trajectory.q_initial", "-0.1,0.5,0,-1.4,0,1.1,0.2"}).q_initial_rad, q.q_initial_rad);
-  EXPECT_EQ(fromArgs({"--obstacle.center", " 0.5, -0.1, 0.8"}).obstacle_center_m, s.obstacle_center_m);
+  EXPECT_EQ(fromArgs({"--trajectory.q_initial", "-0.1,0.5,0,-1.4,0,1.1,0.2"}).trajectory.q_initial, q.trajectory.q_initial);
+  EXPECT_EQ(fromArgs({"--obstacle.center", " 0.5, -0.1, 0.8"}).obstacle.center, s.obstacle.center);
 }
 
 TEST(Options, ABroadcastVectorTakesOneValueForAll) {
-  EXPECT_EQ(fromArgs({"--control.K_V0", "12"}).K_V0_Nms_per_rad, lwr::Vec7::Constant(12.0));
+  EXPECT_EQ(fromArgs({"--control.K_V0", "12"}).control.K_V0, lwr::Vec7::Constant(12.0));
   const lwr::Scenario s = fromArgs({"--control.K_V0", "1,2,3,4,5,6,7"});
-  EXPECT_EQ(s.K_V0_Nms_per_rad[3], 4.0);
+  EXPECT_EQ(s.control.K_V0[3], 4.0);
 }
 
 TEST(Options, CommandLineSetsABool) {
-  EXPECT_FALSE(fromArgs({"--obstacle.enabled", "false"}).obstacle_enabled);
-  EXPECT_FALSE(fromArgs({"--control.saturation=0"}).saturation);
-  EXPECT_TRUE(fromArgs({"--control.saturation", "Yes"}).saturation);
+  EXPECT_FALSE(fromArgs({"--obstacle.enabled", "false"}).obstacle.enabled);
+  EXPECT_FALSE(fromArgs({"--control.saturation=0"}).control.saturation);
+  EXPECT_TRUE(fromArgs({"--control.saturation", "Yes"}).control.saturation);
 }
 
 TEST(Options, CommandLineSetsAStringChoice) {
-  EXPECT_EQ(fromArgs({"--integrator", "cpodes"}).integrator, "cpodes");
-  EXPECT_EQ(fromArgs({"--plant.rotor_model", "constrained"}).rotor_model, "constrained");
+  EXPECT_EQ(fromArgs({"--integrator", "cpodes"}).integrator.kind, "cpodes");
+  EXPECT_EQ(fromArgs({"--plant.rotor_model", "constrained"}).plant.rotor_model, "constrained");
   EXPECT_EQ(fromArgs({"--name", "stiff_obstacle"}).name, "stiff_obstacle");
 }
 
 TEST(Options, DirectionIsNormalised) {
   const lwr::Scenario s = fromArgs({"--trajectory.direction", "3,4,0"});
-  EXPECT_NEAR(s.line_direction.x(), 0.6, 1e-15);
-  EXPECT_NEAR(s.line_direction.y(), 0.8, 1e-15);
+  EXPECT_NEAR(s.trajectory.direction.x(), 0.6, 1e-15);
+  EXPECT_NEAR(s.trajectory.direction.y(), 0.8, 1e-15);
 }
 
 TEST(Options, AnIntOptionParsesIntegersOnly) {
@@ -231,12 +228,12 @@ TEST(Options, ScenarioFileSetsValues) {
       "K_V0 = 5\n");
   const lwr::Scenario s = lwr::loadScenarioFile(ini.path());
   EXPECT_EQ(s.name, "soft");
-  EXPECT_EQ(s.integrator, "rk3");
-  EXPECT_EQ(s.obstacle_stiffness_N_per_mn, 2.5e3);
-  EXPECT_EQ(s.obstacle_center_m, lwr::Vec3(0.4, 0.1, 0.7));
-  EXPECT_TRUE(s.obstacle_enabled);
-  EXPECT_EQ(s.K_V0_Nms_per_rad, lwr::Vec7::Constant(5.0));
-  EXPECT_EQ(s.obstacle_radius_m, lwr::Scenario{}.obstacle_radius_m);  // untouched
+  EXPECT_EQ(s.integrator.kind, "rk3");
+  EXPECT_EQ(s.obstacle.stiffness, 2.5e3);
+  EXPECT_EQ(s.obstacle.center, lwr::Vec3(0.4, 0.1, 0.7));
+  EXPECT_TRUE(s.obstacle.enabled);
+  EXPECT_EQ(s.control.K_V0, lwr::Vec7::Constant(5.0));
+  EXPECT_EQ(s.obstacle.radius, lwr::Scenario{}.obstacle.radius);  // untouched
 }
 
 TEST(Options, CommandLineWinsOverConfigWhichWinsOverScenarioFile) {
@@ -251,10 +248,10 @@ TEST(Options, CommandLineWinsOverConfigWhichWinsOverScenarioFile) {
   lwr::Scenario s = base;
   lwr::applyOptions(vm, s);
 
-  EXPECT_EQ(s.obstacle_stiffness_N_per_mn, 3000.0);  // command line
-  EXPECT_EQ(s.obstacle_radius_m, 0.06);              // config
-  EXPECT_EQ(s.obstacle_damping_s_per_m, 0.2);        // scenario file
-  EXPECT_EQ(s.obstacle_exponent, 1.0);               // default
+  EXPECT_EQ(s.obstacle.stiffness, 3000.0);  // command line
+  EXPECT_EQ(s.obstacle.radius, 0.06);              // config
+  EXPECT_EQ(s.obstacle.damping, 0.2);        // scenario file
+  EXPECT_EQ(s.obstacle.exponent, 1.0);               // default
 }
 
 TEST(Options, ConfigFileMayHoldTheAppsOwnOptions) {
@@ -342,7 +339,7 @@ TEST(OptionErrors, CrossFieldRules) {
                     {"integrator", "cvode", "plant.rotor_model", "implicit"});
   EXPECT_EQ(argsError({"--integrator", "cvode-adams"}), "");
   lwr::Scenario s;
-  s.rest_after_s = -1.0;  // set in code: still checked
+  s.trajectory.rest_after = -1.0;  // set in code: still checked
   expectContainsAll(errorOf([&] { lwr::validateScenario(s); }), {"trajectory.rest_after", "-1", ">= 0"});
 }
 

@@ -28,9 +28,7 @@ inline double peakForce(const RunResult& r) {
 inline double bisectContactTime(const Scenario& sc, const RunResult& run, std::size_t k, int j) {
   const LwrParameters& p = test::defaultParams();
   SimbodyPlant plant(p);
-  const SphereObstacle sphere{sc.obstacle_center_m, sc.obstacle_radius_m, sc.obstacle_stiffness_N_per_mn,
-                              sc.obstacle_exponent, sc.obstacle_damping_s_per_m};
-  ObstacleContact contact(plant, p, sphere);
+  ObstacleContact contact(plant, p, sc.obstacle);
   plant.addBodyForceSource(&contact);
   const SimTK::State s0 = plant.initialize();
   auto gapAt = [&](double dt) {

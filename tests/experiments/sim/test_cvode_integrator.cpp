@@ -105,9 +105,9 @@ TEST(CvodeSolver, AFailingRightHandSideThrowsWithTheFlagName) {
 
 Scenario sceneWith(const std::string& integrator, double accuracy) {
   Scenario sc;  // the default scene: the paper's test 1 path and sphere
-  sc.strategy = "none";
-  sc.integrator = integrator;
-  sc.accuracy = accuracy;
+  sc.strategy.kind = "none";
+  sc.integrator.kind = integrator;
+  sc.integrator.accuracy = accuracy;
   return sc;
 }
 
@@ -220,7 +220,7 @@ TEST_F(CvodeScene, SimbodysCPodesStillWorksInTheSameBinary) {
 // and loss alternate, starting with an onset.
 TEST(CvodeStiffContact, ChatterGivesAlternatingEventsAndNoFailure) {
   Scenario sc = sceneWith("cvode", 1e-5);
-  sc.obstacle_stiffness_N_per_mn = 1e9;
+  sc.obstacle.stiffness = 1e9;
   const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
   ASSERT_EQ(r.status, "ok");
   const std::vector<RunEvent> events = contactEvents(r);

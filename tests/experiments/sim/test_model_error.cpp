@@ -17,15 +17,15 @@ namespace {
 
 Scenario freeMotion() {
   Scenario sc;
-  sc.obstacle_enabled = false;
-  sc.strategy = "none";
+  sc.obstacle.enabled = false;
+  sc.strategy.kind = "none";
   return sc;
 }
 
 TEST(ModelError, ControllerModelEqualToThePlantsIsBitIdentical) {
   const RunResult a = runScenario(freeMotion());
   Scenario sc = freeMotion();
-  sc.controller_model_file = defaultModelFile();
+  sc.model.controller_file = defaultModelFile();
   const RunResult b = runScenario(sc);
   ASSERT_EQ(a.numTicks(), b.numTicks());
   for (std::size_t k = 0; k < a.numTicks(); ++k) {
@@ -37,7 +37,7 @@ TEST(ModelError, ControllerModelEqualToThePlantsIsBitIdentical) {
 
 TEST(ModelError, TenPercentMassErrorGivesTheMismatchResidual) {
   Scenario sc = freeMotion();
-  sc.controller_mass_scale = 1.1;
+  sc.model.controller_mass_scale = 1.1;
   const RunResult run = runScenario(sc);
   ASSERT_EQ(run.status, "ok");
   // ΔM q̈ + ΔC q̇ + Δg = 0.1 (M_link q̈ + C q̇ + g): the link-only inverse dynamics.
@@ -59,7 +59,7 @@ TEST(ModelError, TenPercentMassErrorGivesTheMismatchResidual) {
   for (std::size_t k = 1; k + 1 < run.numTicks(); ++k) {
     const Vec7 mean = 0.5 * (mismatch[k - 1] + mismatch[k]);
     for (int j = 0; j < kNumJoints; ++j) {
-      const double a = std::exp(-sc.K_I_per_s[j] * dt);
+      const double a = std::exp(-sc.observer.K_I[j] * dt);
       filtered[j] = a * filtered[j] + (1 - a) * mean[j];
     }
     // The gravity mismatch is there from t = 0, where the observer starts at r = 0.
@@ -76,7 +76,7 @@ TEST(ModelError, TenPercentMassErrorGivesTheMismatchResidual) {
 
 TEST(ModelError, InconsistentGazSetForTheControllerOnly) {
   Scenario sc = freeMotion();
-  sc.controller_dynamics_set = "gaz2016_verbatim";
+  sc.model.controller_dynamics = "gaz2016_verbatim";
   const RunResult run = runScenario(sc);
   EXPECT_EQ(run.status, "ok");
   EXPECT_GT(metricValue(run.metrics, "max_abs_residual_Nm"), 1e-3);
@@ -91,25 +91,25 @@ TEST(ModelError, InconsistentGazSetForTheControllerOnly) {
 // friction, the residual returns to (nearly) zero.
 TEST(ModelError, FrictionSeenByTheObserverAndCompensated) {
   Scenario sc = freeMotion();
-  sc.friction_viscous_Nms_per_rad.setConstant(2.0);
-  sc.friction_coulomb_Nm.setConstant(1.0);
-  sc.friction_smoothing_rad_per_s = 0.1;
+  sc.friction.viscous.setConstant(2.0);
+  sc.friction.coulomb.setConstant(1.0);
+  sc.friction.smoothing = 0.1;
   const RunResult bare = runScenario(sc);
   ASSERT_EQ(bare.status, "ok");
-  const JointFriction f{sc.friction_viscous_Nms_per_rad, sc.friction_coulomb_Nm, sc.friction_smoothing_rad_per_s};
+  const FrictionConfig& f = sc.friction;
   const double dt = sc.controlPeriod();
   Vec7 filtered = Vec7::Zero();
   double worst = 0.0, peak = 0.0;
   for (std::size_t k = 1; k < bare.numTicks(); ++k) {
-    const Vec7 mean = -0.5 * (f.torque(bare.qd[k - 1]) + f.torque(bare.qd[k]));
+    const Vec7 mean = -0.5 * (frictionTorque(f, bare.qd[k - 1]) + frictionTorque(f, bare.qd[k]));
     for (int j = 0; j < kNumJoints; ++j) {
-      const double a = std::exp(-sc.K_I_per_s[j] * dt);
+      const double a = std::exp(-sc.observer.K_I[j] * dt);
       filtered[j] = a * filtered[j] + (1 - a) * mean[j];
     }
     worst = std::max(worst, (bare.r[k] - filtered).cwiseAbs().maxCoeff());
     peak = std::max(peak, filtered.cwiseAbs().maxCoeff());
   }
-  sc.observer_friction_scale = 1.0;
+  sc.observer.friction_scale = 1.0;
   const RunResult compensated = runScenario(sc);
   double comp = 0.0;
   for (const Vec7& r : compensated.r) comp = std::max(comp, r.cwiseAbs().maxCoeff());

@@ -19,8 +19,8 @@ namespace {
 
 Scenario freeScenario() {
   Scenario sc;
-  sc.obstacle_enabled = false;
-  sc.strategy = "none";
+  sc.obstacle.enabled = false;
+  sc.strategy.kind = "none";
   return sc;
 }
 
@@ -40,13 +40,13 @@ TEST(Observer, FreeMotionResidualTrapezoid) {
   ASSERT_EQ(r.status, "ok");
   Vec7 worst = Vec7::Zero();
   for (const Vec7& rk : r.r) worst = worst.cwiseMax(rk.cwiseAbs());
-  std::printf("free motion, trapezoid: max |r_j| / r_low,j = %.2e\n", worst.cwiseQuotient(sc.r_low_Nm).maxCoeff());
-  for (int j = 0; j < kNumJoints; ++j) EXPECT_LT(worst[j], 0.01 * sc.r_low_Nm[j]) << "joint " << j + 1;
+  std::printf("free motion, trapezoid: max |r_j| / r_low,j = %.2e\n", worst.cwiseQuotient(sc.monitor.r_low).maxCoeff());
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_LT(worst[j], 0.01 * sc.monitor.r_low[j]) << "joint " << j + 1;
 }
 
 TEST(Observer, FreeMotionResidualRectangleWithinItsBias) {
   Scenario sc = freeScenario();
-  sc.observer_quadrature = "rectangle";
+  sc.observer.quadrature = "rectangle";
   const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
   ASSERT_EQ(r.status, "ok");
   const std::vector<Vec7> beta = betaOf(r);
@@ -67,15 +67,15 @@ class ObserverStep : public ::testing::TestWithParam<StepCase> {};
 
 TEST_P(ObserverStep, FirstOrderResponseToAConstantJointTorque) {
   Scenario sc = freeScenario();
-  sc.observer_filter = GetParam().filter;
-  sc.K_I_per_s << 60, 80, 100, 120, 140, 160, 180;
-  sc.rest_before_s = 0.4;
-  sc.disturbance_torque_Nm << 0, 5.0, 0, -3.0, 0, 0, 0;  // joints 2 and 4
-  sc.disturbance_start_s = 0.05;                           // a tick
+  sc.observer.filter = GetParam().filter;
+  sc.observer.K_I << 60, 80, 100, 120, 140, 160, 180;
+  sc.trajectory.rest_before = 0.4;
+  sc.disturbance.torque << 0, 5.0, 0, -3.0, 0, 0, 0;  // joints 2 and 4
+  sc.disturbance.start = 0.05;                           // a tick
   const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
   ASSERT_EQ(r.status, "ok");
   const double dt = sc.controlPeriod();
-  const Vec7 d = sc.disturbance_torque_Nm;
+  const Vec7 d = sc.disturbance.torque;
 
   // (i) The recorded r is the implemented discrete form applied to τ̂_k
   // recomputed here from the recorded q, q̇ and applied τ.
@@ -89,8 +89,8 @@ TEST_P(ObserverStep, FirstOrderResponseToAConstantJointTorque) {
     const Vec7 p_prev = crba(model, data, r.q[k - 1]) * r.qd[k - 1];
     const Vec7 tau_hat = (p - p_prev - dt * r.tau[k - 1] - 0.5 * dt * (beta[k - 1] + beta[k])) / dt;
     for (int j = 0; j < kNumJoints; ++j) {
-      const double a = sc.K_I_per_s[j] * dt;
-      const std::string f = sc.observer_filter;
+      const double a = sc.observer.K_I[j] * dt;
+      const std::string f = sc.observer.filter;
       r_re[j] = f == "explicit"   ? r_re[j] + a * (tau_hat[j] - r_re[j])
                 : f == "implicit" ? (r_re[j] + a * tau_hat[j]) / (1 + a)
                                   : std::exp(-a) * r_re[j] + (1 - std::exp(-a)) * tau_hat[j];
@@ -102,14 +102,14 @@ TEST_P(ObserverStep, FirstOrderResponseToAConstantJointTorque) {
 
   // (ii) The continuous response d (1 − e^{−K_I (t − t0)}) of eq. (8).
   double worst = 0.0;
-  for (std::size_t k = 0; k < r.numTicks() && r.t[k] < sc.rest_before_s; ++k) {
+  for (std::size_t k = 0; k < r.numTicks() && r.t[k] < sc.trajectory.rest_before; ++k) {
     for (int j = 0; j < kNumJoints; ++j) {
-      const double s = r.t[k] - sc.disturbance_start_s;
-      const double expected = s > 0 ? d[j] * (1 - std::exp(-sc.K_I_per_s[j] * s)) : 0.0;
+      const double s = r.t[k] - sc.disturbance.start;
+      const double expected = s > 0 ? d[j] * (1 - std::exp(-sc.observer.K_I[j] * s)) : 0.0;
       worst = std::max(worst, std::abs(r.r[k][j] - expected));
     }
   }
-  std::printf("%s: largest deviation from the continuous step response %.3e of |d|max\n", sc.observer_filter.c_str(),
+  std::printf("%s: largest deviation from the continuous step response %.3e of |d|max\n", sc.observer.filter.c_str(),
               worst / d.cwiseAbs().maxCoeff());
   EXPECT_LE(worst, GetParam().continuous_tolerance * d.cwiseAbs().maxCoeff());
 }
@@ -123,10 +123,10 @@ INSTANTIATE_TEST_SUITE_P(Forms, ObserverStep,
 // the arm moves; r is the exact first-order filter of it (eq. 8).
 TEST(Observer, TracksTheTorqueOfAConstantForceOnLink4) {
   Scenario sc = freeScenario();
-  sc.disturbance_link = 4;
-  sc.disturbance_force_N = Vec3(0.0, 15.0, -10.0);
-  sc.disturbance_point_m = Vec3(0.0, 0.0, 0.1);  // on the forearm's axis, 0.1 m from the elbow
-  sc.disturbance_start_s = 0.2;
+  sc.disturbance.link = 4;
+  sc.disturbance.force = Vec3(0.0, 15.0, -10.0);
+  sc.disturbance.point = Vec3(0.0, 0.0, 0.1);  // on the forearm's axis, 0.1 m from the elbow
+  sc.disturbance.start = 0.2;
   const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
   ASSERT_EQ(r.status, "ok");
   const Model model = buildModel(test::defaultParams());
@@ -135,9 +135,9 @@ TEST(Observer, TracksTheTorqueOfAConstantForceOnLink4) {
   for (std::size_t k = 0; k < r.numTicks(); ++k) {
     forwardKinematics(model, data, r.q[k]);
     const Pose link4 = linkPose(model, data, 3);
-    tauK.push_back(r.t[k] >= sc.disturbance_start_s
-                       ? Vec7(linkPointJacobian(data, 3, link4.p + link4.R * sc.disturbance_point_m).transpose() *
-                              sc.disturbance_force_N)
+    tauK.push_back(r.t[k] >= sc.disturbance.start
+                       ? Vec7(linkPointJacobian(data, 3, link4.p + link4.R * sc.disturbance.point).transpose() *
+                              sc.disturbance.force)
                        : Vec7::Zero());
   }
   const double dt = sc.controlPeriod();
@@ -145,9 +145,9 @@ TEST(Observer, TracksTheTorqueOfAConstantForceOnLink4) {
   double worst = 0.0;
   for (std::size_t k = 1; k < r.numTicks(); ++k) {
     // τ_K over [t_{k−1}, t_k) by the trapezoid; the force starts at a tick.
-    const Vec7 mean = r.t[k - 1] >= sc.disturbance_start_s ? Vec7(0.5 * (tauK[k - 1] + tauK[k])) : Vec7::Zero();
+    const Vec7 mean = r.t[k - 1] >= sc.disturbance.start ? Vec7(0.5 * (tauK[k - 1] + tauK[k])) : Vec7::Zero();
     for (int j = 0; j < kNumJoints; ++j) {
-      const double decay = std::exp(-sc.K_I_per_s[j] * dt);
+      const double decay = std::exp(-sc.observer.K_I[j] * dt);
       filtered[j] = decay * filtered[j] + (1 - decay) * mean[j];
     }
     worst = std::max(worst, (r.r[k] - filtered).cwiseAbs().maxCoeff());
@@ -163,11 +163,11 @@ TEST(Observer, TracksTheTorqueOfAConstantForceOnLink4) {
 // the change of the task error is O(Δt). With I − J#J it is not.
 double excitationEffect(double rate_Hz, const char* projector) {
   Scenario sc = freeScenario();
-  sc.saturation = false;
-  sc.control_rate_Hz = rate_Hz;
-  sc.null_projector = projector;
+  sc.control.saturation = false;
+  sc.control.rate = rate_Hz;
+  sc.strategy.null_projector = projector;
   const RunResult quiet = simulateRun(sc, test::defaultParams(), test::defaultParams());
-  sc.excitation_amplitude_Nm = 20.0;
+  sc.strategy.excitation = 20.0;
   const RunResult excited = simulateRun(sc, test::defaultParams(), test::defaultParams());
   EXPECT_EQ(excited.status, "ok");
   double worst = 0.0;
@@ -195,18 +195,18 @@ TEST(Observer, NullSpaceExcitationLeavesTheTaskAlone) {
 TEST(Observer, DetectionDelayOfAStep) {
   for (double A : {1.5, 3.0, 10.0}) {
     Scenario sc = freeScenario();
-    sc.disturbance_torque_Nm.setZero();
-    sc.disturbance_torque_Nm[3] = A;
-    sc.disturbance_start_s = 0.05;
-    sc.rest_before_s = 0.2;
+    sc.disturbance.torque.setZero();
+    sc.disturbance.torque[3] = A;
+    sc.disturbance.start = 0.05;
+    sc.trajectory.rest_before = 0.2;
     const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
     ASSERT_EQ(r.status, "ok");
-    const double eps = sc.r_low_Nm[3], K = sc.K_I_per_s[3];
+    const double eps = sc.monitor.r_low[3], K = sc.observer.K_I[3];
     const double predicted = -std::log(1 - eps / A) / K;
     std::size_t k = 0;
     while (k < r.numTicks() && std::abs(r.r[k][3]) <= eps) ++k;
     ASSERT_LT(k, r.numTicks());
-    const double delay = r.t[k] - sc.disturbance_start_s;
+    const double delay = r.t[k] - sc.disturbance.start;
     std::printf("step %.1f N*m: detected after %.4f s, predicted %.4f s\n", A, delay, predicted);
     EXPECT_GE(delay, predicted - 1e-9);
     EXPECT_LE(delay, predicted + sc.controlPeriod() + 1e-9);
@@ -215,8 +215,8 @@ TEST(Observer, DetectionDelayOfAStep) {
 
 TEST(Observer, RejectsUnstableExplicitGain) {
   Scenario sc = freeScenario();
-  sc.observer_filter = "explicit";
-  sc.K_I_per_s.setConstant(2500.0);  // K_I Δt = 2.5
+  sc.observer.filter = "explicit";
+  sc.observer.K_I.setConstant(2500.0);  // K_I Δt = 2.5
   EXPECT_THROW(simulateRun(sc, test::defaultParams(), test::defaultParams()), std::invalid_argument);
 }
 

@@ -95,7 +95,7 @@ TEST_F(PaperTests, ResidualTracksTheContactTorque) {
     for (std::size_t k = 1; k < r.numTicks(); ++k) {
       const Vec7 mean = 0.5 * (r.tau_ext[k - 1] + r.tau_ext[k]);
       for (int j = 0; j < kNumJoints; ++j) {
-        const double a = std::exp(-sc.K_I_per_s[j] * dt);
+        const double a = std::exp(-sc.observer.K_I[j] * dt);
         filt[j] = a * filt[j] + (1 - a) * mean[j];
       }
       worst = std::max(worst, (r.r[k] - filt).cwiseAbs().maxCoeff());

@@ -42,9 +42,9 @@ TEST(Sensors, VelocityFilterRampResponse) {
 
 Scenario quick() {
   Scenario sc;
-  sc.motion_time_s = 0.4;
-  sc.line_length_m = 0.3;
-  sc.rest_after_s = 0.05;
+  sc.trajectory.duration = 0.4;
+  sc.trajectory.length = 0.3;
+  sc.trajectory.rest_after = 0.05;
   return sc;
 }
 
@@ -58,20 +58,20 @@ bool sameRun(const RunResult& a, const RunResult& b) {
 TEST(Sensors, SeededNoise) {
   const RunResult ideal = runScenario(quick());
   Scenario seeded = quick();
-  seeded.sensors_seed = 42;  // no noise: the seed changes nothing
+  seeded.sensors.seed = 42;  // no noise: the seed changes nothing
   EXPECT_TRUE(sameRun(ideal, runScenario(seeded)));
   EXPECT_TRUE(ideal.q_meas.empty());
 
   Scenario noisy = quick();
-  noisy.sensors_q_noise_rad = 1e-5;
-  noisy.sensors_tau_noise_Nm = 0.05;
-  noisy.sensors_velocity_filter_Hz = 100.0;
-  noisy.sensors_encoder_bits = 20;
+  noisy.sensors.q_noise = 1e-5;
+  noisy.sensors.tau_noise = 0.05;
+  noisy.sensors.velocity_filter = 100.0;
+  noisy.sensors.encoder_bits = 20;
   const RunResult a = runScenario(noisy), b = runScenario(noisy);
   ASSERT_EQ(a.status, "ok");
   EXPECT_TRUE(sameRun(a, b));
   EXPECT_FALSE(sameRun(a, ideal));
-  noisy.sensors_seed = 2;
+  noisy.sensors.seed = 2;
   EXPECT_FALSE(sameRun(a, runScenario(noisy)));
   // Measured q is recorded and lies on the encoder grid.
   ASSERT_EQ(a.q_meas.size(), a.numTicks());
@@ -88,12 +88,12 @@ TEST(Sensors, SeededNoise) {
 // (and the scale really reaches the monitor: a large scale delays detection).
 TEST(Sensors, ThresholdScaleEqualsScaledThresholds) {
   Scenario scaled = quick();
-  scaled.strategy = "nullspace";  // detection changes the commanded torque
-  scaled.sensors_tau_noise_Nm = 0.3;
-  scaled.r_low_scale = 0.25;
+  scaled.strategy.kind = "nullspace";  // detection changes the commanded torque
+  scaled.sensors.tau_noise = 0.3;
+  scaled.monitor.r_low_scale = 0.25;
   Scenario explicit_low = scaled;
-  explicit_low.r_low_scale = 1.0;
-  explicit_low.r_low_Nm = 0.25 * scaled.r_low_Nm;
+  explicit_low.monitor.r_low_scale = 1.0;
+  explicit_low.monitor.r_low = 0.25 * scaled.monitor.r_low;
   const RunResult a = runScenario(scaled), b = runScenario(explicit_low);
   ASSERT_EQ(a.status, "ok");
   EXPECT_TRUE(sameRun(a, b));
@@ -104,7 +104,7 @@ TEST(Sensors, ThresholdScaleEqualsScaledThresholds) {
   };
   EXPECT_EQ(metric(a, "false_alarm_count"), metric(b, "false_alarm_count"));
   Scenario unscaled = scaled;
-  unscaled.r_low_scale = 1.0;
+  unscaled.monitor.r_low_scale = 1.0;
   EXPECT_FALSE(sameRun(a, runScenario(unscaled)));
 }
 

@@ -27,8 +27,8 @@ Vec7 testStart() {
 
 Scenario baseScenario() {
   Scenario sc;
-  sc.q_initial_rad = testStart();
-  sc.obstacle_center_m = Vec3(0.35, -0.09, 0.60);
+  sc.trajectory.q_initial = testStart();
+  sc.obstacle.center = Vec3(0.35, -0.09, 0.60);
   return sc;
 }
 
@@ -42,20 +42,20 @@ double closedLoopError(double Kp, double Kd, double t) {
 // reference rests, relative to |e(0)|.
 double decayDeviation(double rate_Hz) {
   Scenario sc = baseScenario();
-  sc.obstacle_enabled = false;
-  sc.rest_before_s = 0.6;
-  sc.control_rate_Hz = rate_Hz;
-  sc.start_offset_m = Vec3(0.01, -0.008, 0.005);
+  sc.obstacle.enabled = false;
+  sc.trajectory.rest_before = 0.6;
+  sc.control.rate = rate_Hz;
+  sc.trajectory.start_offset = Vec3(0.01, -0.008, 0.005);
   const LwrParameters& p = test::defaultParams();
   const RunResult r = simulateRun(sc, p, p);
   EXPECT_EQ(r.status, "ok");
   double worst = 0.0;
-  for (std::size_t k = 0; k < r.numTicks() && r.t[k] <= sc.rest_before_s; ++k) {
-    const Vec3 predicted = sc.start_offset_m * closedLoopError(sc.Kp_per_s2, sc.Kd_per_s, r.t[k]);
+  for (std::size_t k = 0; k < r.numTicks() && r.t[k] <= sc.trajectory.rest_before; ++k) {
+    const Vec3 predicted = sc.trajectory.start_offset * closedLoopError(sc.control.Kp, sc.control.Kd, r.t[k]);
     worst = std::max(worst, (r.e_pos[k] - predicted).norm());
     worst = std::max(worst, r.e_ori[k].norm());  // stays zero
   }
-  return worst / sc.start_offset_m.norm();
+  return worst / sc.trajectory.start_offset.norm();
 }
 
 TEST(Simulator, TaskErrorDecaysAsEq22Predicts) {
@@ -68,7 +68,7 @@ TEST(Simulator, TaskErrorDecaysAsEq22Predicts) {
 
 TEST(Simulator, TracksTheLineWithoutObstacle) {
   Scenario sc = baseScenario();
-  sc.obstacle_enabled = false;
+  sc.obstacle.enabled = false;
   const LwrParameters& p = test::defaultParams();
   const RunResult r = simulateRun(sc, p, p);
   ASSERT_EQ(r.status, "ok");
@@ -78,7 +78,7 @@ TEST(Simulator, TracksTheLineWithoutObstacle) {
   for (const Vec3& e : r.e_pos) worst = std::max(worst, e.norm());
   EXPECT_LT(worst, 1e-3);  // the ZOH discretisation only
   // The reference ends L along the direction.
-  EXPECT_NEAR((r.x_d.back().head<3>() - r.x_d.front().head<3>()).norm(), sc.line_length_m, 1e-12);
+  EXPECT_NEAR((r.x_d.back().head<3>() - r.x_d.front().head<3>()).norm(), sc.trajectory.length, 1e-12);
 }
 
 class SceneWithContact : public ::testing::Test {
@@ -127,7 +127,7 @@ TEST_F(SceneWithContact, ContactTorqueEqualsJacobianTransposeForce) {
 // tighter accuracy to 1 % of the peak, at every tick.
 TEST_F(SceneWithContact, ContactForcesConvergedAtDefaultAccuracy) {
   Scenario tight = *scenario;
-  tight.accuracy = scenario->accuracy / 10;
+  tight.integrator.accuracy = scenario->integrator.accuracy / 10;
   const RunResult ref = simulateRun(tight, test::defaultParams(), test::defaultParams());
   ASSERT_EQ(ref.numTicks(), run->numTicks());
   const double peak = peakForce(ref);
@@ -144,16 +144,16 @@ TEST_F(SceneWithContact, EveryIntegratorAgreesOnThePeakForce) {
   const double peak = peakForce(*run);
   for (const char* method : {"rk3", "verlet", "cpodes", "cvode", "cvode-adams"}) {
     Scenario sc = *scenario;
-    sc.integrator = method;
+    sc.integrator.kind = method;
     // CVODE's error per tolerance is larger here (restarted at order 1 every
     // tick; see the integrator study in the README): 1e-5 gives 2.5 %.
-    if (sc.integrator.rfind("cvode", 0) == 0) sc.accuracy = 1e-7;
+    if (sc.integrator.kind.rfind("cvode", 0) == 0) sc.integrator.accuracy = 1e-7;
     const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
     ASSERT_EQ(r.status, "ok") << method;
     EXPECT_NEAR(peakForce(r), peak, 0.02 * peak) << method;
   }
   Scenario sc = *scenario;
-  sc.integrator = "euler";
+  sc.integrator.kind = "euler";
   EXPECT_THROW(simulateRun(sc, test::defaultParams(), test::defaultParams()), std::invalid_argument);
 }
 
@@ -176,7 +176,7 @@ double energyDrift(bool with_sphere, double* max_penetration) {
   const LwrParameters& p = test::defaultParams();
   Vec7 q0;
   q0 << 0.2, -0.5, 0.1, 1.2, -0.3, -0.6, 0.4;
-  SphereObstacle sphere;
+  ObstacleConfig sphere;
   {  // Link 4's capsule middle 0.25 s into a free fall, and where it is heading.
     SimbodyPlant free(p);
     SimTK::State s = free.initialize();
@@ -191,7 +191,7 @@ double energyDrift(bool with_sphere, double* max_penetration) {
     const SimTK::Vec3 pm = free.link(3).findStationLocationInGround(st, mid);
     const SimTK::Vec3 vm = free.link(3).findStationVelocityInGround(st, mid);
     const Vec3 pos(pm[0], pm[1], pm[2]), vel(vm[0], vm[1], vm[2]);
-    sphere.center_m = pos + vel.normalized() * (sphere.radius_m + 0.07 - 0.004);
+    sphere.center = pos + vel.normalized() * (sphere.radius + 0.07 - 0.004);
   }
   SimbodyPlant plant(p);
   ObstacleContact contact(plant, p, sphere);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "experiments/scenario/scenario.h"
 #include "experiments/sim/trajectory.h"
 
 namespace lwr {
@@ -325,14 +326,14 @@ TEST(LineTrajectory, RejectsInvalidArguments) {
 TEST(LineTrajectory, FromScenarioDefaults) {
   const Scenario sc;
   const Vec3 start(0.5, -0.4, 0.8);
-  const LineTrajectory line = makeLineTrajectory(sc, start);
-  EXPECT_EQ(line.profile().length(), sc.line_length_m);
-  EXPECT_EQ(line.profile().duration(), sc.motion_time_s);
-  EXPECT_EQ(line.profile().rampFraction(), sc.ramp_fraction);
-  EXPECT_EQ(line.profile().cruiseFraction(), sc.cruise_fraction);
-  EXPECT_DOUBLE_EQ(line.motionStart(), sc.rest_before_s);
-  EXPECT_NEAR(line.motionEnd() + sc.rest_after_s, sc.duration(), 1e-15);
-  EXPECT_LE((line.at(sc.duration()).p_m - (start + sc.line_length_m * sc.line_direction)).norm(), 1e-15);
+  const LineTrajectory line = makeLineTrajectory(sc.trajectory, start);
+  EXPECT_EQ(line.profile().length(), sc.trajectory.length);
+  EXPECT_EQ(line.profile().duration(), sc.trajectory.duration);
+  EXPECT_EQ(line.profile().rampFraction(), sc.trajectory.ramp_fraction);
+  EXPECT_EQ(line.profile().cruiseFraction(), sc.trajectory.cruise_fraction);
+  EXPECT_DOUBLE_EQ(line.motionStart(), sc.trajectory.rest_before);
+  EXPECT_NEAR(line.motionEnd() + sc.trajectory.rest_after, sc.totalDuration(), 1e-15);
+  EXPECT_LE((line.at(sc.totalDuration()).p_m - (start + sc.trajectory.length * sc.trajectory.direction)).norm(), 1e-15);
 }
 
 }  // namespace
