@@ -407,8 +407,10 @@ def main(argv):
             with open(target, encoding="utf-8") as f:
                 old = f.read()
         if old != text:  # unchanged files keep their time stamp: no needless rebuilds
-            with open(target, "w", encoding="utf-8") as f:
+            temporary = f"{target}.{os.getpid()}.tmp"
+            with open(temporary, "w", encoding="utf-8") as f:
                 f.write(text)
+            os.replace(temporary, target)  # a compiler never reads a half-written header
     return 0
 
 

@@ -99,7 +99,7 @@ TEST(OptionTable, HasTheContractNames) {
 
 TEST(OptionTable, EveryRowsDefaultParsesAndEqualsTheStructDefault) {
   // Applying a row's documented default to a default Scenario changes nothing
-  // exactly when the docs and scenario.h agree.
+  // exactly when the docs and the generated section defaults agree.
   const lwr::Scenario defaults;
   for (const lwr::OptionSpec& spec : lwr::optionTable()) {
     lwr::Scenario s;
@@ -108,7 +108,7 @@ TEST(OptionTable, EveryRowsDefaultParsesAndEqualsTheStructDefault) {
     const auto actual = lwr::scenarioAttributes(s);
     for (std::size_t i = 0; i < actual.size(); ++i)
       EXPECT_TRUE(actual[i].second == expected[i].second)
-          << spec.name << " = " << spec.default_text << " in docs/options.md differs from scenario.h";
+          << spec.name << " = " << spec.default_text << " in docs/options.md differs from the generated struct default";
   }
 }
 
