@@ -50,7 +50,7 @@ TEST(Grid, ProductOrderFirstSlowestLastFastest) {
   for (std::size_t i = 0; i < 12; ++i) {
     const Scenario& s = g.cases[i].scenario;
     EXPECT_EQ(g.cases[i].index, i);
-    EXPECT_EQ(s.strategy, i < 6 ? "relax" : "stop");
+    EXPECT_EQ(s.strategy.kind, i < 6 ? "relax" : "stop");
     EXPECT_EQ(s.obstacle.stiffness, (std::vector<double>{1e4, 2e4, 5e4})[(i / 2) % 3]);
     EXPECT_EQ(s.obstacle.center.x(), i % 2 ? 0.40 : 0.38);
     EXPECT_EQ(s.obstacle.center.y(), -0.05);
