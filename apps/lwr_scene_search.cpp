@@ -56,7 +56,7 @@ SearchGrid searchGrid(bool quick, bool poses) {
 // with the tool down and the elbow swung by the IK seed's joint 3.
 std::vector<lwr::Vec7> startPoses(const lwr::Scenario& base, const lwr::LwrParameters& params,
                                   const lwr::Model& model, bool poses) {
-  std::vector<lwr::Vec7> starts{base.q_initial_rad};
+  std::vector<lwr::Vec7> starts{base.trajectory.q_initial};
   if (!poses) return starts;
   lwr::Mat3 down;
   down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
@@ -78,7 +78,9 @@ std::vector<lwr::Vec7> startPoses(const lwr::Scenario& base, const lwr::LwrParam
 // configuration of `d` (contact/sphere_capsule.h's gap).
 bool overlapsArm(const lwr::Model& model, const lwr::Data& d, const lwr::LwrParameters& params,
                  const lwr::Vec3& center, double radius_m) {
-  const lwr::SphereObstacle sphere{center, radius_m, 1.0, 1.0, 0.0};
+  lwr::ObstacleConfig sphere;  // only the geometry matters here
+  sphere.center = center;
+  sphere.radius = radius_m;
   for (int j = 0; j < lwr::kNumJoints; ++j) {
     const lwr::Pose X = lwr::linkPose(model, d, j);
     const lwr::CollisionCapsule& cap = params.capsules[j];
@@ -93,7 +95,7 @@ bool overlapsArm(const lwr::Model& model, const lwr::Data& d, const lwr::LwrPara
 void addCandidates(const lwr::Scenario& base, const lwr::LwrParameters& params, const lwr::Model& model,
                    const SearchGrid& grid, int pose, std::vector<Candidate>& cands) {
   lwr::Scenario free = base;
-  free.obstacle_enabled = false;
+  free.obstacle.enabled = false;
   free.strategy = "none";
   const lwr::RunResult nominal = lwr::simulateRun(free, params, params);
   if (!nominal.status.ok() || lwr::metricValue(nominal.metrics, "max_position_error_m") > 1e-2) return;
@@ -112,13 +114,13 @@ void addCandidates(const lwr::Scenario& base, const lwr::LwrParameters& params, 
         lwr::forwardKinematics(model, d, nominal.q[0]);
         Candidate c;
         c.pose = pose;
-        c.q0 = base.q_initial_rad;
+        c.q0 = base.trajectory.q_initial;
         c.t_star = t;
         c.s_m = s;
         c.lift_m = lift;
         // Ahead of the link by the two radii (just touching at t*), and up.
-        c.center = p + v.normalized() * (base.obstacle_radius_m + 0.07) + lwr::Vec3(0, 0, lift);
-        if (!overlapsArm(model, d, params, c.center, base.obstacle_radius_m)) cands.push_back(c);
+        c.center = p + v.normalized() * (base.obstacle.radius + 0.07) + lwr::Vec3(0, 0, lift);
+        if (!overlapsArm(model, d, params, c.center, base.obstacle.radius)) cands.push_back(c);
       }
 }
 
@@ -128,8 +130,8 @@ void addCandidates(const lwr::Scenario& base, const lwr::LwrParameters& params, 
 void evaluate(const lwr::Scenario& base, Candidate& c) {
   std::vector<lwr::Scenario> tests = lwr::paperTests(base);
   for (lwr::Scenario& sc : tests) {
-    sc.obstacle_center_m = c.center;
-    sc.q_initial_rad = c.q0;
+    sc.obstacle.center = c.center;
+    sc.trajectory.q_initial = c.q0;
   }
   const lwr::RunResult t1 = lwr::runScenario(tests[0]);
   const lwr::RunResult t2 = lwr::runScenario(tests[1]);
@@ -146,7 +148,7 @@ void evaluate(const lwr::Scenario& base, Candidate& c) {
             (metric(t2, "max_position_error_m") <= 0.6 * c.pos_err1) +
             (metric(t2, "max_orientation_error_rad") >= 3 * metric(t1, "max_orientation_error_rad") &&
              metric(t2, "final_orientation_error_rad") < deg) +
-            (!std::isnan(metric(t3, "abort_time_s")) && metric(t3, "rest_time_s") < tests[2].duration()) +
+            (!std::isnan(metric(t3, "abort_time_s")) && metric(t3, "rest_time_s") < tests[2].totalDuration()) +
             (c.center.z() > t1.x.front()[2] + 0.05 &&
              (c.center.head<2>() - 0.5 * (t1.x_d.front().head<2>() + t1.x_d.back().head<2>())).norm() < 0.25);
   // Which links touch at the first contact tick.
@@ -219,7 +221,7 @@ int main(int argc, char** argv) {
   const std::vector<lwr::Vec7> starts = startPoses(base, params, model, poses);
   std::vector<Candidate> cands;
   for (std::size_t pose = 0; pose < starts.size(); ++pose) {
-    base.q_initial_rad = starts[pose];
+    base.trajectory.q_initial = starts[pose];
     addCandidates(base, params, model, searchGrid(quick, poses), static_cast<int>(pose), cands);
   }
   std::fprintf(stderr, "lwr-scene-search: %zu candidates, 2 runs each\n", cands.size());

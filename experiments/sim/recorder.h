@@ -1,7 +1,7 @@
 #pragma once
 // The recording of one controller tick: row k of every field of the run
 // record (analysis/run_record.h) and the monitor's mode change as a run event.
-// Called by the controller tick (experiments/sim/simulator.cpp) once the
+// Called by the controller tick (experiments/sim/controller_tick.cpp) once the
 // torque of tick k is known.
 #include "analysis/run_result.h"
 #include "model/mode.h"

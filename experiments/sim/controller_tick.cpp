@@ -1,0 +1,70 @@
+// One tick of the digital controller; its row of the run record is written by
+// recordTick (experiments/sim/recorder.h).
+#include <cmath>
+
+#include "experiments/sim/recorder.h"
+#include "experiments/sim/run_context.h"
+#include "model/all_terms.h"
+#include "model/joint_friction.h"
+
+namespace lwr {
+namespace {
+
+constexpr double kRunawaySpeed_rad_per_s = 100.0;  // far above any LWR joint (max 3.6 rad/s)
+
+}  // namespace
+
+SimTK::State initialState(RunContext& c) {
+  SimTK::State s = c.plant.initialize();
+  c.plant.setJointState(s, c.sc.trajectory.q_initial, Vec7::Zero());
+  c.plant.system().realize(s, SimTK::Stage::Position);
+  return s;
+}
+
+void controllerTick(RunContext& c, SimTK::State& s) {
+  const double dt = c.sc.controlPeriod();
+  const long k = std::lround(s.getTime() / dt);
+  if (k <= c.last_tick) return;  // a tick already taken (t = 0 is taken by hand)
+  c.last_tick = k;
+  c.plant.system().realize(s, SimTK::Stage::Velocity);
+  const Vec7 q_true = c.plant.jointQ(s), qd_true = c.plant.jointU(s);
+  if (!q_true.allFinite() || !qd_true.allFinite()) {
+    c.failure = "non-finite joint state at t = " + std::to_string(s.getTime()) + " s";
+    return;
+  }
+  if (qd_true.cwiseAbs().maxCoeff() > kRunawaySpeed_rad_per_s) {
+    c.failure = "runaway joint speed at t = " + std::to_string(s.getTime()) + " s";
+    return;
+  }
+  const double t = k * dt;
+  const CartesianReference ref = c.trajectory.at(t);
+  Controller& ctl = c.controller;
+  // The controller sees only what its sensors measure.
+  Vec7 q = q_true, qd = qd_true;
+  if (!ctl.ideal_sensors) ctl.sensors.measure(q_true, qd_true, q, qd);
+  computeAllTerms(ctl.model, ctl.terms, q, qd);  // one pass for observer, task and strategy
+  ctl.task.updateTask(ctl.terms, qd, {ref.p_m, ref.pd_m_per_s, ref.pdd_m_per_s2});
+  // The observer sees the torque applied over the previous tick (saturated, held), eq. (7).
+  const Vec7 f = isZeroFriction(ctl.friction_model) ? Vec7::Zero() : frictionTorque(ctl.friction_model, qd);
+  const Vec7 tau_seen = ctl.ideal_sensors ? ctl.tau_applied_prev : ctl.sensors.measuredTorque(ctl.tau_applied_prev);
+  const Vec7 r = ctl.observer.update(ctl.terms.M, ctl.terms.CTqd, ctl.terms.g, qd, tau_seen, f);
+  ctl.monitor.update(t, r);
+  const ControlInput in{t, q, qd, r, ctl.monitor, ctl.terms};
+  const Vec7 tau_cmd = ctl.strategy->torque(in);
+  const Vec7 tau = c.sc.control.saturation ? Vec7(tau_cmd.cwiseMax(-c.tau_max).cwiseMin(c.tau_max)) : tau_cmd;
+  ctl.tau_applied_prev = tau;
+
+  ContactSnapshot snap;
+  Vec7 tau_ext = Vec7::Zero();
+  if (c.contact) {
+    snap = c.contact->evaluate(s);
+    tau_ext = c.contact->jointTorques(s, snap);
+  }
+  c.plant.setJointTorques(s, tau);  // after reading the state: invalidates Dynamics only
+
+  recordTick({t, q_true, qd_true, q, qd, !ctl.ideal_sensors, tau, tau_cmd, tau_ext, r, ctl.monitor, ctl.task, snap,
+              ctl.strategy->mode(in)},
+             c.out);
+}
+
+}  // namespace lwr
