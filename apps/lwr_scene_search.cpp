@@ -96,7 +96,7 @@ void addCandidates(const lwr::Scenario& base, const lwr::LwrParameters& params, 
                    const SearchGrid& grid, int pose, std::vector<Candidate>& cands) {
   lwr::Scenario free = base;
   free.obstacle.enabled = false;
-  free.strategy = "none";
+  free.strategy.kind = "none";
   const lwr::RunResult nominal = lwr::simulateRun(free, params, params);
   if (!nominal.status.ok() || lwr::metricValue(nominal.metrics, "max_position_error_m") > 1e-2) return;
   lwr::Data d;

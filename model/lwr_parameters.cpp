@@ -102,26 +102,10 @@ void checkInertial(const Reader& r, const LinkInertial& link, const std::string&
 
 std::string defaultModelFile() { return LWR_DEFAULT_MODEL_FILE; }
 
-LwrParameters parseLwrParameters(const std::string& yaml_text, const std::string& source_name,
-                                 const LoadOptions& options) {
-  const Reader r(source_name);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw ParameterError(source_name + ": not valid YAML: " + e.what());
-  }
-  if (!root.IsMap()) r.fail("(top level)", "expected a mapping with meta, kinematics, dynamics, drives, collision_geometry");
+namespace {
 
-  LwrParameters p;
-  p.source_file = source_name;
-  p.dynamics_set = options.dynamics_set;
-
-  const YAML::Node meta = r.child(root, "meta", "");
-  if (meta["robot"] && meta["robot"].IsScalar()) p.robot = meta["robot"].Scalar();
-  p.gravity_m_per_s2 = r.vec3(r.child(meta, "gravity", "meta"), "meta.gravity");
-
-  // Kinematics: standard DH table, flange offset, limits.
+// kinematics: the standard DH table, the flange offset and the joint limits.
+void readKinematics(const Reader& r, const YAML::Node& root, LwrParameters& p) {
   const YAML::Node kin = r.child(root, "kinematics", "");
   const YAML::Node conv = r.child(kin, "convention", "kinematics");
   if (!conv.IsScalar() || conv.Scalar() != "standard_DH")
@@ -158,8 +142,10 @@ LwrParameters parseLwrParameters(const std::string& yaml_text, const std::string
       r.fail(Reader::linkIndex("kinematics.limits.velocity_rad_s", i), "must be > 0 rad/s");
     if (!(p.tau_max_Nm[i] > 0.0)) r.fail(Reader::linkIndex("kinematics.limits.torque_Nm_paper", i), "must be > 0 N*m");
   }
+}
 
-  // Link dynamics.
+// dynamics.<set>.links: mass, centre of mass and inertia of links 1..7.
+void readLinkDynamics(const Reader& r, const YAML::Node& root, const LoadOptions& options, LwrParameters& p) {
   const YAML::Node dyn = r.child(root, "dynamics", "");
   const std::string set_path = "dynamics." + options.dynamics_set;
   const YAML::Node set = r.child(dyn, options.dynamics_set, "dynamics");
@@ -180,15 +166,20 @@ LwrParameters parseLwrParameters(const std::string& yaml_text, const std::string
     li.inertia_com_kg_m2 << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
     if (!options.allow_physically_inconsistent) checkInertial(r, li, path);
   }
+}
 
-  // Drives: reflected rotor inertias (link side), added to diag(M).
+// drives: reflected rotor inertias (link side), added to diag(M).
+void readDrives(const Reader& r, const YAML::Node& root, LwrParameters& p) {
   const YAML::Node drives = r.child(root, "drives", "");
   p.rotor_inertia_kg_m2 = r.vec7(r.child(drives, "reflected_rotor_inertia", "drives"), "drives.reflected_rotor_inertia");
   for (int i = 0; i < kNumJoints; ++i)
     if (!(p.rotor_inertia_kg_m2[i] >= 0.0))
       r.fail(Reader::linkIndex("drives.reflected_rotor_inertia", i), "must be >= 0 kg*m^2");
+}
 
-  // Collision shapes of links 1..7 (entry link 0, the base, is not a contact body).
+// collision_geometry: one capsule per link 1..7 (entry link 0, the base, is
+// not a contact body).
+void readCollisionGeometry(const Reader& r, const YAML::Node& root, LwrParameters& p) {
   const YAML::Node cg = r.child(root, "collision_geometry", "");
   const YAML::Node shapes = r.child(cg, "shapes", "collision_geometry");
   if (!shapes.IsSequence()) r.fail("collision_geometry.shapes", "expected a list");
@@ -214,6 +205,33 @@ LwrParameters parseLwrParameters(const std::string& yaml_text, const std::string
   }
   for (int i = 0; i < kNumJoints; ++i)
     if (!seen[i]) r.fail("collision_geometry.shapes", "no shape for link " + std::to_string(i + 1));
+}
+
+}  // namespace
+
+LwrParameters parseLwrParameters(const std::string& yaml_text, const std::string& source_name,
+                                 const LoadOptions& options) {
+  const Reader r(source_name);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ParameterError(source_name + ": not valid YAML: " + e.what());
+  }
+  if (!root.IsMap()) r.fail("(top level)", "expected a mapping with meta, kinematics, dynamics, drives, collision_geometry");
+
+  LwrParameters p;
+  p.source_file = source_name;
+  p.dynamics_set = options.dynamics_set;
+
+  const YAML::Node meta = r.child(root, "meta", "");
+  if (meta["robot"] && meta["robot"].IsScalar()) p.robot = meta["robot"].Scalar();
+  p.gravity_m_per_s2 = r.vec3(r.child(meta, "gravity", "meta"), "meta.gravity");
+
+  readKinematics(r, root, p);
+  readLinkDynamics(r, root, options, p);
+  readDrives(r, root, p);
+  readCollisionGeometry(r, root, p);
   return p;
 }
 

@@ -25,7 +25,7 @@ lwr_gtest(test_contact SOURCES contact/test_sphere_capsule.cpp LIBS lwr_contact)
 lwr_gtest(test_collision_monitor SOURCES strategies/test_collision_monitor.cpp LIBS lwr_strategies)
 lwr_gtest(test_strategies_simbody SOURCES strategies/test_strategies_simbody.cpp LIBS lwr_strategies lwr_plant)
 lwr_gtest(test_tick_allocations SOURCES strategies/test_tick_allocations.cpp LIBS lwr_strategies)
-lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp LIBS lwr_metrics)
+lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_geodesic_angle.cpp LIBS lwr_metrics)
 
 # experiments/
 lwr_gtest(test_trajectory SOURCES experiments/sim/test_trajectory.cpp LIBS lwr_trajectory)
@@ -46,11 +46,9 @@ add_test(NAME layering.strategies_do_not_include_simbody_or_contact
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${PROJECT_SOURCE_DIR} --rules controller)
 add_test(NAME layering.include_graph
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${PROJECT_SOURCE_DIR})
-set_tests_properties(layering.include_graph PROPERTIES DISABLED TRUE)  # enabled once the graph is clean
 # Size limits (tests/check_sizes.py): files <= 450 lines, functions <= 80.
 add_test(NAME sizes.files_and_functions
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_sizes.py ${PROJECT_SOURCE_DIR})
-set_tests_properties(sizes.files_and_functions PROPERTIES DISABLED TRUE)  # enabled once the splits are merged
 # scripts/compare_h5.py, the comparison of scripts/compare_with_commit.sh, on synthetic files.
 lwr_pytest(scripts.compare_h5 scripts/test_compare_h5.py ${PROJECT_SOURCE_DIR}/scripts/compare_h5.py)
 # The two checks above find what they must find, on synthetic trees.

@@ -41,6 +41,7 @@ ALLOWED = {
 GENERATED = {
     "lwr_version.h": {"apps", "experiments", "tests"},  # cmake/write_version.cmake
     "options_table.inc": {"experiments"},  # experiments/CMakeLists.txt, from docs/options.md
+    "studies.inc": {"experiments"},  # cmake/embed_studies.cmake, from experiments/studies/*.ini
 }
 SIMBODY = re.compile(r"^(Simbody|SimTK|simbody|simmath|SimTKcommon|OpenSim)")
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
