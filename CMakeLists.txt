@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.22)
 project(lwr_collision VERSION 0.1.0 LANGUAGES C CXX)
 
 # Reproduction of De Luca & Ferrajoli, "Exploiting Robot Redundancy in Collision
-# Detection and Reaction" (IROS 2008). See README.md and ../shared/design.md.
+# Detection and Reaction" (IROS 2008). See README.md and docs/design.md.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -24,7 +24,7 @@ find_package(GTest REQUIRED)
 add_library(lwr_warnings INTERFACE)
 target_compile_options(lwr_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
-# Build-notes item 1: Debian's libSimTK* are built without NDEBUG and their
+# docs/design.md sec. 9.1: Debian's libSimTK* are built without NDEBUG and their
 # class layout depends on it. Every translation unit that includes Simbody
 # links this target and so is compiled with -UNDEBUG. Nothing else gets it, so
 # the Eigen kernels keep the normal Release flags.

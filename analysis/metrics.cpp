@@ -13,7 +13,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kTaskPositionTolerance_m = 1e-3;             // design.md sec. 7
+constexpr double kTaskPositionTolerance_m = 1e-3;             // docs/schema.md
 constexpr double kTaskOrientationTolerance_rad = kPi / 180.0;  // 1°
 constexpr int kModeRelaxed = static_cast<int>(Mode::Relaxed);  // run.mode holds Mode values
 constexpr int kModeAborted = static_cast<int>(Mode::Aborted);
@@ -417,7 +417,7 @@ MetricList computeMetrics(const RunResult& run, const MetricsContext& ctx) {
       {"max_joint_speed_ratio", maxJointSpeedRatio(run, ctx)},
       {"max_joint_position_ratio", maxJointPositionRatio(run, ctx)},
       {"task_completed", taskCompleted(run, lastOf(pos_err), lastOf(ori_err))},
-      // Extras (not in sec. 7).
+      // Extras (beyond the metrics every file has had; docs/schema.md).
       {"detection_time_s", detection},
       {"peak_contact_link", peak_found ? static_cast<double>(peak.link) : kNaN},
       {"peak_contact_time_s", peak_found ? run.t[peak.tick] : kNaN},

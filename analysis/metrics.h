@@ -1,5 +1,5 @@
 #pragma once
-// The per-run metrics of design.md sec. 7 (names are a contract), computed
+// The per-run metrics of docs/schema.md (names are a contract), computed
 // from an in-memory RunResult. Pure: no Simbody, no HDF5, no parameter files;
 // the arm's limits and thresholds come in through MetricsContext.
 //
@@ -15,7 +15,7 @@
 //    of the paper's scenario (tens of ms long); the integrator's localised
 //    onset/loss instants stay in run.events for whoever needs them exactly.
 //
-// Definitions and choices where sec. 7 leaves room:
+// Definitions and choices behind the names (docs/schema.md):
 //  peak_contact_force_N      max over ticks and links of |contact_force[k][j]|
 //                            (the largest force on a single link, not the
 //                            total: it is what one link and its covering
@@ -106,7 +106,7 @@ struct MetricsContext {
 };
 
 // The context with the default detection thresholds r_low = 1 % of τ_max
-// (design.md sec. 6).
+// (docs/design.md sec. 7).
 MetricsContext makeMetricsContext(const Vec7& qd_max_rad_per_s, const Vec7& q_min_rad, const Vec7& q_max_rad,
                                   const Vec7& tau_max_Nm);
 
@@ -140,8 +140,8 @@ double geodesicAngleFromZYX(const Vec3& phi);
 // Rotation angle of R(φ_a)ᵀ R(φ_b) for ZYX angles φ_a, φ_b.
 double geodesicAngleBetweenZYX(const Vec3& phi_a, const Vec3& phi_b);
 
-// Every metric of design.md sec. 7 plus the extras listed above, in a fixed
-// order (the one of sec. 7, extras last).
+// Every metric of docs/schema.md plus the extras listed above, in a fixed
+// order (the original metrics first, extras last; docs/schema.md).
 MetricList computeMetrics(const RunResult& run, const MetricsContext& ctx);
 
 // The value stored under name; NaN if there is none.

@@ -1,6 +1,6 @@
 #pragma once
 // The obstacle sphere against every link capsule, as a body-force source of
-// the Simbody plant, and the ground-truth contact record (design.md sec. 7).
+// the Simbody plant, and the ground-truth contact record (docs/schema.md).
 //
 // Adjacent capsules overlap in the sphere around their shared joint. When two
 // adjacent links both penetrate, only the deeper one acts (ties: the lower

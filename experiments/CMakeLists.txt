@@ -6,7 +6,7 @@ add_library(lwr_trajectory sim/trajectory.cpp)
 target_include_directories(lwr_trajectory PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_trajectory PUBLIC Eigen3::Eigen lwr_sections PRIVATE lwr_warnings)
 
-# HDF5 output of run results (design.md sec. 7).
+# HDF5 output of run results (docs/schema.md).
 add_library(lwr_hdf5 io/hdf5_writer.cpp io/hdf5_assemble.cpp io/hdf5_file_parts.cpp io/hdf5_objects.cpp
             io/atomic_file.cpp ${PROJECT_SOURCE_DIR}/analysis/hdf5_reader.cpp)
 target_include_directories(lwr_hdf5 PUBLIC ${PROJECT_SOURCE_DIR})
@@ -20,7 +20,7 @@ add_library(lwr_options scenario/options.cpp scenario/option_values.cpp scenario
 target_include_directories(lwr_options PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_options PUBLIC Eigen3::Eigen Boost::program_options lwr_sections PRIVATE lwr_warnings)
 
-# SUNDIALS 6 CVODE (issue 10). Build-notes item 2: Simbody's libSimTKmath
+# SUNDIALS 6 CVODE. docs/design.md sec. 9.2: Simbody's libSimTKmath
 # exports ~100 symbols of its bundled SUNDIALS 2.3, so SUNDIALS is linked
 # statically and its archive symbols are kept out of every binary's dynamic
 # symbol table (--exclude-libs,ALL, passed on to whatever links this), and no
@@ -42,7 +42,7 @@ add_library(lwr_runner sim/runner.cpp)
 target_include_directories(lwr_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_runner PUBLIC lwr_simulator lwr_options lwr_metrics PRIVATE lwr_warnings)
 
-# Parameter grids and the batch runner behind lwr-batch (design.md sec. 8).
+# Parameter grids and the batch runner behind lwr-batch (docs/design.md sec. 8).
 # The built-in studies are the grid files of studies/, embedded byte for byte
 # (cmake/embed_studies.cmake). Add a study: its file here and its name below.
 set(LWR_STUDIES thresholds rotor detection integrators)

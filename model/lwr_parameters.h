@@ -1,6 +1,6 @@
 #pragma once
 // The arm's parameters as read from a YAML file (model/lwr4_params.yaml, copied
-// from ../shared/lwr4 with its sources in model/lwr4_params_sources.md).
+// with its sources in model/lwr4_params_sources.md).
 //
 // Conventions (those of the file): standard DH, A_i = Rz(q_i + theta_i) Tz(d_i)
 // Tx(a_i) Rx(alpha_i); frame i sits on the axis of joint i+1; the dynamic

@@ -22,7 +22,7 @@
 // kinetic energy is ½ B_i q̇_i². Exact too, but Simbody's constraint solve makes
 // every realize(Acceleration) about 4× dearer (README, Performance).
 //
-// Include only from targets that link lwr_simbody (-UNDEBUG, build-notes item 1).
+// Include only from targets that link lwr_simbody (-UNDEBUG, docs/design.md sec. 9.1).
 #include <Simbody.h>
 
 #include <array>

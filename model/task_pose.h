@@ -2,7 +2,7 @@
 // The paper's task coordinates (sec. V, m = 6): flange position and Euler
 // angles. Orientation is φ = ZYX angles of R R_0ᵀ, R_0 the desired (constant)
 // orientation: R R_0ᵀ = Rz(φ1) Ry(φ2) Rx(φ3), so φ = 0 on the nominal path and
-// the representation singularity (φ2 = ±90°) is far from it (design.md sec. 5).
+// the representation singularity (φ2 = ±90°) is far from it (docs/design.md sec. 6).
 // Analytical Jacobian J_A = [J_v; T(φ)⁻¹ J_ω] with ω = T(φ) φ̇ (Siciliano et
 // al. 2009, eq. (3.64)), and J̇_A q̇ including the Euler-rate term.
 #include "model/rigid_body_model.h"

@@ -1,7 +1,7 @@
 #pragma once
 // Collision detection and the reaction mode, De Luca & Ferrajoli 2008:
 //   CD = max_j |r_j| / r_low,j   (eq. 23),   r_CD = max_j |r_j|   (eq. 25).
-// Modes (design.md sec. 4): reacting while CD > 1; relaxed while r_CD > r_relax
+// Modes (docs/design.md sec. 5): reacting while CD > 1; relaxed while r_CD > r_relax
 // (and, with a hysteresis band b, until r_CD falls below r_relax − b);
 // aborted once r_CD > r_abort (latched). r_relax and r_abort are optional
 // (0 = none). Every mode change is reported (lastChange) with the time, the

@@ -1,5 +1,5 @@
 #pragma once
-// One interface for the collision strategies (design.md sec. 4). A strategy
+// One interface for the collision strategies (docs/design.md sec. 5). A strategy
 // sees what a real controller sees: the measured state, the reference, the
 // residual r and the monitor's verdict, and the controller's model terms of
 // this tick (computeAllTerms at q, q̇). One class a file:
@@ -44,7 +44,7 @@ class Strategy {
   virtual std::string name() const = 0;
   // τ_cmd before saturation (N·m).
   virtual Vec7 torque(const ControlInput& in) = 0;
-  // The mode to record (design.md sec. 7): the monitor's, or the strategy's own latch.
+  // The mode to record (docs/schema.md): the monitor's, or the strategy's own latch.
   virtual Mode mode(const ControlInput& in) const { return in.monitor.mode(); }
 
  protected:

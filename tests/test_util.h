@@ -1,6 +1,6 @@
 #pragma once
 // Shared helpers for the tests: seeded random states within the joint
-// limits, and the norm-wise comparison of design.md sec. 9.
+// limits, and the norm-wise comparison of docs/design.md sec. 10.
 #include <gtest/gtest.h>
 
 #include <random>

@@ -1,9 +1,9 @@
 #pragma once
 // Runs the cases of a grid (experiments/batch/grid.h) on worker threads and writes
-// ONE HDF5 file (design.md sec. 7-9), losing nothing on a crash:
+// ONE HDF5 file (docs/schema.md, docs/design.md sec. 8), losing nothing on a crash:
 //
 //  - workers run runScenario() on their own cases (each run builds its own
-//    Simbody System: build-notes item 4); they never touch HDF5, which is not
+//    Simbody System: docs/design.md sec. 9.4); they never touch HDF5, which is not
 //    built thread-safe. The calling thread is the only writer.
 //  - each finished case is written at once to OUT.parts/<case>.h5 (temporary
 //    name, fsync, rename), with its wall time, worker id and host in /timing;

@@ -1,5 +1,5 @@
 #pragma once
-// Durable replacement of a file (design.md sec. 8: no output is ever left
+// Durable replacement of a file (docs/design.md sec. 8: no output is ever left
 // half-written, and a crash loses nothing that was reported written): the
 // data are written to `tmp`, fsync'ed, renamed over `path`, and the directory
 // is fsync'ed so that the rename itself survives a power loss.

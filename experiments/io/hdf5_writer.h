@@ -1,6 +1,6 @@
 #pragma once
-// HDF5 output of run results: the file layout of design.md sec. 7 (a
-// contract), written atomically as sec. 8 requires (temporary name, rename
+// HDF5 output of run results: the file layout of docs/schema.md (a
+// contract), written atomically as docs/design.md sec. 8 requires (temporary name, rename
 // when complete). Read back with analysis/hdf5_reader.h.
 //
 // File layout (schema_version "1"):

@@ -1,7 +1,7 @@
 #pragma once
 // Scenario options: the command line, the INI files and the HDF5 run
 // attributes, all driven by the one table in docs/options.md (generated into
-// the build tree by cmake/gen_options.py). design.md sec. 8 is the contract.
+// the build tree by cmake/gen_options.py). docs/design.md sec. 8 is the contract.
 //
 // Typical program (command line > --config file > --scenario file > defaults):
 //

@@ -2,7 +2,7 @@
 // SUNDIALS CVODE (6.x) behind a small interface that knows nothing of Simbody:
 // y' = f(t, y) with n states and m root functions g(t, y), integrated interval
 // by interval. The simulator re-initialises it at every controller tick,
-// because the held torque jumps there (build-notes item 7), and stops at the
+// because the held torque jumps there (docs/design.md sec. 9.7), and stops at the
 // tick exactly (CVodeSetStopTime).
 //
 // Methods: BDF with Newton iteration and a dense direct linear solver
@@ -10,7 +10,7 @@
 // fixed-point iteration, for non-stiff motion. Tolerances: scalar relative
 // and absolute.
 //
-// Linking (build-notes item 2): Simbody's libSimTKmath exports about 100
+// Linking (docs/design.md sec. 9.2): Simbody's libSimTKmath exports about 100
 // symbols of its bundled SUNDIALS 2.3 (N_VNew_Serial, DenseGETRF, ...). This
 // file is the only one that includes SUNDIALS headers; it is linked with
 // SUNDIALS' static libraries and --exclude-libs,ALL (experiments/CMakeLists.txt),

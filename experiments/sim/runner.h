@@ -1,7 +1,7 @@
 #pragma once
 // A scenario run end to end: simulate, then attach the scenario's parameters
 // (HDF5 attribute names from docs/options.md) and the metrics (analysis/).
-// Also the paper's three tests (design.md sec. 6).
+// Also the paper's three tests (docs/design.md sec. 7).
 #include <vector>
 
 #include "analysis/run_result.h"

@@ -1,5 +1,5 @@
 #pragma once
-// What the controller measures (issue 8; all off by default): encoder
+// What the controller measures (all off by default): encoder
 // quantisation of q (bits per turn), q̇ from filtered finite differences of the
 // measured q (a real LWR has no velocity sensor), and additive Gaussian noise
 // on q and on the torque the observer is told was applied. Seeded per run:

@@ -1,5 +1,5 @@
 #pragma once
-// One run of the paper's scene (design.md sec. 3): the Simbody plant with the
+// One run of the paper's scene (docs/design.md sec. 3): the Simbody plant with the
 // obstacle, a digital controller at control.rate with zero-order hold, event-
 // localised contact onset and loss, and a record of every tick.
 //

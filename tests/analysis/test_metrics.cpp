@@ -1,4 +1,4 @@
-// The run metrics of design.md sec. 7 on hand-built RunResults: every series
+// The run metrics of docs/schema.md on hand-built RunResults: every series
 // starts at zero and each test writes in the few samples that define its
 // answer, so every expected number below follows from the construction.
 #include <gtest/gtest.h>
@@ -36,7 +36,7 @@ RunResult quietRun(std::size_t n) {
   return run;
 }
 
-// The LWR's torque limits (design.md sec. 5), speed limits of 2 rad/s except
+// The LWR's torque limits (docs/design.md sec. 6), speed limits of 2 rad/s except
 // 1 rad/s on joint 4, and position limits of -2 / +2.5 rad.
 MetricsContext testContext() {
   Vec7 tau_max;
@@ -391,7 +391,7 @@ TEST(Metrics, NaNInASeriesPropagatesToItsMaximum) {
   EXPECT_TRUE(std::isnan(metric(computeMetrics(run, testContext()), "max_abs_torque_Nm")));
 }
 
-// The names of design.md sec. 7 (a contract: the HDF5 summary and users'
+// The names of docs/schema.md (a contract: the HDF5 summary and users'
 // scripts read them), all present, each once.
 TEST(Metrics, EverySection7NameIsPresentOnce) {
   const std::vector<std::string> contract = {

@@ -3,7 +3,7 @@
 // timed with assertions on), against the Eigen O(n) Cᵀq̇ in the same run; and
 // the plant's simulation speed with and without the rotor constraint.
 #include "model/simbody_plant.h"
-// Eigen side after Simbody (build-notes item 3).
+// Eigen side after Simbody (docs/design.md sec. 9.3).
 #include <benchmark/benchmark.h>
 
 #include <array>

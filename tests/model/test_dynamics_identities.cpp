@@ -26,8 +26,8 @@ class DynamicsIdentities : public ::testing::Test {
   test::StateSampler sampler{params};
 };
 
-// Reference values computed outside the project's loader (issue 2, from the
-// Gaz et al. KUKA model and the DH table in ../shared/lwr4/README.md sec. 2.3):
+// Reference values computed outside the project's loader (from the Gaz et
+// al. KUKA model and the DH table, model/lwr4_params_sources.md sec. 2.3):
 // a frame or sign misreading shared by the Eigen and Simbody sides cannot pass.
 TEST_F(DynamicsIdentities, GravityReferenceArmHorizontal) {
   Vec7 q = Vec7::Zero();
@@ -42,7 +42,7 @@ TEST_F(DynamicsIdentities, FlangeAtCandlePose) {
   const Pose f = flangePose(model, data);
   EXPECT_LE((f.p - Vec3(0.0, 0.0, 1.1785)).norm(), 1e-12);
   EXPECT_LE((f.R - Mat3::Identity()).norm(), 1e-12);
-  // DH frame origins of ../shared/lwr4/README.md sec. 1.1.
+  // DH frame origins of model/lwr4_params_sources.md sec. 1.1.
   const double z[kNumJoints] = {0.3105, 0.3105, 0.7105, 0.7105, 1.1005, 1.1005, 1.1005};
   for (int k = 0; k < kNumJoints; ++k) EXPECT_NEAR(linkPose(model, data, k).p.z(), z[k], 1e-12) << "link " << k + 1;
   Mat3 R1;  // x1 = x0, y1 = +z0, z1 = -y0

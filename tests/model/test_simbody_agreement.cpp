@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "model/simbody_plant.h"
-// Eigen side after Simbody (build-notes item 3: no global using namespace SimTK).
+// Eigen side after Simbody (docs/design.md sec. 9.3: no global using namespace SimTK).
 #include <Eigen/Cholesky>
 
 #include "model/coriolis.h"

@@ -1,5 +1,5 @@
 // Mode sequences of the collision monitor for scripted residuals, against the
-// documented rules (design.md sec. 4): reacting while CD > 1, relaxed while
+// documented rules (docs/design.md sec. 5): reacting while CD > 1, relaxed while
 // r_CD > r_relax (hysteresis band optional), aborted latched.
 #include <gtest/gtest.h>
 

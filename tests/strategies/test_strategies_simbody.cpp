@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "model/simbody_plant.h"
-// Eigen side after Simbody (build-notes item 3).
+// Eigen side after Simbody (docs/design.md sec. 9.3).
 #include <Eigen/Eigenvalues>
 
 #include "model/all_terms.h"

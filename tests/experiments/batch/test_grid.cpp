@@ -137,8 +137,11 @@ TEST(Grid, PaperTestAndStudies) {
   const Grid thresholds = parseGridText(builtinStudyText("thresholds"), "study thresholds");
   // 3 gains x (5 r_relax x 6 r_abort minus r_abort = 4 under r_relax = 4, 4.5)
   EXPECT_EQ(thresholds.cases.size(), 84u);
-  for (const GridCase& c : thresholds.cases)
-    if (c.scenario.monitor.r_abort != 0.0) EXPECT_GT(c.scenario.monitor.r_abort, c.scenario.monitor.r_relax);
+  for (const GridCase& c : thresholds.cases) {
+    if (c.scenario.monitor.r_abort != 0.0) {
+      EXPECT_GT(c.scenario.monitor.r_abort, c.scenario.monitor.r_relax);
+    }
+  }
   const Grid detection = parseGridText(builtinStudyText("detection"), "study detection");
   ASSERT_EQ(detection.cases.size(), 45u);
   EXPECT_EQ(detection.cases[0].scenario.strategy.kind, "none");
@@ -226,7 +229,7 @@ TEST(Grid, ValuesDoNotDependOnTheLocale) {
   ASSERT_EQ(other.cases.size(), c_locale.cases.size());
   for (std::size_t i = 0; i < other.cases.size(); ++i) {
     EXPECT_EQ(other.cases[i].varied, c_locale.cases[i].varied);
-    EXPECT_EQ(other.cases[i].scenario.obstacle_stiffness_N_per_mn, c_locale.cases[i].scenario.obstacle_stiffness_N_per_mn);
+    EXPECT_EQ(other.cases[i].scenario.obstacle.stiffness, c_locale.cases[i].scenario.obstacle.stiffness);
   }
   EXPECT_EQ(value(other.cases[2], "obstacle.radius"), "0.035");
 }

@@ -1,5 +1,5 @@
 // Round trip of experiments/hdf5_writer through analysis/hdf5_reader
-// (design.md sec. 7), plus the no-half-written-file rules of sec. 8.
+// (docs/schema.md), plus the no-half-written-file rules of docs/design.md sec. 8.
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <unistd.h>

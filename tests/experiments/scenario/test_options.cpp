@@ -1,6 +1,6 @@
 // Scenario options (experiments/scenario/options.h): the table of docs/options.md, the
 // command line, INI files, the HDF5 attributes and the error messages that
-// design.md sec. 8 promises (option or file:line, and the allowed range).
+// docs/design.md sec. 8 promises (option or file:line, and the allowed range).
 #include <gtest/gtest.h>
 #include <unistd.h>
 

@@ -1,7 +1,7 @@
-// SUNDIALS CVODE as the plant's integrator (issue 10): the solver wrapper on
+// SUNDIALS CVODE as the plant's integrator: the solver wrapper on
 // closed-form problems, then the paper's scene (test 1 path, strategy none)
 // against Runge-Kutta-Merson, root localisation against bisection, and
-// Simbody's bundled CPodes in the same binary (build-notes item 2: the two
+// Simbody's bundled CPodes in the same binary (docs/design.md sec. 9.2: the two
 // SUNDIALS versions must not collide).
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // The paper's three tests on the default scene (lwr-sim with no arguments):
-// the trends that must hold (issue 6), asserted.
+// the trends the paper reports (docs/design.md sec. 7), asserted.
 #include <gtest/gtest.h>
 
 #include <cmath>
