@@ -36,7 +36,6 @@ class ObstacleContact : public BodyForceSource {
  public:
   ObstacleContact(const SimbodyPlant& plant, const LwrParameters& params, const ObstacleConfig& sphere);
 
-  const ObstacleConfig& sphere() const { return sphere_; }
 
   // Signed gap of link k's capsule (m); needs Position stage. The witness of
   // the contact onset/loss events.

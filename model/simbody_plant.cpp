@@ -244,12 +244,4 @@ Vec7 SimbodyPlant::jointEntries(const SimTK::Vector& mobility) const {
   return out;
 }
 
-Vec7 SimbodyPlant::rotorEntries(const SimTK::Vector& mobility) const {
-  Vec7 out = Vec7::Zero();
-  int next = kNumJoints;  // rotors follow the links in mobilized-body order
-  for (int k = 0; k < kNumJoints; ++k)
-    if (hasRotor(k)) out[k] = mobility[next++];
-  return out;
-}
-
 }  // namespace lwr

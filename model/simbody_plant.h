@@ -89,8 +89,6 @@ class SimbodyPlant {
   Vec7 jointU(const SimTK::State& state) const;
   // Joint entries of a mobility-space vector (length nu of the whole system).
   Vec7 jointEntries(const SimTK::Vector& mobility) const;
-  // Rotor entries (zero where a joint has no rotor).
-  Vec7 rotorEntries(const SimTK::Vector& mobility) const;
   // Sets the joint torques (N·m) held by the actuation element.
   void setJointTorques(SimTK::State& state, const Vec7& tau) const;
   // Kinetic energy including the rotors, ½ q̇ᵀ (M_link + B) q̇ (J); needs Velocity stage.

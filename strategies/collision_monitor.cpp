@@ -24,7 +24,7 @@ Mode CollisionMonitor::update(double t_s, const Vec7& r) {
   int j_cd = 0, j_rcd = 0;
   CD_ = (r.cwiseAbs().cwiseQuotient(r_low_)).maxCoeff(&j_cd);  // eq. (23)
   r_CD_ = r.cwiseAbs().maxCoeff(&j_rcd);                       // eq. (25)
-  if (CD_ > 1.0) detected_ = true;
+  if (detecting()) detected_ = true;
   Mode next;
   int joint = j_cd;
   double value = std::abs(r[j_cd]);
@@ -39,7 +39,7 @@ Mode CollisionMonitor::update(double t_s, const Vec7& r) {
     next = Mode::Relaxed;
     joint = j_rcd;
     value = r_CD_;
-  } else if (CD_ > 1.0) {
+  } else if (detecting()) {
     next = Mode::Reacting;
   } else {
     next = Mode::Tracking;

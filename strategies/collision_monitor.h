@@ -43,6 +43,8 @@ class CollisionMonitor {
   const std::optional<ModeChange>& lastChange() const { return last_change_; }
   double CD() const { return CD_; }
   double rCD() const { return r_CD_; }
+  // CD > 1 at this tick (eq. 23): the one test of detection the strategies use.
+  bool detecting() const { return CD_ > 1.0; }
   bool detected() const { return detected_; }  // CD > 1 at least once
 
  private:

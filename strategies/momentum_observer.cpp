@@ -49,11 +49,6 @@ MomentumObserver::MomentumObserver(const Vec7& K_I_per_s, double dt_s, ObserverQ
   }
 }
 
-void MomentumObserver::reset() {
-  started_ = false;
-  r_.setZero();
-}
-
 const Vec7& MomentumObserver::update(const Mat7& M, const Vec7& CTqd, const Vec7& g, const Vec7& qd,
                                      const Vec7& tau_applied_prev, const Vec7& friction) {
   const Vec7 p = M * qd;

@@ -43,7 +43,6 @@ class MomentumObserver {
                      const Vec7& friction = Vec7::Zero());
 
   const Vec7& residual() const { return r_; }
-  void reset();
 
  private:
   Vec7 K_I_;

@@ -7,7 +7,6 @@ namespace lwr {
 class NoneStrategy : public Strategy {
  public:
   using Strategy::Strategy;
-  std::string name() const override { return "none"; }
   Vec7 torque(const ControlInput& in) override {
     return controller_.torque(in.terms, dampingTorque(in), TaskSpace::Full, projector_);
   }

@@ -8,12 +8,11 @@ namespace lwr {
 class NullspaceStrategy : public Strategy {
  public:
   using Strategy::Strategy;
-  std::string name() const override { return "nullspace"; }
   Vec7 torque(const ControlInput& in) override {
     return controller_.torque(in.terms, nullSpaceTorque(in), TaskSpace::Full, projector_);
   }
   Mode mode(const ControlInput& in) const override {
-    return in.monitor.CD() > 1.0 ? Mode::Reacting : Mode::Tracking;
+    return in.monitor.detecting() ? Mode::Reacting : Mode::Tracking;
   }
 };
 

@@ -9,9 +9,8 @@ namespace lwr {
 class ReflexStrategy : public Strategy {
  public:
   using Strategy::Strategy;
-  std::string name() const override { return "reflex"; }
   Vec7 torque(const ControlInput& in) override {
-    if (in.monitor.CD() > 1.0) triggered_ = true;
+    if (in.monitor.detecting()) triggered_ = true;
     if (!triggered_)
       return controller_.torque(in.terms, dampingTorque(in), TaskSpace::Full, projector_);
     return in.terms.g + config_.K_R.cwiseProduct(in.r) - config_.K_V_reflex.cwiseProduct(in.qd);  // eq. (9)

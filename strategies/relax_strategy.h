@@ -10,7 +10,6 @@ namespace lwr {
 class RelaxStrategy : public Strategy {
  public:
   using Strategy::Strategy;
-  std::string name() const override { return "relax"; }
   Vec7 torque(const ControlInput& in) override {
     switch (in.monitor.mode()) {
       case Mode::Aborted:

@@ -8,9 +8,8 @@ namespace lwr {
 class StopStrategy : public Strategy {
  public:
   using Strategy::Strategy;
-  std::string name() const override { return "stop"; }
   Vec7 torque(const ControlInput& in) override {
-    if (in.monitor.CD() > 1.0) stopped_ = true;
+    if (in.monitor.detecting()) stopped_ = true;
     if (!stopped_)
       return controller_.torque(in.terms, dampingTorque(in), TaskSpace::Full, projector_);
     return in.terms.g - config_.K_V.cwiseProduct(in.qd);

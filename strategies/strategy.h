@@ -41,7 +41,6 @@ class Strategy {
         K_V0_(K_V0),
         projector_(parseNullProjector(config.null_projector)) {}
   virtual ~Strategy() = default;
-  virtual std::string name() const = 0;
   // τ_cmd before saturation (N·m).
   virtual Vec7 torque(const ControlInput& in) = 0;
   // The mode to record (docs/schema.md): the monitor's, or the strategy's own latch.
@@ -59,7 +58,7 @@ class Strategy {
   // Eq. (24): τ0 = K_R0 r − K_V0 q̇ while CD > 1, else −K_V0 q̇.
   Vec7 nullSpaceTorque(const ControlInput& in) const {
     Vec7 tau0 = dampingTorque(in);
-    if (in.monitor.CD() > 1.0) tau0 += config_.K_R0.cwiseProduct(in.r);
+    if (in.monitor.detecting()) tau0 += config_.K_R0.cwiseProduct(in.r);
     return tau0;
   }
   const CartesianInverseDynamics& controller_;
