@@ -20,7 +20,7 @@
 // Inertia(B_i/2, B_i/2, B_i), on a ground-fixed Pin, tied to joint i by the
 // velocity constraint u_rotor,i - u_i = 0 (one Constraint::Custom), so its
 // kinetic energy is ½ B_i q̇_i². Exact too, but Simbody's constraint solve makes
-// every realize(Acceleration) about 4× dearer (README, Performance).
+// every realize(Acceleration) about 4× dearer (docs/performance.md).
 //
 // Include only from targets that link lwr_simbody (-UNDEBUG, docs/design.md sec. 9.1).
 #include <Simbody.h>

@@ -108,7 +108,7 @@ TEST(CollisionMonitor, RejectsThresholdsOutOfOrder) {
   EXPECT_THROW(CollisionMonitor{t}, std::invalid_argument);
 }
 
-// The rules at equality (docs/design.md, "The collision monitor"), after the
+// The rules at equality (docs/design.md sec. 5), after the
 // paper's r_relax < r_CD <= r_abort for the relaxed mode: every comparison is
 // strict, so a residual exactly on a threshold stays below it. Checked on the
 // threshold and one ulp either side.

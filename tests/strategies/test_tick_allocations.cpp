@@ -1,5 +1,5 @@
-// The controller tick makes no heap allocation (README, "Detection and
-// reaction"): model terms, task update, observer (eq. 7), monitor (eqs. 23,
+// The controller tick makes no heap allocation (docs/simulation.md, "Detection
+// and reaction"): model terms, task update, observer (eq. 7), monitor (eqs. 23,
 // 25) and each strategy's torque, over states in and out of collision. The
 // benchmark reports the same count; this test fails if it is ever nonzero.
 #include <gtest/gtest.h>

@@ -115,7 +115,7 @@ def _ratio(a, b):
 
 
 def write_table(table, rows, out, by_rhs=None):
-    """integrators_table.csv (every integrator's cheapest 1 % run) and .md (the README's table).
+    """integrators_table.csv (every integrator's cheapest 1 % run) and .md (the table of docs/simulation.md).
 
     by_rhs: the same table ranked by right-hand-side evaluations, which do not
     depend on the machine's load; its winner is a column of the .md table."""

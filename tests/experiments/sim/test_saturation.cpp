@@ -1,8 +1,8 @@
 // Torque saturation, tick by tick, on a run that saturates (the paper's test 2):
 // with control.saturation on, every recorded τ is clip(τ_cmd) at the model's
 // limits and saturated_ticks counts the ticks with some clipped joint; with it
-// off, τ = τ_cmd on every tick. The rule is kept in docs/design.md ("The
-// controller tick"). That the observer is fed the clipped τ is checked in
+// off, τ = τ_cmd on every tick. The rule is kept in docs/design.md
+// sec. 3. That the observer is fed the clipped τ is checked in
 // test_observer.cpp (the residual equals the filter of the applied τ).
 #include <gtest/gtest.h>
 

@@ -146,7 +146,7 @@ TEST_F(SceneWithContact, EveryIntegratorAgreesOnThePeakForce) {
     Scenario sc = *scenario;
     sc.integrator.kind = method;
     // CVODE's error per tolerance is larger here (restarted at order 1 every
-    // tick; see the integrator study in the README): 1e-5 gives 2.5 %.
+    // tick; see the integrator study in docs/simulation.md): 1e-5 gives 2.5 %.
     if (sc.integrator.kind.rfind("cvode", 0) == 0) sc.integrator.accuracy = 1e-7;
     const RunResult r = simulateRun(sc, test::defaultParams(), test::defaultParams());
     ASSERT_TRUE(r.status.ok()) << r.status.text() << method;
