@@ -186,7 +186,9 @@ def parse_row(cells):
     return row
 
 
-def read_table(path):
+def table_rows(path, header):
+    """(line number, cells) of every body row of the tables of `path` whose header
+    is `header`, and how many such tables there are."""
     rows, in_table, tables = [], False, 0
     with open(path, encoding="utf-8") as f:
         lines = f.read().splitlines()
@@ -195,15 +197,23 @@ def read_table(path):
         if cells is None:
             in_table = False
             continue
-        if [c.lower() for c in cells] == HEADER:
+        if [c.lower() for c in cells] == header:
             tables += 1
             in_table = True
             continue
         if not in_table or set("".join(cells)) <= set("-: "):
             continue  # another table, or the |---| separator line
+        if len(cells) != len(header):
+            raise TableError(f"{path}:{lineno}: {len(cells)} cells, expected {len(header)}")
+        rows.append((lineno, cells))
+    return rows, tables
+
+
+def read_table(path):
+    rows = []
+    body, tables = table_rows(path, HEADER)
+    for lineno, cells in body:
         try:
-            if len(cells) != len(HEADER):
-                raise TableError(f"{len(cells)} cells, expected {len(HEADER)}")
             row = parse_row(cells)
             if any(r["name"] == row["name"] for r in rows):
                 raise TableError(f"option '{row['name']}' appears twice")
@@ -254,22 +264,9 @@ def emit(rows, source):
 
 def read_sections(path):
     """The Sections table: section -> (struct, header), in table order."""
-    sections, in_table = {}, False
-    with open(path, encoding="utf-8") as f:
-        lines = f.read().splitlines()
-    for lineno, line in enumerate(lines, 1):
-        cells = split_row(line)
-        if cells is None:
-            in_table = False
-            continue
-        if [c.lower() for c in cells] == SECTION_HEADER:
-            in_table = True
-            continue
-        if not in_table or set("".join(cells)) <= set("-: "):
-            continue
+    sections = {}
+    for lineno, cells in table_rows(path, SECTION_HEADER)[0]:
         try:
-            if len(cells) != len(SECTION_HEADER):
-                raise TableError(f"{len(cells)} cells, expected {len(SECTION_HEADER)}")
             section, struct, header = (unquote(c) for c in cells)
             if not re.match(r"^[a-z_][a-z0-9_]*$", section) or not re.match(r"^[A-Z][A-Za-z0-9]*$", struct):
                 raise TableError(f"bad section '{section}' or struct '{struct}'")
