@@ -5,21 +5,15 @@ README shows them as they are: lwr-sim --scenario on the example scenario
 grid (the Cartesian product, first option slowest, in /summary)."""
 import os
 import re
-import subprocess
 import sys
-import tempfile
 
 import h5py
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from testlib import check, finish, run, temp_dir  # noqa: E402 (this script's folder is on sys.path)
+
 sim, batch, root = sys.argv[1:4]
 examples = os.path.join(root, "experiments", "examples")
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what)
-    if not cond:
-        failures.append(what)
 
 
 def settings(path):
@@ -47,9 +41,9 @@ blocks = readme_blocks()
 check(settings(scenario) in blocks, "README shows experiments/examples/stiff_sphere.ini as it is")
 check(settings(grid) in blocks, "README shows experiments/examples/stiffness_strategies.ini as it is")
 
-with tempfile.TemporaryDirectory() as tmp:
+with temp_dir() as tmp:
     out = os.path.join(tmp, "stiff.h5")
-    r = subprocess.run([sim, "--scenario", scenario, "-o", out], capture_output=True, text=True, timeout=300)
+    r = run(sim, "--scenario", scenario, "-o", out)
     check(r.returncode == 0, f"lwr-sim --scenario example exits 0 ({r.stderr.strip()[-300:]})")
     if r.returncode == 0:
         with h5py.File(out, "r") as f:
@@ -63,7 +57,7 @@ with tempfile.TemporaryDirectory() as tmp:
             check(a["peak_contact_force_N"] > 0, "the arm hits the sphere")
 
     out = os.path.join(tmp, "study.h5")
-    r = subprocess.run([batch, "--grid", grid, "-o", out, "--quiet"], capture_output=True, text=True, timeout=600)
+    r = run(batch, "--grid", grid, "-o", out, "--quiet")
     check(r.returncode == 0, f"lwr-batch --grid example exits 0 ({r.stderr.strip()[-300:]})")
     if r.returncode == 0:
         with h5py.File(out, "r") as f:
@@ -77,5 +71,4 @@ with tempfile.TemporaryDirectory() as tmp:
             check(all(g.attrs["monitor.r_relax"] == 3 for g in runs), "fixed override in every case")
             check(all(g.attrs["status"] == "ok" for g in runs), "every case succeeds")
 
-print(f"{len(failures)} failure(s)")
-sys.exit(1 if failures else 0)
+finish("apps.examples: the example scenario and grid run as the README shows them")

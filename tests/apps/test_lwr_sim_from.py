@@ -6,23 +6,14 @@ sampled lwr-batch grid with time series); bad input is exit 2 naming the
 file, the run or the option."""
 import os
 import shutil
-import subprocess
 import sys
-import tempfile
 
 import h5py
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from testlib import check, finish, run, temp_dir  # noqa: E402 (this script's folder is on sys.path)
+
 sim, batch = sys.argv[1], sys.argv[2]
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-
-
-def run(exe, *args, cwd):
-    return subprocess.run([exe, *args], capture_output=True, text=True, cwd=cwd)
 
 
 def same_bits(a, b):
@@ -61,7 +52,7 @@ def compare_run(path_a, path_b, name, label):
             check(not attrs_differ(ga[ds], gb[ds]), f"{label}: attributes of {ds} differ")
 
 
-with tempfile.TemporaryDirectory() as tmp:
+with temp_dir() as tmp:
     # --- a paper test from lwr-sim's file.
     paper = os.path.join(tmp, "paper.h5")
     r = run(sim, "--test", "2", "-o", paper, cwd=tmp)
@@ -114,7 +105,4 @@ with tempfile.TemporaryDirectory() as tmp:
     r = run(sim, "--help", cwd=tmp)
     check("--from" in r.stdout and "bit for bit" in r.stdout, "--help explains --from")
 
-if failures:
-    print("FAILED:\n  " + "\n  ".join(failures))
-    sys.exit(1)
-print("lwr-sim --from: ok")
+finish("lwr-sim --from: ok")
