@@ -8,29 +8,11 @@
 // give the same δ, normal and point, so the force stays continuous across the
 // switch. The base is not a contact body; the link-6 sphere is a zero-length
 // capsule and the flange cylinder a capsule on its axis (model file).
-#include <array>
-
+#include "contact/contact_snapshot.h"
 #include "contact/sphere_capsule.h"
 #include "model/simbody_plant.h"
 
 namespace lwr {
-
-struct LinkContact {
-  double gap_m = 0.0;                     // signed surface distance (< 0 penetrating)
-  bool active = false;                    // this link's force acts
-  double penetration_m = 0.0;             // δ, 0 when inactive
-  double penetration_rate_m_per_s = 0.0;  // δ̇, 0 when inactive
-  double normal_force_N = 0.0;
-  Vec3 point_m = Vec3::Zero();  // world, 0 when inactive
-  Vec3 force_N = Vec3::Zero();  // world, on the robot
-  Vec3 point_velocity_m_per_s = Vec3::Zero();  // of the link's material point at point_m
-};
-
-struct ContactSnapshot {
-  std::array<LinkContact, kNumJoints> links{};
-  Vec3 total_force_N = Vec3::Zero();
-  int strongest_link = -1;  // 0-based link with the largest force, -1 none
-};
 
 class ObstacleContact : public BodyForceSource {
  public:

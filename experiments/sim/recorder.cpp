@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "contact/obstacle_contact.h"
+#include "contact/contact_snapshot.h"
 #include "strategies/cartesian_controller.h"
 #include "strategies/collision_monitor.h"
 
