@@ -13,18 +13,9 @@ namespace lwr {
 
 struct Scenario {
   std::string name = "run";  // option `name`: the HDF5 group /runs/<name>
-  ModelConfig model;
-  PlantConfig plant;
-  TrajectoryConfig trajectory;
-  ObstacleConfig obstacle;
-  ControlConfig control;
-  StrategyConfig strategy;
-  ObserverConfig observer;
-  MonitorConfig monitor;
-  DisturbanceConfig disturbance;
-  FrictionConfig friction;
-  SensorsConfig sensors;
-  IntegratorConfig integrator;
+#define LWR_SCENARIO_MEMBER(Struct, member) Struct member;
+  LWR_SCENARIO_SECTIONS(LWR_SCENARIO_MEMBER)  // one member per section, named like it
+#undef LWR_SCENARIO_MEMBER
 
   // The controller's period 1/control.rate (s).
   double controlPeriod() const { return 1.0 / control.rate; }
@@ -44,18 +35,9 @@ struct Scenario {
   template <class S, class V>
   static void visitFields(S& s, V& v) {
     v("name", s.name);
-    s.model.visit(v);
-    s.plant.visit(v);
-    s.trajectory.visit(v);
-    s.obstacle.visit(v);
-    s.control.visit(v);
-    s.strategy.visit(v);
-    s.observer.visit(v);
-    s.monitor.visit(v);
-    s.disturbance.visit(v);
-    s.friction.visit(v);
-    s.sensors.visit(v);
-    s.integrator.visit(v);
+#define LWR_SCENARIO_VISIT(Struct, member) s.member.visit(v);
+    LWR_SCENARIO_SECTIONS(LWR_SCENARIO_VISIT)
+#undef LWR_SCENARIO_VISIT
   }
 };
 
