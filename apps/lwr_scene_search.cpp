@@ -16,6 +16,7 @@
 #include <thread>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "analysis/metrics.h"
@@ -33,11 +34,18 @@ struct Candidate {
   lwr::Vec3 center;
   double t_star, s_m, lift_m;
   double first_contact = NAN, peak1 = NAN, peak2 = NAN, pos_err1 = NAN, speed1 = NAN;
+  // Largest |q - mid| / half-range and |q̇| / q̇_max over the three tests and
+  // joints (a real LWR4 needs the first <= kMaxPositionRatio).
+  double position_ratio = NAN, speed_ratio = NAN;
   int score = 0;  // how many of the paper's trends this scene shows, 0..7
   int first_link = 0, impacts = 0;
   bool link4_only_first = false;
   std::string links;
 };
+
+// Every joint within 95 % of its range in all three tests: a scene a real
+// LWR4 can make without touching its end stops.
+constexpr double kMaxPositionRatio = 0.95;
 
 double metric(const lwr::RunResult& r, const char* name) { return lwr::metricValue(r.metrics, name); }
 
@@ -53,24 +61,29 @@ SearchGrid searchGrid(bool quick, bool poses) {
 }
 
 // Start poses: the default, and (--poses) the flange at other start points
-// with the tool down and the elbow swung by the IK seed's joint 3.
+// with the tool down, turned about the vertical by a yaw, and the elbow swung
+// by the IK seed's joint 3. The yaw matters for joint 7: along the line it
+// turns with joint 1 (about 1.5 rad on the default path), so a start near one
+// end of its range runs it past its limit.
 std::vector<lwr::Vec7> startPoses(const lwr::Scenario& base, const lwr::LwrParameters& params,
                                   const lwr::Model& model, bool poses) {
   std::vector<lwr::Vec7> starts{base.trajectory.q_initial};
   if (!poses) return starts;
   lwr::Mat3 down;
   down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
-  for (double x0 : {0.45, 0.55, 0.65})
-    for (double z0 : {0.25, 0.35, 0.45})
-      for (double q3 : {-0.8, 0.0, 0.8}) {
-        lwr::Vec7 seed;
-        seed << -0.3, -0.4, q3, 1.6, 0.0, -0.9, 0.0;
-        const lwr::IkResult ik = lwr::solveFlangePose(model, lwr::Vec3(x0, -0.445, z0), down, seed, 500, 1e-9);
-        // The line starts at FK(q0) anyway: a millimetre off the target point is fine.
-        const bool in_limits = (ik.q.array() > params.q_min_rad.array()).all() &&
-                               (ik.q.array() < params.q_max_rad.array()).all();
-        if (ik.position_error_m < 1e-3 && ik.orientation_error_rad < 1e-2 && in_limits) starts.push_back(ik.q);
-      }
+  for (double yaw : {0.0, M_PI / 2, M_PI})
+    for (double x0 : {0.45, 0.55, 0.65})
+      for (double z0 : {0.25, 0.35, 0.45})
+        for (double q3 : {-0.8, 0.0, 0.8}) {
+          lwr::Vec7 seed;
+          seed << -0.3, -0.4, q3, 1.6, 0.0, -0.9, -yaw;
+          const lwr::Mat3 R = Eigen::AngleAxisd(yaw, lwr::Vec3::UnitZ()).toRotationMatrix() * down;
+          const lwr::IkResult ik = lwr::solveFlangePose(model, lwr::Vec3(x0, -0.445, z0), R, seed, 500, 1e-9);
+          // The line starts at FK(q0) anyway: a millimetre off the target point is fine.
+          const bool in_limits = (ik.q.array() > params.q_min_rad.array()).all() &&
+                                 (ik.q.array() < params.q_max_rad.array()).all();
+          if (ik.position_error_m < 1e-3 && ik.orientation_error_rad < 1e-2 && in_limits) starts.push_back(ik.q);
+        }
   return starts;
 }
 
@@ -98,7 +111,14 @@ void addCandidates(const lwr::Scenario& base, const lwr::LwrParameters& params, 
   free.obstacle.enabled = false;
   free.strategy.kind = "none";
   const lwr::RunResult nominal = lwr::simulateRun(free, params, params);
-  if (!nominal.status.ok() || lwr::metricValue(nominal.metrics, "max_position_error_m") > 1e-2) return;
+  if (!nominal.status.ok()) return;
+  // A pose whose free motion already leaves 95 % of a joint's range (|q - mid|
+  // / half-range) or the path by 1 cm cannot give a feasible scene: skip it.
+  const lwr::Vec7 mid = 0.5 * (params.q_max_rad + params.q_min_rad), half = 0.5 * (params.q_max_rad - params.q_min_rad);
+  for (std::size_t k = 0; k < nominal.numTicks(); ++k)
+    if ((nominal.q[k] - mid).cwiseAbs().cwiseQuotient(half).maxCoeff() > kMaxPositionRatio ||
+        nominal.e_pos[k].norm() > 1e-2)
+      return;
   lwr::Data d;
   for (double t : grid.times)
     for (double s : grid.dists)
@@ -143,6 +163,13 @@ void evaluate(const lwr::Scenario& base, Candidate& c) {
   c.speed1 = metric(t1, "impact_speed_m_per_s");
   c.impacts = static_cast<int>(metric(t1, "num_impacts"));
   c.links = lwr::linksHitString(t1);
+  c.position_ratio = c.speed_ratio = 0.0;
+  for (const lwr::RunResult* r : {&t1, &t2, &t3}) {
+    // NaN-safe: a run without the metric (failed early) makes the scene infeasible.
+    const double pr = metric(*r, "max_joint_position_ratio"), sr = metric(*r, "max_joint_speed_ratio");
+    c.position_ratio = std::isnan(pr) ? INFINITY : std::max(c.position_ratio, pr);
+    c.speed_ratio = std::isnan(sr) ? INFINITY : std::max(c.speed_ratio, sr);
+  }
   const double deg = M_PI / 180;
   c.score = (metric(t1, "task_completed") == 1.0) + (c.peak2 <= 0.8 * c.peak1) +
             (metric(t2, "max_position_error_m") <= 0.6 * c.pos_err1) +
@@ -175,10 +202,14 @@ void evaluateAll(const lwr::Scenario& base, std::vector<Candidate>& cands) {
 // Link 4 alone first, between 0.25 and 0.5 s.
 bool good(const Candidate& c) { return c.link4_only_first && c.first_contact >= 0.25 && c.first_contact <= 0.5; }
 
-// By score, then link 4 first, then relaxation cutting the force (paper), then |F_peak - 55 N|.
+bool feasible(const Candidate& c) { return c.position_ratio <= kMaxPositionRatio; }
+
+// Feasible first, then by score, then link 4 first, then relaxation cutting
+// the force (paper), then |F_peak - 55 N|.
 void rank(std::vector<Candidate>& cands) {
   for (Candidate& c : cands) c.score += good(c) ? 1 : 0;
   std::sort(cands.begin(), cands.end(), [&](const Candidate& a, const Candidate& b) {
+    if (feasible(a) != feasible(b)) return feasible(a);
     if (a.score != b.score) return a.score > b.score;
     if (good(a) != good(b)) return good(a);
     const bool cut_a = a.peak2 < a.peak1, cut_b = b.peak2 < b.peak1;
@@ -188,20 +219,20 @@ void rank(std::vector<Candidate>& cands) {
 }
 
 void printResults(const std::vector<Candidate>& cands, const std::vector<lwr::Vec7>& starts) {
-  std::printf("%5s %4s %-26s %5s %5s %6s %8s %6s %7s %8s %7s %8s %6s %9s\n", "score", "pose", "centre (m)", "t*", "s", "lift",
-              "contact", "first", "links", "F1/N", "v1", "F2/N", "F2/F1", "e1/mm");
+  std::printf("%5s %4s %-26s %5s %5s %6s %8s %6s %7s %8s %7s %8s %6s %9s %6s %6s\n", "score", "pose", "centre (m)", "t*",
+              "s", "lift", "contact", "first", "links", "F1/N", "v1", "F2/N", "F2/F1", "e1/mm", "q/lim", "qd/lim");
   for (const Candidate& c : cands)
-    std::printf("%5d %4d %7.3f,%7.3f,%7.3f    %5.2f %5.2f %6.2f %8.3f %6s %7s %8.1f %7.2f %8.1f %6.2f %9.2f\n", c.score, c.pose,
-                c.center.x(), c.center.y(), c.center.z(), c.t_star, c.s_m, c.lift_m, c.first_contact,
+    std::printf("%5d %4d %7.3f,%7.3f,%7.3f    %5.2f %5.2f %6.2f %8.3f %6s %7s %8.1f %7.2f %8.1f %6.2f %9.2f %6.2f %6.2f\n",
+                c.score, c.pose, c.center.x(), c.center.y(), c.center.z(), c.t_star, c.s_m, c.lift_m, c.first_contact,
                 c.link4_only_first ? "4" : std::to_string(c.first_link).c_str(), c.links.c_str(), c.peak1, c.speed1,
-                c.peak2, c.peak2 / c.peak1, 1e3 * c.pos_err1);
+                c.peak2, c.peak2 / c.peak1, 1e3 * c.pos_err1, c.position_ratio, c.speed_ratio);
   std::printf("\nstart poses (trajectory.q_initial, rad):\n");
   for (std::size_t i = 0; i < starts.size(); ++i) {
     std::printf("  %2zu:", i);
     for (int j = 0; j < lwr::kNumJoints; ++j) std::printf("%c%.4f", j ? ',' : ' ', starts[i][j]);
     std::printf("\n");
   }
-  if (!cands.empty() && good(cands.front())) {
+  if (!cands.empty() && good(cands.front()) && feasible(cands.front())) {
     const Candidate& b = cands.front();
     std::printf("\nbest: --obstacle.center %.4f,%.4f,%.4f --trajectory.q_initial", b.center.x(), b.center.y(),
                 b.center.z());
@@ -213,8 +244,22 @@ void printResults(const std::vector<Candidate>& cands, const std::vector<lwr::Ve
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
-  const bool poses = argc > 1 && std::string(argv[1]) == "--poses";
+  const std::string arg = argc > 1 ? argv[1] : "";
+  if (arg == "--help" || arg == "-h") {
+    std::printf(
+        "lwr-scene-search [--poses | --quick]: searches the sphere's centre (and with --poses the start pose)\n"
+        "for the paper's scene; every candidate runs the paper's three tests. Scenes where some joint leaves\n"
+        "95 %% of its range (|q - mid| / half-range > 0.95) in any test rank last. Prints the ranked table\n"
+        "and the best scene's options. docs/simulation.md, \"Scene\".\n");
+    return 0;
+  }
+  if (argc > 2 || (argc == 2 && arg != "--quick" && arg != "--poses")) {
+    std::fprintf(stderr, "lwr-scene-search: unknown argument '%s'; allowed: --poses, --quick, --help\n",
+                 argc > 2 ? argv[2] : arg.c_str());
+    return 2;
+  }
+  const bool quick = arg == "--quick";
+  const bool poses = arg == "--poses";
   lwr::Scenario base;
   const lwr::LwrParameters params = lwr::loadScenarioModel(base);
   const lwr::Model model = lwr::buildModel(params);
@@ -224,7 +269,7 @@ int main(int argc, char** argv) {
     base.trajectory.q_initial = starts[pose];
     addCandidates(base, params, model, searchGrid(quick, poses), static_cast<int>(pose), cands);
   }
-  std::fprintf(stderr, "lwr-scene-search: %zu candidates, 2 runs each\n", cands.size());
+  std::fprintf(stderr, "lwr-scene-search: %zu candidates, 3 runs each\n", cands.size());
   evaluateAll(base, cands);
   rank(cands);
   printResults(cands, starts);

@@ -2,6 +2,7 @@
 // the trends the paper reports (docs/design.md sec. 7), asserted.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "analysis/metrics.h"
@@ -41,6 +42,20 @@ TEST_F(PaperTests, Test1FirstImpactOnLink4AndTaskCompleted) {
   EXPECT_EQ(m(1, "task_completed"), 1.0);
   EXPECT_LT(m(1, "final_position_error_m"), 1e-3);
   EXPECT_LT(m(1, "final_orientation_error_rad"), M_PI / 180);
+}
+
+// A scene a real LWR4 could make: every joint within 95 % of its range,
+// |q − mid| / half-range <= 0.95, in all three tests (computed here from the
+// rows and the model's limits, not from the metric).
+TEST_F(PaperTests, EveryJointStaysWithin95PercentOfItsRange) {
+  const LwrParameters p = loadScenarioModel(Scenario{});
+  const Vec7 mid = 0.5 * (p.q_max_rad + p.q_min_rad), half = 0.5 * (p.q_max_rad - p.q_min_rad);
+  for (int i = 1; i <= 3; ++i) {
+    double worst = 0.0;
+    for (const Vec7& q : run(i).q) worst = std::max(worst, (q - mid).cwiseAbs().cwiseQuotient(half).maxCoeff());
+    EXPECT_LE(worst, 0.95) << "test " << i;
+    EXPECT_GT(worst, 0.0) << "test " << i;
+  }
 }
 
 TEST_F(PaperTests, Test1Sanity) {
