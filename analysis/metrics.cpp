@@ -49,135 +49,65 @@ double firstTime(const RunResult& run, std::size_t n, P pred) {
   return kNaN;
 }
 
-bool inContact(const Vec7& penetration) { return (penetration.array() > 0.0).any(); }
-
-unsigned penetratingMask(const Vec7& penetration) {
-  unsigned mask = 0;
-  for (int j = 0; j < kNumJoints; ++j)
-    if (penetration[j] > 0.0) mask |= 1u << j;
-  return mask;
+// The impact holding the run's peak force: the largest episode peak (a NaN
+// peak wins, ties go to the earliest); nullptr without contact.
+const ContactEpisode* peakEpisode(const std::vector<ContactEpisode>& episodes) {
+  const ContactEpisode* best = nullptr;
+  for (const ContactEpisode& e : episodes) {
+    if (best != nullptr && std::isnan(best->peak_force_N)) break;
+    if (best == nullptr || std::isnan(e.peak_force_N) || e.peak_force_N > best->peak_force_N) best = &e;
+  }
+  return best;
 }
 
-// The largest |force| on a single link at one tick, and that link (0-based).
-double largestLinkForce(const std::array<Vec3, kNumJoints>& forces, int& link) {
-  double f_max = 0.0;
-  link = -1;
-  for (int j = 0; j < kNumJoints; ++j) {
-    const double f = forces[static_cast<std::size_t>(j)].norm();
-    if (f > f_max || std::isnan(f)) {
-      f_max = f;
-      link = j;
-      if (std::isnan(f)) break;
-    }
-  }
-  return f_max;
+// Speed of the peak link's material point at the first row of its contact
+// with that link penetrating (the rows are the only source of this speed).
+double impactPointSpeed(const RunResult& run, const MetricsContext& ctx, const ContactEpisode* e) {
+  const auto* speed = ctx.contact_point_speed_m_per_s;
+  if (e == nullptr || e->peak_link_first_tick == LinkContact::kNoTick || speed == nullptr ||
+      !hasRows(*speed, run.numTicks()))
+    return kNaN;
+  return (*speed)[e->peak_link_first_tick][e->peak_link - 1];
 }
 
-// [onset, loss) tick intervals in contact, before merging.
-std::vector<ContactEpisode> rawEpisodes(const RunResult& run) {
-  std::vector<ContactEpisode> episodes;
-  const std::size_t n = run.numTicks();
-  for (std::size_t k = 0; k < n; ++k) {
-    if (!inContact(run.penetration[k])) continue;
-    ContactEpisode e;
-    e.onset_tick = k;
-    while (k < n && inContact(run.penetration[k])) ++k;
-    e.loss_tick = k;
-    episodes.push_back(e);
-  }
-  return episodes;
-}
-
-std::vector<ContactEpisode> mergeEpisodes(const RunResult& run, const std::vector<ContactEpisode>& raw,
-                                          double merge_gap_s) {
-  std::vector<ContactEpisode> merged;
-  for (const ContactEpisode& e : raw) {
-    // A raw episode that is not the last one ends before N, so t[loss] exists.
-    if (!merged.empty() && run.t[e.onset_tick] - run.t[merged.back().loss_tick] < merge_gap_s)
-      merged.back().loss_tick = e.loss_tick;
-    else
-      merged.push_back(e);
-  }
-  return merged;
-}
-
-// Peak force, its link and that link's first penetrating tick, and the links
-// involved, over the episode's ticks.
-void describeEpisode(const RunResult& run, ContactEpisode& e) {
-  const bool have_forces = hasRows(run.contact_force, run.numTicks());
-  e.peak_tick = e.onset_tick;
-  e.peak_force_N = have_forces ? 0.0 : kNaN;
-  e.links_mask = 0;
-  for (std::size_t k = e.onset_tick; k < e.loss_tick; ++k) {
-    e.links_mask |= penetratingMask(run.penetration[k]);
-    if (!have_forces) continue;
-    int link = -1;
-    const double f = largestLinkForce(run.contact_force[k], link);
-    if (link >= 0 && (f > e.peak_force_N || std::isnan(f))) {
-      e.peak_force_N = f;
-      e.peak_tick = k;
-      e.peak_link = link + 1;
-    }
-  }
-  e.peak_link_onset_tick = e.onset_tick;
-  if (e.peak_link == 0) return;
-  for (std::size_t k = e.onset_tick; k < e.loss_tick; ++k) {
-    if (run.penetration[k][e.peak_link - 1] > 0.0) {
-      e.peak_link_onset_tick = k;
-      break;
-    }
-  }
-}
-
-// The global force peak over all ticks and links.
-struct ForcePeak {
-  double force_N = kNaN;  // NaN if contact_force is missing or the run empty
-  std::size_t tick = 0;
-  int link = 0;  // 1..7, 0 when every force is 0
+// The contact metrics of docs/schema.md ("Contact metrics"), from the episodes.
+struct ContactMetrics {
+  bool known = false;  // contact events, or rows of penetration to judge from
+  double peak_force_N = kNaN, peak_link = kNaN, peak_time_s = kNaN;
+  double impact_speed_m_per_s = kNaN, impact_speed_normal_m_per_s = kNaN;
+  double first_contact_s = kNaN, num_impacts = kNaN, links_hit_mask = kNaN;
+  double impulse_Ns = kNaN, total_impulse_Ns = kNaN;
 };
 
-ForcePeak forcePeak(const RunResult& run) {
-  ForcePeak p;
-  const std::size_t n = run.numTicks();
-  if (n == 0 || !hasRows(run.contact_force, n)) return p;
-  p.force_N = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    int link = -1;
-    const double f = largestLinkForce(run.contact_force[k], link);
-    if (std::isnan(f)) return ForcePeak{};
-    if (f > p.force_N) {
-      p.force_N = f;
-      p.tick = k;
-      p.link = link + 1;
-    }
+ContactMetrics contactMetrics(const RunResult& run, const MetricsContext& ctx,
+                              const std::vector<ContactEpisode>& episodes) {
+  ContactMetrics m;
+  m.known = contactKnown(run);
+  if (!m.known) return m;
+  m.num_impacts = static_cast<double>(episodes.size());
+  unsigned mask = 0;
+  double total = 0.0;
+  for (const ContactEpisode& e : episodes) {
+    mask |= e.links_mask;
+    total += e.impulse_Ns;
   }
-  return p;
-}
-
-// The episode holding the global peak, or nullptr (no contact, or a force
-// recorded at a tick without penetration).
-const ContactEpisode* peakEpisode(const std::vector<ContactEpisode>& episodes, const ForcePeak& peak) {
-  if (peak.link == 0) return nullptr;
-  for (const ContactEpisode& e : episodes)
-    if (e.onset_tick <= peak.tick && peak.tick < e.loss_tick) return &e;
-  return nullptr;
-}
-
-double impactSpeed(const RunResult& run, const MetricsContext& ctx, const ContactEpisode* e) {
-  const auto* speed = ctx.contact_point_speed_m_per_s;
-  if (e == nullptr || e->peak_link == 0 || speed == nullptr || !hasRows(*speed, run.numTicks())) return kNaN;
-  return (*speed)[e->peak_link_onset_tick][e->peak_link - 1];
-}
-
-double impactSpeedNormal(const RunResult& run, const ContactEpisode* e) {
-  if (e == nullptr || e->peak_link == 0 || !hasRows(run.penetration_rate, run.numTicks())) return kNaN;
-  return run.penetration_rate[e->peak_link_onset_tick][e->peak_link - 1];
-}
-
-double firstContact(const RunResult& run) {
-  const std::size_t n = run.numTicks();
-  if (!hasRows(run.penetration, n)) return kNaN;
-  return firstTime(run, n, [&](std::size_t k) { return inContact(run.penetration[k]); });
+  m.links_hit_mask = static_cast<double>(mask);
+  const ContactEpisode* peak = peakEpisode(episodes);
+  if (peak == nullptr) {  // no contact: a maximum over zero ticks stays NaN
+    m.peak_force_N = m.impulse_Ns = m.total_impulse_Ns = run.numTicks() > 0 ? 0.0 : kNaN;
+    return m;
+  }
+  m.first_contact_s = episodes.front().onset_s;
+  m.peak_force_N = peak->peak_force_N;
+  if (peak->peak_force_N > 0.0) {  // a force to locate
+    m.peak_link = static_cast<double>(peak->peak_link);
+    m.peak_time_s = peak->peak_time_s;
+  }
+  m.impact_speed_m_per_s = impactPointSpeed(run, ctx, peak);
+  m.impact_speed_normal_m_per_s = peak->onset_normal_speed_m_per_s;
+  m.impulse_Ns = peak->impulse_Ns;
+  m.total_impulse_Ns = total;
+  return m;
 }
 
 // Some |r_j| > r_low,j: the collision monitor's detection test, eq. (23)
@@ -299,47 +229,22 @@ MetricsContext makeMetricsContext(const Vec7& qd_max_rad_per_s, const Vec7& q_mi
   return ctx;
 }
 
-std::vector<ContactEpisode> contactEpisodes(const RunResult& run, double merge_gap_s) {
-  if (!hasRows(run.penetration, run.numTicks())) return {};
-  std::vector<ContactEpisode> episodes = mergeEpisodes(run, rawEpisodes(run), merge_gap_s);
-  for (ContactEpisode& e : episodes) describeEpisode(run, e);
-  return episodes;
-}
-
-unsigned linksHitMask(const RunResult& run) {
-  if (!hasRows(run.penetration, run.numTicks())) return 0;
-  unsigned mask = 0;
-  for (const Vec7& p : run.penetration) mask |= penetratingMask(p);
-  return mask;
-}
-
-std::string linksHitString(const RunResult& run) {
-  const unsigned mask = linksHitMask(run);
-  std::string s;
-  for (int j = 0; j < kNumJoints; ++j) {
-    if ((mask & (1u << j)) == 0) continue;
-    if (!s.empty()) s += ',';
-    s += std::to_string(j + 1);
-  }
-  return s;
-}
-
 double geodesicAngleFromZYX(const Vec3& phi) { return quaternionAngle(quaternionFromZYX(phi)); }
 
 double geodesicAngleBetweenZYX(const Vec3& phi_a, const Vec3& phi_b) {
   return quaternionAngle(quaternionFromZYX(phi_a).conjugate() * quaternionFromZYX(phi_b));
 }
 
-// For each tick, whether some link penetrated within the preceding window
-// (the tick included).
-std::vector<bool> contactInWindow(const RunResult& run, double window_s) {
+// For each tick, whether some link touched within the preceding window (the
+// tick included): some episode with onset <= t_k and loss >= t_k - window.
+std::vector<bool> contactInWindow(const RunResult& run, const std::vector<ContactEpisode>& episodes,
+                                  double window_s) {
   const std::size_t n = run.numTicks();
   std::vector<bool> out(n, false);
-  double last_contact = -std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < n; ++k) {
-    if (inContact(run.penetration[k])) last_contact = run.t[k];
-    out[k] = run.t[k] - last_contact <= window_s + 1e-9;  // tick times are rounded
-  }
+  for (std::size_t k = 0; k < n; ++k)
+    for (const ContactEpisode& e : episodes)
+      for (const LinkContact& c : e.contacts)
+        if (c.onset_s <= run.t[k] && run.t[k] - c.loss_s <= window_s + 1e-9) out[k] = true;  // rounded tick times
   return out;
 }
 
@@ -352,7 +257,7 @@ struct FalseAlarms {
 };
 FalseAlarms falseAlarms(const RunResult& run, const MetricsContext& ctx, const std::vector<bool>& contact) {
   const std::size_t n = run.numTicks();
-  if (!hasRows(run.r, n) || !hasRows(run.penetration, n) || !allFinite(ctx.r_low_Nm)) return {};
+  if (!hasRows(run.r, n) || !hasRows(contact, n) || !allFinite(ctx.r_low_Nm)) return {};
   std::size_t edges = 0, free = 0, above_free = 0;
   bool above_prev = false;
   for (std::size_t k = 0; k < n; ++k) {
@@ -370,7 +275,7 @@ FalseAlarms falseAlarms(const RunResult& run, const MetricsContext& ctx, const s
 // RMS of r_j over the free-motion ticks (no contact in the window).
 Vec7 freeMotionResidualRms(const RunResult& run, const std::vector<bool>& contact) {
   const std::size_t n = run.numTicks();
-  if (!hasRows(run.r, n) || !hasRows(run.penetration, n)) return Vec7::Constant(kNaN);
+  if (!hasRows(run.r, n) || !hasRows(contact, n)) return Vec7::Constant(kNaN);
   Vec7 sum = Vec7::Zero();
   std::size_t m = 0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -382,28 +287,24 @@ Vec7 freeMotionResidualRms(const RunResult& run, const std::vector<bool>& contac
 }
 
 MetricList computeMetrics(const RunResult& run, const MetricsContext& ctx) {
-  const std::size_t n = run.numTicks();
   const std::vector<ContactEpisode> episodes = contactEpisodes(run, ctx.episode_merge_gap_s);
-  const ForcePeak peak = forcePeak(run);
-  const ContactEpisode* impact = peakEpisode(episodes, peak);
-  const bool have_penetration = hasRows(run.penetration, n);
-  const double first_contact = firstContact(run);
+  const ContactMetrics c = contactMetrics(run, ctx, episodes);
   const double detection = detectionTime(run, ctx);
+  // Empty (hence NaN false alarms and RMS) when contact cannot be judged.
   const std::vector<bool> contact_window =
-      hasRows(run.penetration, n) ? contactInWindow(run, ctx.false_alarm_window_s) : std::vector<bool>();
+      c.known ? contactInWindow(run, episodes, ctx.false_alarm_window_s) : std::vector<bool>();
   const FalseAlarms false_alarms = falseAlarms(run, ctx, contact_window);
   const std::vector<double> pos_err = positionErrors(run);
   const std::vector<double> ori_err = orientationErrors(run);
-  const bool peak_found = peak.link != 0;
 
   MetricList metrics = {
-      {"peak_contact_force_N", peak.force_N},
-      {"impact_speed_m_per_s", impactSpeed(run, ctx, impact)},
-      {"impact_speed_normal_m_per_s", impactSpeedNormal(run, impact)},
-      {"first_contact_s", first_contact},
-      {"num_impacts", have_penetration ? static_cast<double>(episodes.size()) : kNaN},
-      {"links_hit_mask", have_penetration ? static_cast<double>(linksHitMask(run)) : kNaN},
-      {"detection_delay_s", detection - first_contact},
+      {"peak_contact_force_N", c.peak_force_N},
+      {"impact_speed_m_per_s", c.impact_speed_m_per_s},
+      {"impact_speed_normal_m_per_s", c.impact_speed_normal_m_per_s},
+      {"first_contact_s", c.first_contact_s},
+      {"num_impacts", c.num_impacts},
+      {"links_hit_mask", c.links_hit_mask},
+      {"detection_delay_s", detection - c.first_contact_s},
       {"relax_time_s", firstModeTime(run, kModeRelaxed)},
       {"abort_time_s", firstModeTime(run, kModeAborted)},
       {"rest_time_s", restTime(run, ctx.rest_speed_rad_per_s)},
@@ -419,11 +320,13 @@ MetricList computeMetrics(const RunResult& run, const MetricsContext& ctx) {
       {"task_completed", taskCompleted(run, lastOf(pos_err), lastOf(ori_err))},
       // Extras (beyond the metrics every file has had; docs/schema.md).
       {"detection_time_s", detection},
-      {"peak_contact_link", peak_found ? static_cast<double>(peak.link) : kNaN},
-      {"peak_contact_time_s", peak_found ? run.t[peak.tick] : kNaN},
+      {"peak_contact_link", c.peak_link},
+      {"peak_contact_time_s", c.peak_time_s},
       {"false_alarm_count", false_alarms.count},
       {"false_alarm_tick_fraction", false_alarms.tick_fraction},
-      {"contact_detection_delay_s", detectionTime(run, ctx, first_contact) - first_contact},
+      {"contact_detection_delay_s", detectionTime(run, ctx, c.first_contact_s) - c.first_contact_s},
+      {"contact_impulse_Ns", c.impulse_Ns},
+      {"total_contact_impulse_Ns", c.total_impulse_Ns},
   };
   const Vec7 rms = freeMotionResidualRms(run, contact_window);
   for (int j = 0; j < kNumJoints; ++j)

@@ -10,40 +10,56 @@
 //  - A maximum over zero ticks is NaN; a count over zero ticks is 0. So an
 //    empty run gives NaN everywhere except num_impacts, links_hit_mask and
 //    saturated_ticks, which are 0.
-//  - Contact is tick-based: tick k is "in contact" when some link has
-//    penetration > 0 at t_k. At 1 kHz this resolves the Hunt-Crossley impacts
-//    of the paper's scenario (tens of ms long); the integrator's localised
-//    onset/loss instants stay in run.events for whoever needs them exactly.
+//  - Contact comes from the integrator's localised contact events, not from
+//    the ticks: a contact stiff enough to begin and end between two ticks
+//    still counts (analysis/contact_episodes.h: link contacts, impacts, the
+//    value and load rules, the row fallback for runs without contact events).
+//    The rows are exact samples of accepted states: lower bounds of a peak.
+//    "Without contact" below: no counted link contact; contact metrics are
+//    NaN when contact cannot be judged (no contact events and no N rows of
+//    penetration).
 //
 // Definitions and choices behind the names (docs/schema.md):
-//  peak_contact_force_N      max over ticks and links of |contact_force[k][j]|
-//                            (the largest force on a single link, not the
-//                            total: it is what one link and its covering
-//                            feel). 0 for a run without contact.
+//  peak_contact_force_N      the largest normal force on a single link (not
+//                            the total: it is what one link and its covering
+//                            feel): max over the link contacts of their
+//                            contact_peak values and row forces |F|. 0 without
+//                            contact; 0 also for a contact no row sees when
+//                            the events carry no values (older files).
 //  impact_speed_m_per_s      contact-point speed of the peak link (context
 //                            series contact_point_speed_m_per_s) at the first
-//                            tick of the peak's episode at which that link
-//                            penetrates. NaN without that series or contact.
-//  impact_speed_normal_m_per_s  penetration_rate (δ̇ > 0 approaching) of the
-//                            peak link at that same tick.
-//  first_contact_s           t of the first tick in contact.
-//  num_impacts               contact episodes (all links together, see
-//                            contactEpisodes) after merging short gaps.
-//  links_hit_mask            bit j-1 set when link j ever penetrates; the
-//                            string attribute links_hit is linksHitString().
+//                            row of that link's contact in which it
+//                            penetrates: the rows are the only source of this
+//                            speed. NaN without that series, row or contact.
+//  impact_speed_normal_m_per_s  normal approach speed δ̇ (> 0 approaching) at
+//                            the localised onset of the peak link's contact:
+//                            its contact_onset value; from the row
+//                            penetration_rate at the tick above when the
+//                            events carry no values.
+//  first_contact_s           the earliest localised onset.
+//  num_impacts               impacts (ContactEpisode): link contacts of all
+//                            links merged while less than episode_merge_gap_s
+//                            apart.
+//  links_hit_mask            bit j-1 set when link j has a counted contact;
+//                            the string attribute links_hit is linksHitString().
+//  contact_impulse_Ns        (extra) ∫F_n dt of the impact holding the peak
+//                            force, summed over its link contacts (their
+//                            contact_loss / contact_open_at_end values).
+//  total_contact_impulse_Ns  (extra) the same over every link contact of the
+//                            run. Both 0 without contact, NaN when the events
+//                            carry no values.
 //  detection_time_s          (extra) t of the first tick with some
 //                            |r_j| > r_low_j, before contact or not.
 //  detection_delay_s         detection_time_s - first_contact_s; negative for
 //                            a false alarm before the first contact.
 //  false_alarm_tick_fraction (extra) fraction of the free-motion ticks (no
-//                            contact in the preceding window) with some
-//                            |r_j| > r_low_j; monotone in the thresholds, so
-//                            it is the false-alarm axis of an ROC curve.
+//                            link touching at any instant of the preceding
+//                            window) with some |r_j| > r_low_j; monotone in
+//                            the thresholds: the false-alarm axis of an ROC.
 //  contact_detection_delay_s (extra) t of the first tick at or after the
 //                            first contact with some |r_j| > r_low_j, minus
 //                            first_contact_s: the delay of detecting the real
-//                            collision even when false alarms came before
-//                            (0 when r is already above r_low at contact).
+//                            collision even when false alarms came before.
 //  relax_time_s, abort_time_s  t of the first tick with mode 2, resp. 3.
 //  rest_time_s               earliest t_k such that ‖q̇‖∞ < rest speed at every
 //                            tick from k to the end; NaN if the last tick is
@@ -70,14 +86,17 @@
 //                            final_orientation_error_rad < 1°, no tick has
 //                            mode Mode::Aborted and run.status.ok(); else 0;
 //                            NaN when a final error is NaN (e.g. empty run).
-//  peak_contact_link         (extra) 1..7 of the peak force, NaN without contact.
-//  peak_contact_time_s       (extra) t of the peak force, NaN without contact.
+//  peak_contact_link         (extra) 1..7 of the peak force, NaN without a
+//                            force > 0.
+//  peak_contact_time_s       (extra) t of the peak force (a contact_peak event
+//                            or a row), NaN without a force > 0.
 #include <cstddef>
 #include <limits>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "analysis/contact_episodes.h"
 #include "analysis/run_result.h"
 #include "model/types.h"
 
@@ -100,8 +119,8 @@ struct MetricsContext {
   // window count as free motion for the residual's RMS.
   double false_alarm_window_s = 0.05;
   // Per tick, per link: speed (m/s) of the link's material point at its
-  // contact point, 0 without contact. Not in RunResult (yet); nullptr, or a
-  // series without N rows, makes impact_speed_m_per_s NaN. Not owned.
+  // contact point, 0 without contact (the runner passes run.contact_point_speed);
+  // nullptr, or a series without N rows, makes impact_speed_m_per_s NaN. Not owned.
   const std::vector<Vec7>* contact_point_speed_m_per_s = nullptr;
 };
 
@@ -109,29 +128,6 @@ struct MetricsContext {
 // (docs/design.md sec. 7).
 MetricsContext makeMetricsContext(const Vec7& qd_max_rad_per_s, const Vec7& q_min_rad, const Vec7& q_max_rad,
                                   const Vec7& tau_max_Nm);
-
-// One contact episode over all links together: from the first tick at which
-// some link penetrates to the first tick at which none does.
-struct ContactEpisode {
-  std::size_t onset_tick = 0;            // first tick in contact
-  std::size_t loss_tick = 0;             // first tick after it with no contact; N if the run ends in contact
-  std::size_t peak_tick = 0;             // tick of the largest per-link |force| within the episode
-  int peak_link = 0;                     // 1..7 of that force (0 if contact_force is missing)
-  double peak_force_N = 0.0;             // NaN if contact_force is missing
-  std::size_t peak_link_onset_tick = 0;  // first tick of the episode at which peak_link penetrates
-  unsigned links_mask = 0;               // bit j-1 for every link j penetrating in the episode
-};
-
-// The episodes of a run in time order. Two consecutive episodes whose gap
-// t[next.onset_tick] - t[prev.loss_tick] (the time spent out of contact as
-// seen by the ticks) is < merge_gap_s are merged into one. Empty if
-// run.penetration does not have N rows.
-std::vector<ContactEpisode> contactEpisodes(const RunResult& run, double merge_gap_s);
-
-// Bit j-1 set for every link j that penetrates at some tick.
-unsigned linksHitMask(const RunResult& run);
-// The links of linksHitMask, ascending, comma-separated ("4,5"); "" if none.
-std::string linksHitString(const RunResult& run);
 
 // Rotation angle in [0, π] of R = Rz(φ1) Ry(φ2) Rx(φ3), φ = (φ1, φ2, φ3).
 // Via the quaternion, 2·atan2(|v|, |w|): accurate near 0 and π, where

@@ -25,7 +25,8 @@ lwr_gtest(test_contact SOURCES contact/test_sphere_capsule.cpp LIBS lwr_contact)
 lwr_gtest(test_collision_monitor SOURCES strategies/test_collision_monitor.cpp LIBS lwr_strategies)
 lwr_gtest(test_strategies_simbody SOURCES strategies/test_strategies_simbody.cpp LIBS lwr_strategies lwr_plant)
 lwr_gtest(test_tick_allocations SOURCES strategies/test_tick_allocations.cpp LIBS lwr_strategies)
-lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_geodesic_angle.cpp LIBS lwr_metrics)
+lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_contact_episodes.cpp analysis/test_geodesic_angle.cpp
+          LIBS lwr_metrics)
 
 # experiments/
 lwr_gtest(test_trajectory SOURCES experiments/sim/test_trajectory.cpp LIBS lwr_trajectory)

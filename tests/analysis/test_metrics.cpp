@@ -9,57 +9,19 @@
 #include <vector>
 
 #include "analysis/metrics.h"
+#include "tests/analysis/synthetic_run.h"
 
 namespace lwr {
 namespace {
 
-constexpr double kDt = 1e-3;  // 1 kHz ticks, as in the paper
+using test::kDt;
+using test::metric;
+using test::quietRun;
+using test::testContext;
+using test::touch;
 constexpr double kPi = 3.14159265358979323846;
 
-// A quiet run of n ticks: at rest at q = 0, no contact, no error, tracking.
-RunResult quietRun(std::size_t n) {
-  RunResult run;
-  run.name = "synthetic";
-  for (std::size_t k = 0; k < n; ++k) run.t.push_back(static_cast<double>(k) * kDt);
-  const Vec7 z7 = Vec7::Zero();
-  run.q = run.qd = run.tau = run.tau_cmd = run.tau_ext = run.r = std::vector<Vec7>(n, z7);
-  run.CD = run.r_CD = std::vector<double>(n, 0.0);
-  run.x = run.x_d = std::vector<Vec6>(n, Vec6::Zero());
-  run.e_pos = run.e_ori = std::vector<Vec3>(n, Vec3::Zero());
-  std::array<Vec3, kNumJoints> z3;
-  z3.fill(Vec3::Zero());
-  run.contact_force = run.contact_point = std::vector<std::array<Vec3, kNumJoints>>(n, z3);
-  run.penetration = run.penetration_rate = std::vector<Vec7>(n, z7);
-  run.contact_force_total = std::vector<Vec3>(n, Vec3::Zero());
-  run.contact_link = std::vector<int>(n, 0);
-  run.mode = std::vector<int>(n, 0);
-  return run;
-}
-
-// The LWR's torque limits (docs/design.md sec. 6), speed limits of 2 rad/s except
-// 1 rad/s on joint 4, and position limits of -2 / +2.5 rad.
-MetricsContext testContext() {
-  Vec7 tau_max;
-  tau_max << 200, 200, 100, 100, 100, 40, 40;
-  Vec7 qd_max = Vec7::Constant(2.0);
-  qd_max[3] = 1.0;
-  return makeMetricsContext(qd_max, Vec7::Constant(-2.0), Vec7::Constant(2.5), tau_max);
-}
-
-// Link j (1-based) penetrates at tick k with a normal force of f newtons.
-void touch(RunResult& run, std::size_t k, int link, double f, double depth = 1e-3) {
-  const std::size_t j = static_cast<std::size_t>(link - 1);
-  run.penetration[k][link - 1] = depth;
-  run.contact_force[k][j] = Vec3(0.6 * f, 0.0, -0.8 * f);  // |.| = f, off-axis on purpose
-}
-
-double metric(const MetricList& m, const std::string& name) {
-  const auto it = std::find_if(m.begin(), m.end(), [&](const auto& p) { return p.first == name; });
-  EXPECT_NE(it, m.end()) << "missing metric " << name;
-  return it == m.end() ? std::nan("") : it->second;
-}
-
-// --- Contact episodes -------------------------------------------------------
+// --- Contact episodes from the rows (a run without contact events) ---------
 
 // Pulse A: ticks 100..109, link 5 grazes from tick 100 (2 N), link 4 enters at
 // tick 101 and peaks at 30 N at tick 105. Ticks 110..112 free (3 ms).
@@ -78,42 +40,48 @@ RunResult threePulseRun() {
   return run;
 }
 
-TEST(ContactEpisodes, MergesGapsShorterThanTheMergeGap) {
+TEST(ContactEpisodes, RowFallbackMergesGapsShorterThanTheMergeGap) {
   const RunResult run = threePulseRun();
   const std::vector<ContactEpisode> e = contactEpisodes(run, 0.005);
   ASSERT_EQ(e.size(), 2u);  // A and B (3 ms apart) merged; C 20 ms later
 
-  EXPECT_EQ(e[0].onset_tick, 100u);
-  EXPECT_EQ(e[0].loss_tick, 120u);
-  EXPECT_EQ(e[0].peak_tick, 105u);
+  EXPECT_EQ(e[0].onset_s, run.t[100]);
+  EXPECT_EQ(e[0].loss_s, run.t[120]);  // the first tick without contact
+  EXPECT_EQ(e[0].peak_time_s, run.t[105]);
   EXPECT_EQ(e[0].peak_link, 4);
   EXPECT_NEAR(e[0].peak_force_N, 30.0, 1e-12);
-  EXPECT_EQ(e[0].peak_link_onset_tick, 101u);
+  EXPECT_EQ(e[0].peak_link_first_tick, 101u);
   EXPECT_EQ(e[0].links_mask, (1u << 3) | (1u << 4));
+  EXPECT_EQ(e[0].contacts.size(), 3u);  // link 5 100..109, link 4 101..109 and 113..119
 
-  EXPECT_EQ(e[1].onset_tick, 140u);
-  EXPECT_EQ(e[1].loss_tick, 150u);
+  EXPECT_EQ(e[1].onset_s, run.t[140]);
+  EXPECT_EQ(e[1].loss_s, run.t[150]);
   EXPECT_EQ(e[1].peak_link, 5);
   EXPECT_NEAR(e[1].peak_force_N, 8.0, 1e-12);
   EXPECT_EQ(e[1].links_mask, 1u << 4);
 }
 
-TEST(ContactEpisodes, NoMergingKeepsEveryPulse) {
-  const std::vector<ContactEpisode> e = contactEpisodes(threePulseRun(), 0.0);
-  ASSERT_EQ(e.size(), 3u);
-  EXPECT_EQ(e[0].loss_tick, 110u);
-  EXPECT_EQ(e[1].onset_tick, 113u);
+TEST(ContactEpisodes, RowFallbackWithoutMergingKeepsEveryPulse) {
+  const RunResult run = threePulseRun();
+  const std::vector<ContactEpisode> e = contactEpisodes(run, 0.0);
+  ASSERT_EQ(e.size(), 3u);  // links 4 and 5 overlap in A: one impact even without a merge gap
+  EXPECT_EQ(e[0].loss_s, run.t[110]);
+  EXPECT_EQ(e[1].onset_s, run.t[113]);
   EXPECT_EQ(e[1].peak_link, 4);
   EXPECT_NEAR(e[1].peak_force_N, 12.0, 1e-12);
 }
 
-TEST(ContactEpisodes, ARunEndingInContactEndsItsEpisodeAtN) {
+TEST(ContactEpisodes, RowFallbackRunEndingInContactEndsItsEpisodeAtTheLastTick) {
   RunResult run = quietRun(50);
   for (std::size_t k = 45; k < 50; ++k) touch(run, k, 7, 1.0);
+  touch(run, 49, 7, 3.0);  // the last row is inside the open contact
   const std::vector<ContactEpisode> e = contactEpisodes(run, 0.005);
   ASSERT_EQ(e.size(), 1u);
-  EXPECT_EQ(e[0].onset_tick, 45u);
-  EXPECT_EQ(e[0].loss_tick, 50u);
+  EXPECT_EQ(e[0].onset_s, run.t[45]);
+  EXPECT_EQ(e[0].loss_s, run.t[49]);
+  EXPECT_TRUE(e[0].open_at_end);
+  EXPECT_NEAR(e[0].peak_force_N, 3.0, 1e-12);
+  EXPECT_TRUE(std::isnan(e[0].impulse_Ns));  // no events, no values
   EXPECT_EQ(e[0].peak_link, 7);
 }
 
@@ -352,12 +320,13 @@ TEST(Metrics, FalseAlarmsAndFreeMotionResidual) {
   run.r[181][0] = 3.0;  // the same alarm (no new rising edge)
   const MetricList m = computeMetrics(run, testContext());
   EXPECT_EQ(metric(m, "false_alarm_count"), 2.0);
-  // Free ticks: 0..99 and 171..299 (229); above r_low,1 among them: 20..22 and 180, 181.
-  EXPECT_DOUBLE_EQ(metric(m, "false_alarm_tick_fraction"), 5.0 / 229.0);
-  // Free motion: ticks with no contact in the preceding 50 ms (not 100..170).
-  // Joint 3 carries 0.2 N·m throughout; joint 1 has 3 N·m on 5 of the 229 free ticks.
+  // Without contact events the contact lasts until the first tick without it
+  // (121): free ticks 0..99 and 172..299 (228); above r_low,1 among them: 20..22 and 180, 181.
+  EXPECT_DOUBLE_EQ(metric(m, "false_alarm_tick_fraction"), 5.0 / 228.0);
+  // Free motion: ticks with no contact in the preceding 50 ms (not 100..171).
+  // Joint 3 carries 0.2 N·m throughout; joint 1 has 3 N·m on 5 of the 228 free ticks.
   EXPECT_NEAR(metric(m, "free_motion_residual_rms_Nm_3"), 0.2, 1e-15);
-  EXPECT_NEAR(metric(m, "free_motion_residual_rms_Nm_1"), std::sqrt(5 * 9.0 / 229), 1e-12);
+  EXPECT_NEAR(metric(m, "free_motion_residual_rms_Nm_1"), std::sqrt(5 * 9.0 / 228), 1e-12);
   EXPECT_EQ(metric(m, "free_motion_residual_rms_Nm_2"), 0.0);
 }
 
