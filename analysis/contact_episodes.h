@@ -1,7 +1,7 @@
 #pragma once
 // Contact episodes of a run, from the integrator's localised contact events
 // (run.events: contact_onset, contact_peak, contact_loss, contact_open_at_end;
-// their values are defined in docs/schema.md, "events"), with the 1 kHz rows
+// docs/schema.md "Contact metrics" says what the metrics read), with the rows
 // as lower bounds of the force. A contact stiff enough to begin and end
 // between two controller ticks has no row in contact: only the events see it.
 //
