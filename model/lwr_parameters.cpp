@@ -5,74 +5,17 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <sstream>
 
+#include "model/model_file_checks.h"
+#include "model/sha256.h"
+#include "model/yaml_fields.h"
+
 namespace lwr {
-namespace {
 
-// Reads fields with messages that name the YAML path of the offending value.
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-    throw ParameterError(source_ + ": " + path + ": " + what);
-  }
-
-  YAML::Node child(const YAML::Node& node, const std::string& key, const std::string& path) const {
-    if (!node.IsMap()) fail(path, "expected a mapping");
-    YAML::Node c = node[key];
-    if (!c) fail(join(path, key), "missing");
-    return c;
-  }
-
-  double number(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsScalar()) fail(path, "expected a number");
-    double v = 0.0;
-    try {
-      v = node.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(path, "expected a number, got '" + node.Scalar() + "'");
-    }
-    if (!std::isfinite(v)) fail(path, "must be finite, got '" + node.Scalar() + "'");
-    return v;
-  }
-
-  double number(const YAML::Node& node, const std::string& key, const std::string& path) const {
-    return number(child(node, key, path), join(path, key));
-  }
-
-  YAML::Node sequence(const YAML::Node& node, std::size_t count, const std::string& path) const {
-    if (!node.IsSequence()) fail(path, "expected a list of " + std::to_string(count) + " entries");
-    if (node.size() != count)
-      fail(path, "expected " + std::to_string(count) + " entries, got " + std::to_string(node.size()));
-    return node;
-  }
-
-  Vec3 vec3(const YAML::Node& node, const std::string& path) const {
-    sequence(node, 3, path);
-    return Vec3(number(node[0], path + "[0]"), number(node[1], path + "[1]"), number(node[2], path + "[2]"));
-  }
-
-  Vec7 vec7(const YAML::Node& node, const std::string& path) const {
-    sequence(node, kNumJoints, path);
-    Vec7 v;
-    for (int i = 0; i < kNumJoints; ++i) v[i] = number(node[i], index(path, i));
-    return v;
-  }
-
-  static std::string join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-  static std::string index(const std::string& path, int i) { return path + "[" + std::to_string(i) + "]"; }
-  // Path of a per-link list entry, with the 1-based link number for humans.
-  static std::string linkIndex(const std::string& path, int i) {
-    return index(path, i) + " (link " + std::to_string(i + 1) + ")";
-  }
-
- private:
-  std::string source_;
-};
+namespace yaml_fields {
 
 std::string fmt(double v) {
   std::ostringstream os;
@@ -80,6 +23,19 @@ std::string fmt(double v) {
   os << v;
   return os.str();
 }
+
+// Rounding noise of the frame rotations (cos(pi/2) = 6e-17) prints as 0.
+std::string fmt(const Vec3& v) {
+  auto c = [](double x) { return fmt(std::abs(x) < 1e-15 ? 0.0 : x); };
+  return "(" + c(v[0]) + ", " + c(v[1]) + ", " + c(v[2]) + ")";
+}
+
+}  // namespace yaml_fields
+
+namespace {
+
+using yaml_fields::fmt;
+using yaml_fields::Reader;
 
 // Principal moments of a rotational inertia, ascending.
 Vec3 principalMoments(const Mat3& inertia) {
@@ -97,12 +53,6 @@ void checkInertial(const Reader& r, const LinkInertial& link, const std::string&
   if (p[0] + p[1] < p[2] - tol)
     r.fail(path + ".inertia_com", moments + " violate the triangle inequality I1 + I2 >= I3");
 }
-
-}  // namespace
-
-std::string defaultModelFile() { return LWR_DEFAULT_MODEL_FILE; }
-
-namespace {
 
 // kinematics: the standard DH table, the flange offset and the joint limits.
 void readKinematics(const Reader& r, const YAML::Node& root, LwrParameters& p) {
@@ -144,8 +94,12 @@ void readKinematics(const Reader& r, const YAML::Node& root, LwrParameters& p) {
   }
 }
 
-// dynamics.<set>.links: mass, centre of mass and inertia of links 1..7.
-void readLinkDynamics(const Reader& r, const YAML::Node& root, const LoadOptions& options, LwrParameters& p) {
+// dynamics.<set>.links: mass, centre of mass and inertia of links 1..7, in
+// the DH frames. This table is the one the model uses; the set's optional
+// links_urdf_frames and total_mass_links_1_7 are only checked against it
+// (checkUrdfLinkTable, checkTotalMass).
+void readLinkDynamics(const Reader& r, const YAML::Node& root, const LoadOptions& options, const UrdfFrames& urdf,
+                      LwrParameters& p) {
   const YAML::Node dyn = r.child(root, "dynamics", "");
   const std::string set_path = "dynamics." + options.dynamics_set;
   const YAML::Node set = r.child(dyn, options.dynamics_set, "dynamics");
@@ -153,19 +107,11 @@ void readLinkDynamics(const Reader& r, const YAML::Node& root, const LoadOptions
   const YAML::Node links = r.sequence(r.child(set, "links", set_path), kNumJoints, links_path);
   for (int i = 0; i < kNumJoints; ++i) {
     const std::string path = Reader::linkIndex(links_path, i);
-    const YAML::Node l = links[i];
-    if (r.number(r.child(l, "link", path), path + ".link") != i + 1)
-      r.fail(path + ".link", "entries must list links 1..7 in order");
-    LinkInertial& li = p.links[i];
-    li.mass_kg = r.number(l, "mass", path);
-    li.com_m = r.vec3(r.child(l, "com", path), path + ".com");
-    const YAML::Node in = r.child(l, "inertia_com", path);
-    const std::string ip = path + ".inertia_com";
-    const double ixx = r.number(in, "ixx", ip), iyy = r.number(in, "iyy", ip), izz = r.number(in, "izz", ip);
-    const double ixy = r.number(in, "ixy", ip), ixz = r.number(in, "ixz", ip), iyz = r.number(in, "iyz", ip);
-    li.inertia_com_kg_m2 << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
-    if (!options.allow_physically_inconsistent) checkInertial(r, li, path);
+    p.links[i] = readInertial(r, links[i], i, path);
+    if (!options.allow_physically_inconsistent) checkInertial(r, p.links[i], path);
   }
+  checkUrdfLinkTable(r, set, set_path, urdf, p);
+  checkTotalMass(r, set, set_path, p);
 }
 
 // drives: reflected rotor inertias (link side), added to diag(M).
@@ -177,37 +123,29 @@ void readDrives(const Reader& r, const YAML::Node& root, LwrParameters& p) {
       r.fail(Reader::linkIndex("drives.reflected_rotor_inertia", i), "must be >= 0 kg*m^2");
 }
 
-// collision_geometry: one capsule per link 1..7 (entry link 0, the base, is
-// not a contact body).
-void readCollisionGeometry(const Reader& r, const YAML::Node& root, LwrParameters& p) {
-  const YAML::Node cg = r.child(root, "collision_geometry", "");
-  const YAML::Node shapes = r.child(cg, "shapes", "collision_geometry");
-  if (!shapes.IsSequence()) r.fail("collision_geometry.shapes", "expected a list");
-  std::array<bool, kNumJoints> seen{};
-  for (std::size_t k = 0; k < shapes.size(); ++k) {
-    const std::string path = Reader::index("collision_geometry.shapes", static_cast<int>(k));
-    const YAML::Node s = shapes[k];
-    const double link = r.number(r.child(s, "link", path), path + ".link");
-    if (link == 0) continue;
-    if (link != std::floor(link) || link < 1 || link > kNumJoints) r.fail(path + ".link", "must be 0..7");
-    const int i = static_cast<int>(link) - 1;
-    if (seen[i]) r.fail(path + ".link", "link " + std::to_string(i + 1) + " has a second shape");
-    seen[i] = true;
-    CollisionCapsule& c = p.capsules[i];
-    const YAML::Node type = r.child(s, "type", path);
-    c.source_type = type.IsScalar() ? type.Scalar() : "";
-    if (c.source_type != "capsule" && c.source_type != "sphere" && c.source_type != "cylinder")
-      r.fail(path + ".type", "must be capsule, sphere or cylinder");
-    c.radius_m = r.number(s, "radius", path);
-    if (!(c.radius_m > 0.0)) r.fail(path + ".radius", "must be > 0 m");
-    c.p0_m = r.vec3(r.child(s, "p0_dh", path), path + ".p0_dh");
-    c.p1_m = r.vec3(r.child(s, "p1_dh", path), path + ".p1_dh");
-  }
-  for (int i = 0; i < kNumJoints; ++i)
-    if (!seen[i]) r.fail("collision_geometry.shapes", "no shape for link " + std::to_string(i + 1));
+// Model files that stand in for files on disk (ModelFileSubstitution).
+struct Substitutes {
+  std::mutex mutex;
+  std::map<std::string, std::vector<std::string>> by_path;  // a stack: the newest wins
+};
+
+Substitutes& substitutes() {
+  static Substitutes s;
+  return s;
+}
+
+bool substituteText(const std::string& path, std::string& text) {
+  Substitutes& s = substitutes();
+  const std::lock_guard<std::mutex> lock(s.mutex);
+  const auto it = s.by_path.find(path);
+  if (it == s.by_path.end() || it->second.empty()) return false;
+  text = it->second.back();
+  return true;
 }
 
 }  // namespace
+
+std::string defaultModelFile() { return LWR_DEFAULT_MODEL_FILE; }
 
 LwrParameters parseLwrParameters(const std::string& yaml_text, const std::string& source_name,
                                  const LoadOptions& options) {
@@ -222,6 +160,8 @@ LwrParameters parseLwrParameters(const std::string& yaml_text, const std::string
 
   LwrParameters p;
   p.source_file = source_name;
+  p.source_text = yaml_text;
+  p.source_sha256 = sha256Hex(yaml_text);
   p.dynamics_set = options.dynamics_set;
 
   const YAML::Node meta = r.child(root, "meta", "");
@@ -229,18 +169,40 @@ LwrParameters parseLwrParameters(const std::string& yaml_text, const std::string
   p.gravity_m_per_s2 = r.vec3(r.child(meta, "gravity", "meta"), "meta.gravity");
 
   readKinematics(r, root, p);
-  readLinkDynamics(r, root, options, p);
+  const UrdfFrames urdf = readUrdfEquivalent(r, r.child(root, "kinematics", ""), p);
+  // The capsules first: after an edit of the DH table they are what moved
+  // out of place, and the message says so.
+  readCollisionGeometry(r, root, urdf, p);
+  checkUrdfKinematics(r, urdf, p);
+  readLinkDynamics(r, root, options, urdf, p);
   readDrives(r, root, p);
-  readCollisionGeometry(r, root, p);
   return p;
 }
 
 LwrParameters loadLwrParameters(const std::string& path, const LoadOptions& options) {
-  std::ifstream in(path);
-  if (!in) throw ParameterError(path + ": cannot open the model file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parseLwrParameters(text.str(), path, options);
+  std::string text;
+  if (!substituteText(path, text)) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ParameterError(path + ": cannot open the model file");
+    std::stringstream buf;
+    buf << in.rdbuf();
+    text = buf.str();
+  }
+  return parseLwrParameters(text, path, options);
+}
+
+ModelFileSubstitution::ModelFileSubstitution(std::string path, std::string content) : path_(std::move(path)) {
+  Substitutes& s = substitutes();
+  const std::lock_guard<std::mutex> lock(s.mutex);
+  s.by_path[path_].push_back(std::move(content));
+}
+
+ModelFileSubstitution::~ModelFileSubstitution() {
+  Substitutes& s = substitutes();
+  const std::lock_guard<std::mutex> lock(s.mutex);
+  auto& stack = s.by_path[path_];
+  if (!stack.empty()) stack.pop_back();
+  if (stack.empty()) s.by_path.erase(path_);
 }
 
 bool isPhysicallyConsistent(const LwrParameters& params) {

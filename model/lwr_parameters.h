@@ -1,11 +1,14 @@
 #pragma once
-// The arm's parameters as read from a YAML file (model/lwr4_params.yaml, copied
-// with its sources in model/lwr4_params_sources.md).
+// The arm's parameters as read from a YAML file (model/lwr4_params.yaml, its
+// sources in model/lwr4_params_sources.md; what is read and checked:
+// docs/model.md, "The model file").
 //
 // Conventions (those of the file): standard DH, A_i = Rz(q_i + theta_i) Tz(d_i)
 // Tx(a_i) Rx(alpha_i); frame i sits on the axis of joint i+1; the dynamic
 // parameters of link i are given in DH frame i (with d7 = 0, frame 7 at the
 // wrist centre), inertia about the COM with tensor elements (Ixy = -int xy dm).
+// The DH table `dynamics.<set>.links` is the one read; the URDF-frame copy
+// and the total mass, when present, are checked against it.
 #include <array>
 #include <stdexcept>
 #include <string>
@@ -39,7 +42,9 @@ struct CollisionCapsule {
 };
 
 struct LwrParameters {
-  std::string source_file;
+  std::string source_file;    // the path as given (or the name given to parseLwrParameters)
+  std::string source_text;    // the text that was parsed
+  std::string source_sha256;  // SHA-256 of source_text (model/sha256.h), lowercase hex
   std::string robot;
   std::string dynamics_set;  // which set under `dynamics:` was read
   Vec3 gravity_m_per_s2 = Vec3(0.0, 0.0, -9.80665);
@@ -74,6 +79,33 @@ struct LoadOptions {
 LwrParameters loadLwrParameters(const std::string& path, const LoadOptions& options = {});
 LwrParameters parseLwrParameters(const std::string& yaml_text, const std::string& source_name,
                                  const LoadOptions& options = {});
+
+// Tolerances of the loader's agreement checks (docs/model.md, "The model file").
+// A capsule's axis ends within kCapsuleToleranceM of its link's centreline, and
+// p0_dh/p1_dh within it of p0_urdf/p1_urdf mapped into the DH frame.
+constexpr double kCapsuleToleranceM = 1e-3;
+// A URDF joint axis within kAxisToleranceM (distance) and 1e-9 (direction) of the DH one.
+constexpr double kAxisToleranceM = 1e-6;
+// links_urdf_frames against the DH table: the file's 6 significant digits.
+constexpr double kComToleranceM = 2e-6;
+constexpr double kInertiaRelTolerance = 1e-5;  // of the link's largest inertia entry
+constexpr double kMassRelTolerance = 1e-5;     // also total_mass_links_1_7 against the sum
+
+// While it lives, loadLwrParameters(path) parses `content` instead of reading
+// the file at `path` (the same string as given). lwr-sim --from uses it to
+// rebuild a run from the model file stored in its output file when the file
+// on disk changed or vanished (experiments/io/stored_run.h). Thread-safe;
+// nested substitutions of one path must end in reverse order.
+class ModelFileSubstitution {
+ public:
+  ModelFileSubstitution(std::string path, std::string content);
+  ~ModelFileSubstitution();
+  ModelFileSubstitution(const ModelFileSubstitution&) = delete;
+  ModelFileSubstitution& operator=(const ModelFileSubstitution&) = delete;
+
+ private:
+  std::string path_;
+};
 
 // The file shipped with the project (absolute path fixed at configure time).
 std::string defaultModelFile();

@@ -129,7 +129,7 @@ TEST(LwrParameters, ImpossibleLimitsAndShapes) {
   EXPECT_CONTAINS(errorAfter([](YAML::Node& r) { r["drives"]["reflected_rotor_inertia"][0] = -0.1; }),
                   "drives.reflected_rotor_inertia[0] (link 1): must be >= 0");
   EXPECT_CONTAINS(errorAfter([](YAML::Node& r) { r["collision_geometry"]["shapes"][4]["radius"] = -0.07; }),
-                  "collision_geometry.shapes[4].radius: must be > 0 m");
+                  "collision_geometry.shapes[4] (link 4).radius: must be > 0 m");
 }
 
 TEST(LwrParameters, InconsistentSetOnlyWithFlag) {
