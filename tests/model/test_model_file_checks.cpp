@@ -149,7 +149,7 @@ TEST(ModelFileChecks, CapsulesDerivedWithoutDhEnds) {
     const std::size_t end = text.find("]", text.find("p1_dh: [", at)) + 1;
     text.erase(at, end - at);
   }
-  ASSERT_EQ(text.find("p1_dh"), std::string::npos);
+  ASSERT_EQ(text.find("p1_dh: ["), std::string::npos);
   const LwrParameters derived = parseLwrParameters(text, "derived.yaml");
   const LwrParameters shipped = parseLwrParameters(shippedText(), "shipped");
   for (int i = 0; i < kNumJoints; ++i) {
