@@ -343,6 +343,28 @@ std::vector<std::string> listRuns(const std::string& path) {
   });
 }
 
+std::vector<ModelFileUse> readModelFiles(const std::string& path) {
+  return withFile(path, "/model_files", [](hid_t file) {
+    std::vector<ModelFileUse> out;
+    if (H5Lexists(file, "model_files", H5P_DEFAULT) <= 0) return out;
+    const Handle group(H5Gopen2(file, "model_files", H5P_DEFAULT), H5Gclose, "cannot open /model_files");
+    for (const std::string& name : linkNames(group.id())) {
+      const Handle entry(H5Gopen2(group.id(), name.c_str(), H5P_DEFAULT), H5Gclose, "cannot open /model_files/" + name);
+      const std::map<std::string, AttributeValue> attributes = readAttributes(entry.id());
+      ModelFileUse m;
+      m.sha256 = name;
+      for (const char* key : {"path", "content"}) {
+        const auto it = attributes.find(key);
+        const std::string* text = it == attributes.end() ? nullptr : std::get_if<std::string>(&it->second);
+        if (!text) throw std::runtime_error("/model_files/" + name + " has no string attribute '" + key + "'");
+        (std::string(key) == "path" ? m.path : m.content) = *text;
+      }
+      out.push_back(std::move(m));
+    }
+    return out;
+  });
+}
+
 H5RunData readRun(const std::string& path, const std::string& run_name) {
   return withFile(path, "run '" + run_name + "'", [&](hid_t file) {
     const std::string group_path = "/runs/" + run_name;

@@ -65,6 +65,11 @@ std::vector<std::string> listRuns(const std::string& path);
 
 H5RunData readRun(const std::string& path, const std::string& run_name);
 
+// /model_files (docs/schema.md, "Model files"), in the order written: sha256
+// is the entry's name, path and content its attributes. Empty for a file
+// written before /model_files existed.
+std::vector<ModelFileUse> readModelFiles(const std::string& path);
+
 H5Summary readSummary(const std::string& path);
 
 // The attribute `name` of the object at `object_path` ("/" for the root

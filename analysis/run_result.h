@@ -26,6 +26,16 @@ struct RunEvent {
   double value = 0.0;
 };
 
+// A model file a run used (docs/schema.md, "Model files"): the path as given
+// (model.file or model.controller_file; the shipped file's path when empty),
+// its text as parsed and the text's SHA-256. The writer stores each text
+// once per output file, under /model_files/<sha256>.
+struct ModelFileUse {
+  std::string path;
+  std::string sha256;
+  std::string content;
+};
+
 struct RunResult {
   std::string name;
   RunStatus status;  // ok, or failed with a reason
@@ -42,6 +52,11 @@ struct RunResult {
 #undef LWR_RUN_RESULT_SERIES
 
   std::vector<RunEvent> events;
+
+  // The plant's model file, then the controller's (the same file twice when
+  // they are one); the run attributes model.file_sha256 and
+  // model.controller_file_sha256 name them.
+  std::vector<ModelFileUse> model_files;
 
   std::size_t numTicks() const { return t.size(); }
 };

@@ -194,6 +194,8 @@ int simMain(int argc, char** argv) {
   const Plan plan = readPlan(merged);
   std::optional<lwr::StoredRun> stored;
   if (!plan.from_file.empty()) stored = lwr::loadStoredRun(plan.from_file, plan.from_run);
+  if (stored)
+    for (const std::string& note : stored->notes) std::fprintf(stderr, "lwr-sim: note: %s\n", note.c_str());
   const std::vector<lwr::Scenario> scenarios = scenariosOf(plan, merged, stored ? &*stored : nullptr);
   const std::filesystem::path out_dir = std::filesystem::absolute(plan.output).parent_path();
   if (!std::filesystem::is_directory(out_dir))

@@ -131,6 +131,24 @@ void copyGroup(hid_t src_file, const std::string& src_path, hid_t dst_parent, co
   }
 }
 
+// Adds to `dst`'s /model_files every entry of `src_file`'s that it lacks
+// (each text once, whichever parts share it); a source without /model_files
+// (written before it existed) adds none.
+void copyModelFiles(hid_t src_file, hid_t dst) {
+  if (H5Lexists(src_file, h5::kModelFilesGroup, H5P_DEFAULT) <= 0) return;
+  const Handle src(H5Gopen2(src_file, h5::kModelFilesGroup, H5P_DEFAULT), H5Gclose, "cannot open /model_files");
+  std::vector<std::string> names;
+  auto op = [](hid_t, const char* name, const H5L_info_t*, void* out) noexcept { return collectName(name, out); };
+  check(H5Literate(src.id(), H5_INDEX_CRT_ORDER, H5_ITER_INC, nullptr, op, &names), "cannot list /model_files");
+  for (const std::string& name : names) {
+    if (!h5::isSha256Hex(name)) throw std::runtime_error("/model_files/" + name + " is not named by a SHA-256");
+    if (H5Lexists(dst, name.c_str(), H5P_DEFAULT) > 0) continue;
+    const Handle from(H5Gopen2(src.id(), name.c_str(), H5P_DEFAULT), H5Gclose, "cannot open /model_files/" + name);
+    const Handle to = createGroup(dst, name);
+    copyAttributes(from.id(), to.id());
+  }
+}
+
 // Whether every component of `path` (a/b/c) exists in `file`: H5Lexists
 // fails, rather than answering no, when an intermediate group is missing.
 bool pathExists(hid_t file, const std::string& path) {
@@ -153,6 +171,7 @@ void assembleFile(const std::string& file_path, const std::vector<RunSource>& so
   {
     const Handle runs_group = createGroup(file.id(), "runs");
     const Handle timing = createTimingGroup(file.id(), options);
+    const Handle model_files = createGroup(file.id(), h5::kModelFilesGroup);
     // Consecutive runs of one file share its open handle (one part per run
     // for lwr-batch, but shards hold many).
     std::string open_name;
@@ -163,6 +182,7 @@ void assembleFile(const std::string& file_path, const std::vector<RunSource>& so
         part.emplace(H5Fopen(source.file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
                      "cannot open '" + source.file + "'");
         open_name = source.file;
+        copyModelFiles(part->id(), model_files.id());
       }
       copyGroup(part->id(), "runs/" + source.run, runs_group.id(), source.run);
       if (!source.timing.empty() && pathExists(part->id(), source.timing))

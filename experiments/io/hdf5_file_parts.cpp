@@ -112,6 +112,22 @@ Handle createTimingGroup(hid_t file, const WriteOptions& options) {
   return timing;
 }
 
+bool isSha256Hex(const std::string& text) {
+  return text.size() == 64 && text.find_first_not_of("0123456789abcdef") == std::string::npos;
+}
+
+void writeModelFiles(hid_t file, const std::vector<RunResult>& runs) {
+  const Handle group = createGroup(file, kModelFilesGroup);
+  std::set<std::string> written;
+  for (const RunResult& run : runs)
+    for (const ModelFileUse& m : run.model_files) {
+      if (!written.insert(m.sha256).second) continue;
+      const Handle entry = createGroup(group.id(), m.sha256);
+      writeStringAttribute(entry.id(), "path", m.path);
+      writeStringAttribute(entry.id(), "content", m.content);
+    }
+}
+
 void removeTemporary(const std::string& tmp) {
   std::error_code ec;
   if (std::filesystem::is_regular_file(tmp, ec)) std::filesystem::remove(tmp, ec);

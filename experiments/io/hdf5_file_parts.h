@@ -18,6 +18,7 @@
 namespace lwr::h5 {
 
 constexpr const char* kSchemaVersion = "1";
+constexpr const char* kModelFilesGroup = "model_files";
 
 // software_version, git_commit, created_utc, command_line, schema_version,
 // then options.root_attributes and options.root_string_lists in their order.
@@ -33,6 +34,12 @@ void writeSummary(hid_t file, const std::vector<RunResult>& runs, const std::vec
 
 // /timing with its description and options.timing_attributes.
 Handle createTimingGroup(hid_t file, const WriteOptions& options);
+
+// /model_files: one group per distinct model file of the runs, in first-use
+// order, named by its SHA-256, with string attributes `path` (as the first run
+// that used it gave it) and `content` (its text). Always present, possibly empty.
+void writeModelFiles(hid_t file, const std::vector<RunResult>& runs);
+bool isSha256Hex(const std::string& text);
 
 // Removes a temporary file left by a failed write (only a regular file: if
 // something else holds the name, it is not ours).

@@ -5,6 +5,7 @@
 // analysis/run_record.h, events), /summary and /timing. Layout: docs/schema.md.
 #include <hdf5.h>
 
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -101,7 +102,23 @@ void validateSummaryFields(const std::vector<RunResult>& runs, const std::vector
   for (const std::string& m : h5::metricUnion(runs)) add(m, "metric");
 }
 
+// Each model file is stored under its hash: a malformed hash or one text
+// under two hashes (or two under one) would store something else.
+void validateModelFiles(const std::vector<RunResult>& runs) {
+  std::map<std::string, const std::string*> content_of;
+  for (const RunResult& run : runs)
+    for (const ModelFileUse& m : run.model_files) {
+      if (!h5::isSha256Hex(m.sha256))
+        invalid("run '" + run.name + "': model file '" + m.path + "' has the hash '" + m.sha256 +
+                "'; allowed: 64 lowercase hex digits (SHA-256)");
+      const auto [it, fresh] = content_of.emplace(m.sha256, &m.content);
+      if (!fresh && *it->second != m.content)
+        invalid("run '" + run.name + "': two model files with different texts have the hash " + m.sha256);
+    }
+}
+
 void validate(const std::vector<RunResult>& runs, const std::vector<std::string>& summary_parameters) {
+  validateModelFiles(runs);
   std::set<std::string> names;
   for (const RunResult& run : runs) {
     validateRunName(run.name);
@@ -200,6 +217,7 @@ void writeFile(const std::string& file_path, const std::vector<RunResult>& runs,
   }
   writeSummary(file.id(), runs, summary_parameters);
   createTimingGroup(file.id(), options);
+  h5::writeModelFiles(file.id(), runs);
   check(file.close(), "cannot close (flush) '" + file_path + "'");
 }
 

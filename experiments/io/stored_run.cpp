@@ -3,9 +3,15 @@
 #include <algorithm>
 #include <charconv>
 #include <filesystem>
+#include <fstream>
+#include <optional>
+#include <set>
+#include <sstream>
 
 #include "analysis/hdf5_reader.h"
+#include "analysis/model_files.h"
 #include "experiments/scenario/options.h"
+#include "model/sha256.h"
 
 namespace lwr {
 namespace {
@@ -39,6 +45,40 @@ std::map<std::string, AttributeValue> runAttributes(const std::string& path, con
   }
 }
 
+// The text of the file at `path`, or nullopt when it cannot be read.
+std::optional<std::string> fileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
+// The model file the run used for `option` (its path as the runner loads
+// it, experiments/sim/runner.cpp) against the copy its hash names.
+void checkModelFile(const std::string& path, const std::string& where, const char* hash_attribute,
+                    const std::string& option, const std::string& file, const std::vector<ModelFileUse>& stored,
+                    std::set<std::string>& substituted, StoredRun& out) {
+  const auto it = out.other_attributes.find(hash_attribute);
+  if (it == out.other_attributes.end()) return;  // written before runs named their model files
+  const std::string* sha = std::get_if<std::string>(&it->second);
+  const auto copy = std::find_if(stored.begin(), stored.end(),
+                                 [&](const ModelFileUse& m) { return sha && m.sha256 == *sha; });
+  if (copy == stored.end())
+    throw InputError(where + ": the run's " + hash_attribute + " names no entry of /model_files in " + path);
+  if (sha256Hex(copy->content) != *sha)
+    throw InputError(where + ": /model_files/" + *sha + " in " + path + " does not have that SHA-256 (damaged file)");
+  const std::optional<std::string> now = fileText(file);
+  if (now && sha256Hex(*now) == *sha) return;
+  if (!substituted.insert(file).second) return;  // plant and controller: one file, one note
+  out.substitutions.push_back(std::make_shared<ModelFileSubstitution>(file, copy->content));
+  const std::string source = " the run is rebuilt from the copy stored in " + path + " (/model_files/" + *sha + ")";
+  out.notes.push_back(option + " '" + file + "' " +
+                      (now ? "has changed since the run (SHA-256 now " + sha256Hex(*now) + ", then " + *sha + ");"
+                           : "is missing;") +
+                      source);
+}
+
 }  // namespace
 
 std::string optionText(const AttributeValue& value) {
@@ -65,6 +105,21 @@ StoredRun loadStoredRun(const std::string& path, const std::string& run) {
     out.other_attributes.erase(it);
   }
   out.other_attributes.erase("status");
+  std::vector<ModelFileUse> stored;
+  try {
+    stored = readModelFiles(path);
+  } catch (const std::exception& e) {
+    throw InputError(where + ": " + e.what());
+  }
+  const ModelConfig& m = out.scenario.model;
+  std::set<std::string> substituted;
+  const std::string plant = m.file.empty() ? defaultModelFile() : m.file;
+  const std::string controller = !m.controller_file.empty() ? m.controller_file : plant;
+  checkModelFile(path, where, kModelFileHashAttribute, m.file.empty() ? "the shipped model file" : "model.file", plant,
+                 stored, substituted, out);
+  checkModelFile(path, where, kControllerFileHashAttribute,
+                 m.controller_file.empty() ? "the controller's model file" : "model.controller_file", controller, stored,
+                 substituted, out);
   try {
     validateScenario(out.scenario);
   } catch (const OptionError& e) {

@@ -1,6 +1,7 @@
 #include "experiments/sim/runner.h"
 
 #include "analysis/metrics.h"
+#include "analysis/model_files.h"
 #include "experiments/scenario/options.h"
 #include "experiments/sim/simulator.h"
 #include "strategies/collision_monitor.h"
@@ -34,6 +35,7 @@ RunResult runScenario(const Scenario& scenario) {
   SimulationStats stats;
   RunResult run = simulateRun(scenario, params, controller, &stats);
   run.parameters = scenarioAttributes(scenario);
+  recordModelFiles(run, params, controller);  // docs/schema.md, "Model files"
   MetricsContext ctx = makeMetricsContext(params.qd_max_rad_per_s, params.q_min_rad, params.q_max_rad,
                                           params.tau_max_Nm);
   ctx.contact_point_speed_m_per_s = &run.contact_point_speed;

@@ -1,0 +1,23 @@
+#pragma once
+// A run's model files (docs/schema.md, "Model files"): what the writer needs
+// to store each file's text once per output file and the run attributes that
+// name them by hash. Filled by the runner from the parameters it loaded.
+#include "analysis/run_result.h"
+#include "model/lwr_parameters.h"
+
+namespace lwr {
+
+// Run attributes (not options: docs/schema.md lists them).
+inline constexpr const char* kModelFileHashAttribute = "model.file_sha256";
+inline constexpr const char* kControllerFileHashAttribute = "model.controller_file_sha256";
+
+// Records the plant's and the controller's model files in `run`: model_files
+// and the two hash attributes (appended to run.parameters).
+inline void recordModelFiles(RunResult& run, const LwrParameters& plant, const LwrParameters& controller) {
+  run.model_files = {{plant.source_file, plant.source_sha256, plant.source_text},
+                     {controller.source_file, controller.source_sha256, controller.source_text}};
+  run.parameters.emplace_back(kModelFileHashAttribute, plant.source_sha256);
+  run.parameters.emplace_back(kControllerFileHashAttribute, controller.source_sha256);
+}
+
+}  // namespace lwr
