@@ -33,10 +33,7 @@ int guarded(const char* program, Main main, int argc, char** argv) {
   } catch (const OptionError& e) {
     std::cerr << program << ": " << e.what() << "\n";
     return kBadInput;
-  } catch (const ParameterError& e) {
-    std::cerr << program << ": --model.file: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const InputError& e) {
+  } catch (const InputError& e) {  // ParameterError names the model file (and the option when one set it)
     std::cerr << program << ": " << e.what() << "\n";
     return kBadInput;
   } catch (const boost::program_options::error& e) {

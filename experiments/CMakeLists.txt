@@ -18,7 +18,7 @@ target_link_libraries(lwr_hdf5 PUBLIC Eigen3::Eigen hdf5::hdf5 hdf5::hdf5_cpp lw
 add_library(lwr_options scenario/options.cpp scenario/option_values.cpp scenario/option_help.cpp
             scenario/option_fields.cpp scenario/validate_scenario.cpp scenario/ini.cpp)
 target_include_directories(lwr_options PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lwr_options PUBLIC Eigen3::Eigen Boost::program_options lwr_sections PRIVATE lwr_warnings)
+target_link_libraries(lwr_options PUBLIC Eigen3::Eigen Boost::program_options lwr_sections lwr_model PRIVATE lwr_warnings)
 
 # SUNDIALS 6 CVODE. docs/design.md sec. 9.2: Simbody's libSimTKmath
 # exports ~100 symbols of its bundled SUNDIALS 2.3, so SUNDIALS is linked

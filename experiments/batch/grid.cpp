@@ -14,6 +14,7 @@
 #include "experiments/scenario/ini.h"
 #include "experiments/scenario/options.h"
 #include "experiments/sim/runner.h"
+#include "model/lwr_parameters.h"
 
 namespace lwr {
 namespace {
@@ -72,11 +73,14 @@ std::vector<Line> gridLines(const std::string& text, const std::string& source) 
 // The lines of a grid file, checked and turned into axes.
 class Parser {
  public:
-  Parser(const std::string& text, const std::string& source) : source_(source) {
+  Parser(const std::string& text, const std::string& source, const std::string& path)
+      : source_(source), path_(path) {
     for (const Line& l : gridLines(text, source)) handle(l);
+    checkModelFiles();
   }
 
   std::string source_;
+  std::string path_;  // the grid file's path ("" for a built-in study): relative paths resolve against its folder
   std::vector<Axis> axes_;
   std::vector<SampleAxis> samples_;
   std::uint64_t sample_n_ = 1;
@@ -99,7 +103,8 @@ class Parser {
     if (l.key == kPaperTest) return paperTestLine(l);
     const OptionSpec* spec = optionSpec(l);
     Axis axis{l.key, l.number, {}};
-    for (const std::string& v : valuesOf(*spec, l)) {
+    for (std::string v : valuesOf(*spec, l)) {
+      if (isPathOption(l.key) && !path_.empty()) v = resolveIniPath(v, path_);
       parseOptionValue(*spec, v, where(l) + ": " + l.key);
       axis.values.push_back(v);
     }
@@ -112,6 +117,31 @@ class Parser {
     const OptionSpec* spec = findOption(l.key);
     if (!spec) fail(l, "unknown option '" + l.key + "'; allowed: the options of docs/options.md (lwr-sim --help)");
     return spec;
+  }
+
+  // Every listed model file loads as the runner will load it (with each
+  // listed controller dynamics set), before any case runs, naming its line.
+  void checkModelFiles() const {
+    std::vector<std::string> sets = {ModelConfig{}.controller_dynamics};
+    for (const Axis& a : axes_)
+      if (a.option == "model.controller_dynamics") sets = a.values;
+    for (const Axis& a : axes_) {
+      if (!isPathOption(a.option)) continue;
+      const bool plant = a.option == "model.file";
+      for (const std::string& file : a.values) {
+        if (file.empty()) continue;
+        for (const std::string& set : plant ? std::vector<std::string>{"recommended"} : sets) {
+          LoadOptions load;
+          load.dynamics_set = set;
+          load.allow_physically_inconsistent = !plant;
+          try {
+            loadLwrParameters(file, load);
+          } catch (const ParameterError& e) {
+            throw OptionError(source_ + ":" + std::to_string(a.line) + ": " + a.option + ": " + e.what());
+          }
+        }
+      }
+    }
   }
 
   void gridDirective(const Line& l) {
@@ -309,8 +339,8 @@ std::string caseName(std::size_t index, std::size_t count) {
          digits;
 }
 
-Grid parseGridText(const std::string& text, const std::string& source) {
-  const Parser parser(text, source);
+Grid parseGridText(const std::string& text, const std::string& source, const std::string& path) {
+  const Parser parser(text, source, path);
   return Expander(parser).expand(text);
 }
 
@@ -319,7 +349,7 @@ Grid loadGridFile(const std::string& path) {
   if (!in) throw OptionError("--grid: cannot read '" + path + "'");
   std::stringstream buf;
   buf << in.rdbuf();
-  return parseGridText(buf.str(), path);
+  return parseGridText(buf.str(), path, path);
 }
 
 std::vector<std::string> summaryParameters(const Grid& grid) {

@@ -61,7 +61,10 @@ struct Grid {
 // Parses and expands a grid. Bad input throws OptionError naming
 // "source:line" and the allowed range, or "source: case-0003 (...)" for a
 // case that fails validateScenario when `invalid = error` (the default).
-Grid parseGridText(const std::string& text, const std::string& source);
+// `path`: the grid file's path, against whose folder the relative paths of
+// path options resolve (isPathOption; "" for built-in studies: the working
+// directory). Every listed model file must load (named by its line).
+Grid parseGridText(const std::string& text, const std::string& source, const std::string& path = "");
 Grid loadGridFile(const std::string& path);
 
 // Built-in studies (lwr-batch --study NAME): the grid files

@@ -6,6 +6,7 @@
 // one parser and one set of error messages.
 #include "experiments/scenario/options.h"
 
+#include <filesystem>
 #include <map>
 
 #include <boost/program_options/cmdline.hpp>
@@ -14,11 +15,44 @@
 #include "experiments/scenario/ini.h"
 #include "experiments/scenario/option_fields.h"
 #include "experiments/scenario/option_values.h"
+#include "model/lwr_parameters.h"
 
 namespace po = boost::program_options;
 
 namespace lwr {
 namespace {
+
+// vm entry "origin of NAME": "FILE:LINE" of the INI line that set option NAME
+// (storeConfigFile), so that applyOptions names it instead of `--NAME`.
+// Never an option name: those have no spaces.
+const std::string kOriginPrefix = "origin of ";
+
+// Where a value of `name` in vm came from, as messages name it.
+std::string whereOf(const po::variables_map& vm, const std::string& name) {
+  const auto it = vm.find(kOriginPrefix + name);
+  if (it == vm.end()) return "--" + name;
+  return boost::any_cast<std::string>(it->second.value()) + ": " + name;
+}
+
+// The model files named by options in vm load as the runner will load them
+// (experiments/sim/runner.cpp): the plant's with the physical checks, the
+// controller's with its dynamics set. Before anything runs, naming the
+// option's origin.
+void checkModelFiles(const po::variables_map& vm, const Scenario& s) {
+  auto check = [&](const char* option, const std::string& file, const LoadOptions& load) {
+    if (!vm.count(option) || file.empty()) return;
+    try {
+      loadLwrParameters(file, load);
+    } catch (const ParameterError& e) {
+      throw OptionError(whereOf(vm, option) + ": " + e.what());
+    }
+  };
+  check("model.file", s.model.file, LoadOptions{});
+  LoadOptions controller;
+  controller.dynamics_set = s.model.controller_dynamics;
+  controller.allow_physically_inconsistent = true;
+  check("model.controller_file", s.model.controller_file, controller);
+}
 
 // Unknown keys, repeated keys and bad values of table options, with file:line.
 void checkIniEntries(const std::string& path, const std::vector<IniEntry>& entries,
@@ -48,11 +82,26 @@ po::variables_map parseCommandLine(int argc, const char* const argv[], const po:
   return vm;
 }
 
+bool isPathOption(const std::string& name) { return name == "model.file" || name == "model.controller_file"; }
+
+std::string resolveIniPath(const std::string& value, const std::string& ini_path) {
+  const std::filesystem::path p(value);
+  if (value.empty() || p.is_absolute()) return value;
+  const std::filesystem::path folder = std::filesystem::path(ini_path).parent_path();
+  return folder.empty() ? value : (folder / p).lexically_normal().string();
+}
+
 void storeConfigFile(const std::string& ini_path, const po::options_description& desc, po::variables_map& vm) {
-  const std::vector<IniEntry> entries = readIni(ini_path);
+  std::vector<IniEntry> entries = readIni(ini_path);
   checkIniEntries(ini_path, entries, desc);
   po::parsed_options parsed(&desc);
-  for (const IniEntry& e : entries) parsed.options.emplace_back(e.key, std::vector<std::string>{e.value});
+  std::vector<std::pair<std::string, std::string>> origins;
+  for (IniEntry& e : entries) {
+    if (isPathOption(e.key)) e.value = resolveIniPath(e.value, ini_path);
+    if (!vm.count(e.key)) origins.emplace_back(kOriginPrefix + e.key, ini_path + ":" + std::to_string(e.line));
+    parsed.options.emplace_back(e.key, std::vector<std::string>{e.value});
+  }
+  for (const auto& [key, where] : origins) vm.insert({key, po::variable_value(boost::any(where), false)});
   try {
     po::store(parsed, vm);  // keeps what vm already holds: the command line wins
   } catch (const po::error& e) {
@@ -66,8 +115,9 @@ void applyOptions(const po::variables_map& vm, Scenario& s) {
     if (it == vm.end() || it->second.empty() || it->second.defaulted()) continue;
     const std::string* text = boost::any_cast<std::string>(&it->second.value());
     if (!text) throw std::logic_error(std::string("option '") + spec.name + "' is not registered as a string");
-    setField(s, spec, parseOptionValue(spec, *text, std::string("--") + spec.name));
+    setField(s, spec, parseOptionValue(spec, *text, whereOf(vm, spec.name)));
   }
+  checkModelFiles(vm, s);
   validateScenario(s);
 }
 
@@ -79,7 +129,9 @@ Scenario loadScenarioFile(const std::string& ini_path) {
   try {
     applyOptions(vm, s);  // values were checked with their lines; only cross-field rules can fail
   } catch (const OptionError& e) {
-    throw OptionError(ini_path + ": " + e.what());
+    const std::string what = e.what();
+    if (what.rfind(ini_path + ":", 0) == 0) throw;  // already names the file and line
+    throw OptionError(ini_path + ": " + what);
   }
   return s;
 }

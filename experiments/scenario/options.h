@@ -58,14 +58,26 @@ boost::program_options::options_description scenarioOptions();
 boost::program_options::variables_map parseCommandLine(
     int argc, const char* const argv[], const boost::program_options::options_description& desc);
 
+// Options whose value is a file path (docs/options.md, "Syntax"): in an INI
+// file (--scenario, --config, grid files) a relative path is relative to
+// that file's folder; on the command line, to the working directory.
+bool isPathOption(const std::string& name);
+// `value` resolved against the folder of `ini_path` (as given, so relative to
+// the working directory when ini_path is); empty and absolute paths as they are.
+std::string resolveIniPath(const std::string& value, const std::string& ini_path);
+
 // Reads an INI file (Boost.Program_options config-file syntax) into vm; what vm
 // already holds (the command line) wins. Keys must be options of desc; values
-// of table options are checked here, so errors name the file and line.
+// of table options are checked here, so errors name the file and line; path
+// options are resolved (isPathOption). vm also records which line set each
+// option, so that applyOptions names "FILE:LINE: option" in its messages.
 void storeConfigFile(const std::string& ini_path, const boost::program_options::options_description& desc,
                      boost::program_options::variables_map& vm);
 
-// Sets every table option that vm holds and was not defaulted, then
-// validateScenario(s). Errors name the option as `--name`.
+// Sets every table option that vm holds and was not defaulted, checks that
+// the model files it names load (as the runner will load them), then
+// validateScenario(s). Errors name the option as `--name`, or as
+// "FILE:LINE: name" when an INI file set it (storeConfigFile).
 void applyOptions(const boost::program_options::variables_map& vm, Scenario& s);
 
 // A default Scenario overridden by an INI file of table options, validated.
