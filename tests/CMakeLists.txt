@@ -30,8 +30,10 @@ lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_geodesic_
 
 # experiments/
 lwr_gtest(test_trajectory SOURCES experiments/sim/test_trajectory.cpp LIBS lwr_trajectory)
-lwr_gtest(test_hdf5_writer SOURCES experiments/io/test_hdf5_writer.cpp experiments/io/test_hdf5_record.cpp LIBS lwr_hdf5)
+lwr_gtest(test_hdf5_writer SOURCES experiments/io/test_hdf5_writer.cpp experiments/io/test_hdf5_record.cpp
+          experiments/io/test_model_files_io.cpp LIBS lwr_hdf5 lwr_model)
 lwr_gtest(test_options SOURCES experiments/scenario/test_options.cpp experiments/scenario/test_option_sections.cpp
+          experiments/scenario/test_ini_paths.cpp
           LIBS lwr_options)
 # One executable per library under test (fewer links): the simulator, and the runner.
 lwr_gtest(test_simulator SOURCES experiments/sim/test_simulator.cpp experiments/sim/test_observer.cpp

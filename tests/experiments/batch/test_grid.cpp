@@ -3,8 +3,11 @@
 // file and line.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <clocale>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -12,6 +15,7 @@
 
 #include "experiments/batch/grid.h"
 #include "experiments/scenario/options.h"
+#include "model/lwr_parameters.h"
 
 namespace lwr {
 namespace {
@@ -177,6 +181,30 @@ TEST(Grid, BadFilesNameFileLineAndRange) {
   EXPECT_NE(bad_case.find("monitor.r_abort"), std::string::npos) << bad_case;
   // ... unless such cases are skipped.
   EXPECT_EQ(parseGridText("[grid]\ninvalid = skip\n[monitor]\nr_relax = 3, 5\nr_abort = 4\n", "g.ini").cases.size(), 1u);
+}
+
+// Relative model files in a grid file resolve against its folder (as in
+// lwr-sim's INI files), and each listed file must load, named by its line.
+TEST(Grid, ModelFilesRelativeToTheGridFile) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(testing::TempDir()) / ("lwr_grid_paths_" + std::to_string(::getpid()));
+  fs::create_directories(dir / "sub");
+  fs::copy_file(defaultModelFile(), dir / "sub" / "arm.yaml", fs::copy_options::overwrite_existing);
+  const std::string grid = (dir / "g.ini").string();
+  std::ofstream(grid) << "model.file = sub/arm.yaml, " << defaultModelFile() << "\n";
+  const Grid g = loadGridFile(grid);
+  ASSERT_EQ(g.cases.size(), 2u);
+  EXPECT_EQ(g.cases[0].scenario.model.file, (dir / "sub" / "arm.yaml").string());
+  EXPECT_EQ(g.cases[1].scenario.model.file, defaultModelFile());  // absolute: as given
+  std::ofstream(grid) << "[obstacle]\nstiffness = 1e4\n[model]\nfile = sub/arm.yaml, sub/none.yaml\n";
+  std::string message;
+  try {
+    loadGridFile(grid);
+  } catch (const OptionError& e) {
+    message = e.what();
+  }
+  EXPECT_EQ(message, grid + ":4: model.file: " + (dir / "sub" / "none.yaml").string() + ": cannot open the model file");
+  fs::remove_all(dir);
 }
 
 // Numbers of ranges, linspace(), uniform() and [sample] settings are decimal
