@@ -4,6 +4,7 @@ and run again is the same run, every dataset and attribute bit for bit
 (compared with h5py: paper test 2 from lwr-sim's file, and one case of a
 sampled lwr-batch grid with time series); bad input is exit 2 naming the
 file, the run or the option."""
+import hashlib
 import os
 import shutil
 import sys
@@ -83,6 +84,41 @@ with temp_dir() as tmp:
     check(r.returncode == 0, f"lwr-sim --from a batch case exits 0 ({r.stderr})")
     if r.returncode == 0:
         compare_run(sampled, case, "case-0001", "case-0001")
+
+    # --- a custom model file: stored in the output file, named by its hash; when it
+    # changes or vanishes, the stored copy rebuilds the run (with a note).
+    arm = os.path.join(tmp, "arm.yaml")
+    shutil.copyfile(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "model", "lwr4_params.yaml"), arm)
+    with open(arm, "rb") as f:
+        arm_sha = hashlib.sha256(f.read()).hexdigest()
+    custom = os.path.join(tmp, "custom.h5")
+    short = ["--trajectory.duration", "0.3", "--trajectory.rest_after", "0.05"]
+    r = run(sim, "--test", "1", "--model.file", "arm.yaml", *short, "-o", custom, cwd=tmp)
+    check(r.returncode == 0, f"lwr-sim with a custom model exits 0 ({r.stderr})")
+    with h5py.File(custom, "r") as f:
+        g = f["runs/test1"]
+        check(g.attrs["model.file_sha256"] == arm_sha and g.attrs["model.controller_file_sha256"] == arm_sha,
+              "the run names its model file by its SHA-256 (hashlib's)")
+        check(list(f["model_files"]) == [arm_sha] and f["model_files"][arm_sha].attrs["path"] == "arm.yaml",
+              f"/model_files holds the file once, with its path as given: {list(f['model_files'])}")
+    with open(arm, "a") as f:
+        f.write("# edited after the run\n")
+    for state in ("has changed since the run", "is missing"):
+        rebuilt = os.path.join(tmp, "rebuilt.h5")
+        r = run(sim, "--from", custom, "--run", "test1", "-o", rebuilt, cwd=tmp)
+        check(r.returncode == 0, f"--from with a model file that {state}: exit 0 ({r.stderr})")
+        note = f"lwr-sim: note: model.file 'arm.yaml' {state}"
+        check(note in r.stderr and f"/model_files/{arm_sha}" in r.stderr, f"the note says {note!r}: {r.stderr}")
+        if r.returncode == 0:
+            compare_run(custom, rebuilt, "test1", f"model file that {state}")
+        if os.path.exists(arm):
+            os.remove(arm)
+    damaged = os.path.join(tmp, "damaged.h5")
+    shutil.copyfile(custom, damaged)
+    with h5py.File(damaged, "r+") as f:
+        f["model_files"][arm_sha].attrs["content"] = "meta: {}\n"
+    r = run(sim, "--from", damaged, "--run", "test1", "-o", os.path.join(tmp, "never.h5"), cwd=tmp)
+    check(r.returncode == 2 and "does not have that SHA-256" in r.stderr, f"a damaged stored copy: exit 2 ({r.stderr})")
 
     # --- bad input: exit 2, nothing written, the message names what is wrong.
     bad = os.path.join(tmp, "bad.h5")

@@ -11,6 +11,7 @@ with the datasets' own, and with the field list of analysis/run_record.h
 are the list's text); the `names` of `mode` are those of model/mode.h.
 
 Usage: test_schema_doc.py LWR-SIM LWR-BATCH SOURCE-DIR"""
+import hashlib
 import os
 import re
 import sys
@@ -112,7 +113,17 @@ def walk(path):
             check(case in f["runs"], f"{where} /timing/{case} names a run")
             for k in g.attrs:
                 doc(k, f"{where} /timing/<case> attribute")
+        # /model_files: each entry named by the SHA-256 of its content (hashlib:
+        # an independent implementation), and every run's hashes name one.
+        stored = f["model_files"]
+        for sha, entry in stored.items():
+            for k in entry.attrs:
+                doc(k, f"{where} /model_files/<sha256> attribute")
+            check(hashlib.sha256(entry.attrs["content"].encode("utf-8")).hexdigest() == sha,
+                  f"{where} /model_files/{sha}: the name is the SHA-256 of the content")
         for run, g in f["runs"].items():
+            for k in ("model.file_sha256", "model.controller_file_sha256"):
+                check(g.attrs.get(k) in stored, f"{where} {run}: {k} names an entry of /model_files")
             for k in g.attrs:
                 if k in metrics or k == "status":
                     doc(k, f"{where} run attribute")
