@@ -98,6 +98,7 @@ RunResult runCase(const GridCase& c, bool series) {
     slim.parameters = std::move(run.parameters);
     slim.metrics = std::move(run.metrics);
     slim.text_metrics = std::move(run.text_metrics);
+    slim.model_files = std::move(run.model_files);  // small, and the file must name them (docs/schema.md)
     run = std::move(slim);
   }
   return run;
