@@ -77,8 +77,9 @@ void checkOnCentreline(const Reader& r, const DhFramesAtZero& f, const LwrParame
   const std::vector<Vec3> line = centreline(f, p, i + 1);
   const double d = distanceToCentreline(end, line, i + 1 == kNumJoints);
   if (d <= kCapsuleToleranceM) return;
-  std::string points;
-  for (const Vec3& v : line) points += (points.empty() ? "" : " - ") + fmt(v);
+  std::string points, last;
+  for (const Vec3& v : line)
+    if (fmt(v) != last) points += (points.empty() ? "" : " - ") + (last = fmt(v));
   r.fail(path, linkName(i) + " capsule: its axis end " + which + " " + fmt(end) + " m lies " + fmt(d) + " m from " +
                    linkName(i) + "'s centreline in DH frame " + std::to_string(i + 1) + " (" + points +
                    " m, joint centre to joint centre of kinematics.dh" +
@@ -233,7 +234,8 @@ void capsuleEnds(const Reader& r, const YAML::Node& s, const std::string& path, 
              linkName(i) + " capsule: " + fmt(given[k]) + " m lies " + fmt(d) + " m from " + names[k] +
                  "_urdf mapped into DH frame " + std::to_string(i + 1) + " by the kinematics, " + fmt(derived[k]) +
                  " m; allowed: <= " + fmt(kCapsuleToleranceM) +
-                 " m. The capsule does not follow kinematics.dh: move it, or delete p0_dh/p1_dh to derive them");
+                 " m. kinematics.dh, kinematics.urdf_equivalent and the capsules must describe one arm: after "
+                 "changing one, move the capsule (" + names[k] + "_dh) and update the other");
   }
 }
 
