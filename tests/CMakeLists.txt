@@ -16,8 +16,9 @@ endfunction()
 
 # model/: Eigen-only kernels with their normal flags, and against Simbody
 # (-UNDEBUG via lwr_plant -> lwr_simbody).
-lwr_gtest(test_model SOURCES model/test_lwr_parameters.cpp model/test_dynamics_identities.cpp model/test_all_terms.cpp
+lwr_gtest(test_model SOURCES model/test_lwr_parameters.cpp model/test_model_file_checks.cpp model/test_dynamics_identities.cpp model/test_all_terms.cpp
           LIBS lwr_model yaml-cpp)
+lwr_gtest(test_sha256 SOURCES model/test_sha256.cpp LIBS lwr_model)
 lwr_gtest(test_simbody_agreement SOURCES model/test_simbody_agreement.cpp LIBS lwr_plant)
 
 # contact/, strategies/, analysis/
@@ -30,8 +31,10 @@ lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_contact_e
 
 # experiments/
 lwr_gtest(test_trajectory SOURCES experiments/sim/test_trajectory.cpp LIBS lwr_trajectory)
-lwr_gtest(test_hdf5_writer SOURCES experiments/io/test_hdf5_writer.cpp experiments/io/test_hdf5_record.cpp LIBS lwr_hdf5)
+lwr_gtest(test_hdf5_writer SOURCES experiments/io/test_hdf5_writer.cpp experiments/io/test_hdf5_record.cpp
+          experiments/io/test_model_files_io.cpp LIBS lwr_hdf5 lwr_model)
 lwr_gtest(test_options SOURCES experiments/scenario/test_options.cpp experiments/scenario/test_option_sections.cpp
+          experiments/scenario/test_ini_paths.cpp
           LIBS lwr_options)
 # One executable per library under test (fewer links): the simulator, and the runner.
 lwr_gtest(test_simulator SOURCES experiments/sim/test_simulator.cpp experiments/sim/test_observer.cpp
