@@ -48,6 +48,8 @@ inline constexpr std::array<const char*, 0> kNoValueNames{};
   X(tau_cmd, Vec7, "N*m", "joint torque at t_k before saturation", Always, kNoValueNames) \
   X(tau_ext, Vec7, "N*m", "sum of J_K^T F_K of the contact model at t_k (ground truth for r)", Always, \
     kNoValueNames) \
+  X(tau_stop, Vec7, "N*m", "joint end-stop torque of the plant at t_k (0 without plant.joint_stops)", Always, \
+    kNoValueNames) \
   X(r, Vec7, "N*m", "momentum residual (observer output)", Always, kNoValueNames) \
   X(CD, double, "1", "collision detection index, eq. (23)", Always, kNoValueNames) \
   X(r_CD, double, "N*m", "residual of the detection index, eq. (25)", Always, kNoValueNames) \

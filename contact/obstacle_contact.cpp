@@ -1,5 +1,8 @@
 #include "contact/obstacle_contact.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace lwr {
 namespace {
 
@@ -99,6 +102,57 @@ Vec7 ObstacleContact::jointTorques(const SimTK::State& state, const ContactSnaps
   SimTK::Vector tau;
   matter.multiplyBySystemJacobianTranspose(state, F, tau);
   return plant_.jointEntries(tau);
+}
+
+}  // namespace lwr
+
+namespace lwr {
+
+// D = |closest axis point - centre| and its first two time derivatives, from
+// the capsule's end points a, b (material points of the link): for a closest
+// point inside the segment D² = |w|² - (w·e)² with w = c - a, e = (b - a)/L
+// (L constant); at an end point p, D² = |p - c|². Then D = √S,
+// Ḋ = Ṡ/(2D), D̈ = (S̈ - 2Ḋ²)/(2D) with S = D².
+ObstacleContact::NormalMotion ObstacleContact::normalMotion(const SimTK::State& state, int k, bool acceleration) const {
+  const SimTK::MobilizedBody& body = plant_.link(k);
+  const CollisionCapsule& cap = capsules_[k];
+  const SimTK::Vec3 p0(cap.p0_m.x(), cap.p0_m.y(), cap.p0_m.z()), p1(cap.p1_m.x(), cap.p1_m.y(), cap.p1_m.z());
+  const Vec3 a = toEigen(body.findStationLocationInGround(state, p0));
+  const Vec3 b = toEigen(body.findStationLocationInGround(state, p1));
+  const Vec3 va = toEigen(body.findStationVelocityInGround(state, p0));
+  const Vec3 vb = toEigen(body.findStationVelocityInGround(state, p1));
+  Vec3 aa = Vec3::Zero(), ab = Vec3::Zero();
+  if (acceleration) {
+    aa = toEigen(body.findStationAccelerationInGround(state, p0));
+    ab = toEigen(body.findStationAccelerationInGround(state, p1));
+  }
+  const Vec3 ab_vec = b - a;
+  const double len2 = ab_vec.squaredNorm();
+  const double s = len2 > 0.0 ? std::clamp((sphere_.center - a).dot(ab_vec) / len2, 0.0, 1.0) : 0.0;
+  double S, Sd, Sdd;
+  if (s > 0.0 && s < 1.0) {
+    const double L = std::sqrt(len2);
+    const Vec3 w = sphere_.center - a, wd = -va, wdd = -aa;
+    const Vec3 e = ab_vec / L, ed = (vb - va) / L, edd = (ab - aa) / L;
+    const double P = w.dot(e), Pd = wd.dot(e) + w.dot(ed), Pdd = wdd.dot(e) + 2.0 * wd.dot(ed) + w.dot(edd);
+    S = w.squaredNorm() - P * P;
+    Sd = 2.0 * w.dot(wd) - 2.0 * P * Pd;
+    Sdd = 2.0 * (wd.squaredNorm() + w.dot(wdd)) - 2.0 * (Pd * Pd + P * Pdd);
+  } else {
+    const bool at_b = s >= 1.0;
+    const Vec3 w = (at_b ? b : a) - sphere_.center, wd = at_b ? vb : va, wdd = at_b ? ab : aa;
+    S = w.squaredNorm();
+    Sd = 2.0 * w.dot(wd);
+    Sdd = 2.0 * (wd.squaredNorm() + w.dot(wdd));
+  }
+  const double D = std::sqrt(std::max(S, 0.0));
+  const double Dd = D > 0.0 ? Sd / (2.0 * D) : 0.0;
+  const double Ddd = D > 0.0 ? (Sdd - 2.0 * Dd * Dd) / (2.0 * D) : 0.0;
+  NormalMotion m;
+  m.depth_m = sphere_.radius + cap.radius_m - D;
+  m.rate_m_per_s = -Dd;
+  m.accel_m_per_s2 = acceleration ? -Ddd : 0.0;
+  return m;
 }
 
 }  // namespace lwr

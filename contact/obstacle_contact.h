@@ -23,6 +23,15 @@ class ObstacleContact : public BodyForceSource {
   // the contact onset/loss events.
   double gap(const SimTK::State& state, int k) const;
 
+  // Link k's penetration δ = -gap (m, < 0 apart), its rate δ̇ and, with
+  // `acceleration` (Acceleration stage; else Velocity stage), δ̈, exact for
+  // the moving segment (the witness of the contact's force rate).
+  struct NormalMotion {
+    double depth_m = 0.0, rate_m_per_s = 0.0, accel_m_per_s2 = 0.0;
+  };
+  NormalMotion normalMotion(const SimTK::State& state, int k, bool acceleration) const;
+  const ObstacleConfig& sphere() const { return sphere_; }
+
   // Every link's contact; needs Velocity stage.
   ContactSnapshot evaluate(const SimTK::State& state) const;
 

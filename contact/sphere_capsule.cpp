@@ -27,6 +27,18 @@ double huntCrossleyForce(const ObstacleConfig& sphere, double penetration_m, dou
   return std::max(0.0, f);
 }
 
+double huntCrossleyForceRate(const ObstacleConfig& sphere, double penetration_m, double penetration_rate_m_per_s,
+                             double penetration_accel_m_per_s2) {
+  const double d = std::max(0.0, penetration_m);
+  const double v = penetration_rate_m_per_s;
+  const double n = sphere.exponent, c = sphere.damping, k = sphere.stiffness;
+  const double factor = 1.0 + 1.5 * c * v;
+  if (factor <= 0.0) return 0.0;  // clamped at F = 0
+  const double spring_rate = n == 1.0 ? k * v : n * k * std::pow(d, n - 1.0) * v;
+  if (c == 0.0) return spring_rate;
+  return spring_rate * factor + 1.5 * c * k * std::pow(d, n) * penetration_accel_m_per_s2;
+}
+
 double huntCrossleyPotential(const ObstacleConfig& sphere, double penetration_m) {
   if (penetration_m <= 0.0) return 0.0;
   return sphere.stiffness * std::pow(penetration_m, sphere.exponent + 1.0) / (sphere.exponent + 1.0);

@@ -29,6 +29,13 @@ CapsuleGeometry sphereCapsuleGeometry(const ObstacleConfig& sphere, const Vec3& 
 // Normal force magnitude (N) for penetration δ (m) and its rate δ̇ (m/s).
 double huntCrossleyForce(const ObstacleConfig& sphere, double penetration_m, double penetration_rate_m_per_s);
 
+// dF/dt (N/s) of huntCrossleyForce along a motion with δ̇ and δ̈ (m/s²):
+// n k δⁿ⁻¹ δ̇ (1 + 3/2 c δ̇) + 3/2 c k δⁿ δ̈ where the force is positive, 0
+// where it is clamped; at δ = 0 the one-sided limit (k δ̇ for n = 1, else 0).
+// With c = 0, δ̈ is not used.
+double huntCrossleyForceRate(const ObstacleConfig& sphere, double penetration_m, double penetration_rate_m_per_s,
+                             double penetration_accel_m_per_s2);
+
 // Elastic potential of the undamped spring, k δⁿ⁺¹/(n+1) (J).
 double huntCrossleyPotential(const ObstacleConfig& sphere, double penetration_m);
 

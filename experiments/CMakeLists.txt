@@ -32,7 +32,7 @@ target_link_libraries(lwr_cvode PRIVATE SUNDIALS::cvode_static lwr_warnings)
 target_link_options(lwr_cvode INTERFACE "LINKER:--exclude-libs,ALL")
 
 # One run: Simbody plant + contact + events + digital controller.
-add_library(lwr_simulator sim/simulator.cpp sim/force_sources.cpp sim/controller_tick.cpp sim/simbody_loop.cpp
+add_library(lwr_simulator sim/simulator.cpp sim/force_sources.cpp sim/plant_events.cpp sim/controller_tick.cpp sim/simbody_loop.cpp
             sim/cvode_loop.cpp sim/recorder.cpp sim/integrator_choice.cpp sim/inverse_kinematics.cpp sim/sensors.cpp)
 target_include_directories(lwr_simulator PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_simulator PUBLIC lwr_cvode lwr_contact lwr_strategies lwr_trajectory PRIVATE lwr_warnings)

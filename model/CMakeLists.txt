@@ -9,5 +9,5 @@ target_compile_definitions(lwr_model PRIVATE LWR_DEFAULT_MODEL_FILE="${LWR_DEFAU
 set_target_properties(lwr_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The Simbody plant (compiled with -UNDEBUG through lwr_simbody).
-add_library(lwr_plant simbody_plant.cpp)
+add_library(lwr_plant simbody_plant.cpp joint_stops.cpp)
 target_link_libraries(lwr_plant PUBLIC lwr_model lwr_simbody PRIVATE lwr_warnings)

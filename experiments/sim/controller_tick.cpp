@@ -60,9 +60,10 @@ void controllerTick(RunContext& c, SimTK::State& s) {
     snap = c.contact->evaluate(s);
     tau_ext = c.contact->jointTorques(s, snap);
   }
+  const Vec7 tau_stop = c.stops ? c.stops->torque(q_true, qd_true) : Vec7::Zero();
   c.plant.setJointTorques(s, tau);  // after reading the state: invalidates Dynamics only
 
-  recordTick({t, q_true, qd_true, q, qd, !ctl.ideal_sensors, tau, tau_cmd, tau_ext, r, ctl.monitor, ctl.task, snap,
+  recordTick({t, q_true, qd_true, q, qd, !ctl.ideal_sensors, tau, tau_cmd, tau_ext, tau_stop, r, ctl.monitor, ctl.task, snap,
               ctl.strategy->mode(in)},
              c.out);
 }

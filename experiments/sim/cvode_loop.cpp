@@ -1,9 +1,10 @@
 // The plant integrated by SUNDIALS CVODE instead of a Simbody integrator:
 // y = (q, q̇) of the joints, y' from Simbody's realize(Acceleration) (the
 // implicit-armature plant, so q̈ = (M + B)⁻¹(τ + τ_K − Cq̇ − g − f) with every
-// term from Simbody), contact onset and loss as root functions (the links'
-// signed gaps), and a re-initialisation at every controller tick, where the
-// held torque jumps. The ticks themselves run controllerTick() as the
+// term from Simbody), the plant's events as root functions (the links'
+// signed gaps, the joints' stop margins: experiments/sim/plant_events.h),
+// and a re-initialisation at every controller tick, where the held torque
+// jumps. The ticks themselves run controllerTick() as the
 // periodic handler does on the Simbody path, so the record is the same.
 #include <algorithm>
 #include <cmath>
@@ -12,19 +13,17 @@
 
 #include "experiments/sim/cvode_solver.h"
 #include "experiments/sim/integrator_choice.h"
+#include "experiments/sim/plant_events.h"
 #include "experiments/sim/run_context.h"
 
 namespace lwr {
 namespace {
 
-// Root j is link j's gap while the link is free (onset where it reaches
-// 0), and the gap minus kLossHysteresis_m while it touches (loss once it
-// has reopened by 1 nm, a few ns after the zero crossing). Each root
-// toggles the link and restarts CVODE, so every root function starts a
-// distance from zero: a stiff contact that chatters within roundoff of
-// gap = 0 cannot stop CVODE ("root found at and very near t") or be found
-// twice.
-constexpr double kLossHysteresis_m = 1e-9;
+// The roots are the witnesses of experiments/sim/plant_events.h with their
+// hysteresis: each root toggles a link's contact (or a joint's stop) and
+// restarts CVODE, so every root function starts a distance from zero, and a
+// stiff contact that chatters within roundoff of gap = 0 cannot stop CVODE
+// ("root found at and very near t") or be found twice.
 
 // The plant as CVODE sees it: y = (q, u), its right-hand side and the
 // contact roots, evaluated in the run's one State.
@@ -34,15 +33,9 @@ class CvodePlant {
       : c_(c), s_(s), sys_(c.plant.system()), nq_(s.getNQ()), nu_(s.getNU()) {
     if (s.getNY() != nq_ + nu_ || nq_ != kNumJoints)
       throw std::logic_error("cvode: the plant's state is not (q, u) of the 7 joints (rotor bodies?)");
-    const int m = numRoots();
-    touching_.resize(static_cast<std::size_t>(m));
-    if (c_.contact) {
-      sys_.realize(s_, SimTK::Stage::Position);
-      for (int j = 0; j < m; ++j) touching_[j] = c_.contact->gap(s_, j) < 0.0;
-    }
   }
   int size() const { return nq_ + nu_; }
-  int numRoots() const { return c_.contact ? kNumJoints : 0; }
+  int numRoots() const { return c_.events->numWitnesses(); }
 
   void load(double t, const double* y) {
     s_.setTime(t);
@@ -51,6 +44,7 @@ class CvodePlant {
     SimTK::Vector& u = s_.updU();
     for (int i = 0; i < nu_; ++i) u[i] = y[nq_ + i];
   }
+  const SimTK::State& state() const { return s_; }
   void store(double* y) const {
     for (int i = 0; i < nq_; ++i) y[i] = s_.getQ()[i];
     for (int i = 0; i < nu_; ++i) y[nq_ + i] = s_.getU()[i];
@@ -73,16 +67,13 @@ class CvodePlant {
     try {
       load(t, y);
       sys_.realize(s_, SimTK::Stage::Position);
-      for (int j = 0; j < numRoots(); ++j) g[j] = c_.contact->gap(s_, j) - (touching_[j] ? kLossHysteresis_m : 0.0);
+      for (int j = 0; j < numRoots(); ++j) g[j] = c_.events->witness(s_, j, true);
     } catch (const std::exception& e) {
       callback_error = e.what();
       return -1;
     }
     return 0;
   }
-  // Link j (0-based) touches from now on if it did not, and the reverse.
-  bool toggle(int j) { return touching_[j] = !touching_[j]; }
-
   std::string callback_error;  // the exception a callback swallowed (CVODE only sees -1)
 
  private:
@@ -90,13 +81,12 @@ class CvodePlant {
   SimTK::State& s_;
   const SimTK::MultibodySystem& sys_;
   int nq_, nu_;
-  std::vector<bool> touching_;
 };
 
-// Integrates [t_k, t_{k+1}], stopping at every contact root to log it and
+// Integrates [t_k, t_{k+1}] one CVODE step at a time (each accepted step
+// is sampled for the plant's events), stopping at every root to log it and
 // restart, and leaves the state at t_{k+1} in `y`.
-void integrateTick(CvodeSolver& solver, CvodePlant& plant, RunContext& c, long k, double dt, std::vector<double>& y,
-                   long& contact_events) {
+void integrateTick(CvodeSolver& solver, CvodePlant& plant, RunContext& c, long k, double dt, std::vector<double>& y) {
   plant.store(y.data());
   const double t1 = static_cast<double>(k + 1) * dt;
   // The held torque jumped at t_k: restart at order 1. Half the step CVODE
@@ -104,18 +94,30 @@ void integrateTick(CvodeSolver& solver, CvodePlant& plant, RunContext& c, long k
   // scene: 10-40 % fewer right-hand sides than CVODE's own estimate).
   solver.reinitialize(static_cast<double>(k) * dt, y.data(), k > 0 ? std::min(dt, 0.5 * solver.nextStep()) : 0.0);
   for (;;) {
-    const CvodeSolver::Result r = solver.advance(t1, y.data());
-    if (!r.root) break;
-    solver.invalidateJacobian();  // the contact stiffness entered or left the Jacobian
-    for (int j = 0; j < plant.numRoots(); ++j) {
-      if (r.roots_found[j] == 0) continue;
-      const bool touching = plant.toggle(j);
-      c.out.events.push_back({r.t, touching ? "contact_onset" : "contact_loss", j + 1, 0.0});
-      ++contact_events;
+    // One step at a time only while something is sampled (sample() is a
+    // no-op otherwise): CV_ONE_STEP's steps differ in the last bits from
+    // CV_NORMAL's (measured), and runs without contact stay as they were.
+    CvodeSolver::Result r;
+    if (c.events->sampling()) {
+      r = solver.step(t1, y.data());
+    } else {
+      r = solver.advance(t1, y.data());
+      r.reached_stop = !r.root;
     }
+    plant.load(r.t, y.data());
+    if (!r.root) {
+      c.events->sample(plant.state());
+      if (r.reached_stop) break;
+      continue;
+    }
+    for (int j = 0; j < plant.numRoots(); ++j)
+      if (r.roots_found[j] != 0) c.events->crossed(plant.state(), j);
+    c.events->sample(plant.state());
+    solver.invalidateJacobian();  // a contact's or a stop's stiffness entered or left the Jacobian
     // The root functions changed with the toggle, and the force law has
     // a kink here: restart at the root.
     solver.reinitialize(r.t, y.data());
+    if (r.t >= t1) break;
   }
   plant.load(t1, y.data());
 }
@@ -124,6 +126,7 @@ void integrateTick(CvodeSolver& solver, CvodePlant& plant, RunContext& c, long k
 
 void integrateWithCvode(RunContext& c, SimulationStats* stats) {
   SimTK::State s = initialState(c);
+  c.events->start(s);
   controllerTick(c, s);  // tick 0
   CvodePlant plant(c, s);
   const Scenario& sc = c.sc;
@@ -140,21 +143,21 @@ void integrateWithCvode(RunContext& c, SimulationStats* stats) {
 
   std::vector<double> y(static_cast<std::size_t>(plant.size()));
   const long last_tick = std::lround(sc.totalDuration() / dt);
-  long contact_events = 0;
   try {
     for (long k = c.last_tick; k < last_tick && c.failure.empty(); ++k) {
-      integrateTick(solver, plant, c, k, dt, y, contact_events);
+      integrateTick(solver, plant, c, k, dt, y);
       controllerTick(c, s);
     }
   } catch (const std::exception& e) {
     const std::string& detail = plant.callback_error;
     c.failure = std::string("integrator: ") + e.what() + (detail.empty() ? "" : " (" + detail + ")");
   }
+  c.events->finish(s.getTime());
   if (stats) {
     const CvodeCounters counters = solver.counters();
     stats->steps = counters.steps;
     stats->realizations = counters.rhs_evaluations;
-    stats->contact_events = contact_events;
+    stats->contact_events = c.events->contactEvents();
   }
 }
 

@@ -192,6 +192,24 @@ CvodeSolver::Result CvodeSolver::advance(double t_stop, double* y) {
   return r;
 }
 
+CvodeSolver::Result CvodeSolver::step(double t_stop, double* y) {
+  Impl& d = *impl_;
+  d.check(CVodeSetStopTime(d.mem, t_stop), "CVodeSetStopTime");
+  Result r;
+  realtype t_reached = 0.0;
+  const int flag = CVode(d.mem, t_stop, d.y, &t_reached, CV_ONE_STEP);
+  d.check(flag, "CVode");
+  r.t = t_reached;
+  r.reached_stop = flag == CV_TSTOP_RETURN || t_reached >= t_stop;
+  std::copy(N_VGetArrayPointer(d.y), N_VGetArrayPointer(d.y) + d.n, y);
+  if (flag == CV_ROOT_RETURN) {
+    r.root = true;
+    r.roots_found.assign(static_cast<std::size_t>(d.m), 0);
+    d.check(CVodeGetRootInfo(d.mem, r.roots_found.data()), "CVodeGetRootInfo");
+  }
+  return r;
+}
+
 void CvodeSolver::invalidateJacobian() { impl_->jac_valid = false; }
 
 double CvodeSolver::lastStep() const {

@@ -71,11 +71,18 @@ class CvodeSolver {
     double t = 0.0;                // where the solver stopped: t_stop or a root
     bool root = false;             // stopped at a root; see roots_found
     std::vector<int> roots_found;  // per root: 0, +1 (g rising) or -1 (g falling)
+    bool reached_stop = false;     // step(): t == t_stop
   };
   // Integrates towards t_stop and returns at t_stop or at the first root
   // before it; y (n values) holds the state there. Throws std::runtime_error
   // with CVODE's flag name when the solver fails.
   Result advance(double t_stop, double* y);
+
+  // One internal step towards t_stop (CV_ONE_STEP): returns at the end of
+  // the step, at t_stop or at a root inside the step (then y is the
+  // interpolated state there and the next call finishes the step). The steps
+  // are those advance() takes.
+  Result step(double t_stop, double* y);
 
   // The Jacobian cached for reuse_jacobian is stale (e.g. a contact began).
   void invalidateJacobian();

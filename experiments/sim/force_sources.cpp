@@ -63,6 +63,10 @@ PlantForces addPlantForces(SimbodyPlant& plant, const LwrParameters& plant_param
     forces.disturbance = std::make_unique<Disturbance>(plant, d);
     plant.addBodyForceSource(forces.disturbance.get());
   }
+  if (sc.plant.joint_stops) {
+    forces.stops = std::make_unique<JointStops>(plant, plant_params, sc.plant);
+    plant.addBodyForceSource(forces.stops.get());
+  }
   return forces;
 }
 

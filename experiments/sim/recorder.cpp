@@ -21,6 +21,7 @@ RecordRow makeRow(const TickSample& s) {
   row.tau = s.tau;
   row.tau_cmd = s.tau_cmd;
   row.tau_ext = s.tau_ext;
+  row.tau_stop = s.tau_stop;
   row.r = s.r;
   row.CD = s.monitor.CD();
   row.r_CD = s.monitor.rCD();

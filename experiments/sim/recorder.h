@@ -25,6 +25,7 @@ struct TickSample {
   const Vec7& tau;      // after saturation, held over [t_k, t_k+1)
   const Vec7& tau_cmd;  // before saturation
   const Vec7& tau_ext;  // Σ J_Kᵀ F_K of the contact model
+  const Vec7& tau_stop; // the plant's end-stop torque (zero without stops)
   const Vec7& r;        // momentum residual, eq. (7)
   const CollisionMonitor& monitor;       // updated at t_k
   const CartesianInverseDynamics& task;  // updated at t_k

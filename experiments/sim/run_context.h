@@ -7,6 +7,7 @@
 
 #include "analysis/run_result.h"
 #include "contact/obstacle_contact.h"
+#include "model/joint_stops.h"
 #include "experiments/scenario/scenario.h"
 #include "experiments/sim/sensors.h"
 #include "experiments/sim/simulator.h"
@@ -18,6 +19,8 @@
 #include "strategies/strategy.h"
 
 namespace lwr {
+
+class PlantEvents;
 
 // The controller side of one run: its model, the observer, the monitor and
 // the strategy, with its workspace (the controller sees nothing else).
@@ -45,6 +48,8 @@ struct RunContext {
   RunResult& out;
   long last_tick = -1;
   std::string failure;
+  const JointStops* stops = nullptr;  // the plant's end stops, if on
+  PlantEvents* events = nullptr;      // the plant's event witnesses and log
 };
 
 // The plant's initial state: at rest at trajectory.q_initial, realized to Position.

@@ -1,11 +1,13 @@
 // The plant integrated by a Simbody integrator: the controller as a periodic
-// event handler at control.rate, contact onset and loss of each link as a
-// triggered event handler located to integrator.event_localization.
+// event handler at control.rate, the plant's event witnesses (contact gaps,
+// stop margins: experiments/sim/plant_events.h) as triggered event handlers
+// located to integrator.event_localization.
 #include <algorithm>
 #include <memory>
 #include <stdexcept>
 
 #include "experiments/sim/integrator_choice.h"
+#include "experiments/sim/plant_events.h"
 #include "experiments/sim/run_context.h"
 
 namespace lwr {
@@ -23,36 +25,24 @@ class ControllerHandler : public SimTK::PeriodicEventHandler {
   RunContext& c_;
 };
 
-// Contact onset/loss of one link: the witness is its capsule's signed gap. The
-// handler only records (it changes nothing in the State), so the integrator
-// is not restarted.
-class ContactHandler : public SimTK::TriggeredEventHandler {
+// One witness of the plant's events (experiments/sim/plant_events.h): a
+// link's contact gap or a joint's stop margin. The handler only records (it
+// changes nothing in the State), so the integrator is not restarted.
+class WitnessHandler : public SimTK::TriggeredEventHandler {
  public:
-  ContactHandler(const ObstacleContact& contact, int link, std::vector<RunEvent>& log, long& count, bool touching,
-                 double window_fraction)
-      : TriggeredEventHandler(SimTK::Stage::Position),
-        contact_(contact),
-        link_(link),
-        log_(log),
-        count_(count),
-        touching_(touching) {
+  WitnessHandler(PlantEvents& events, int witness, double window_fraction)
+      : TriggeredEventHandler(SimTK::Stage::Position), events_(events), witness_(witness) {
     getTriggerInfo().setTriggerOnRisingSignTransition(true);
     getTriggerInfo().setTriggerOnFallingSignTransition(true);
     getTriggerInfo().setRequiredLocalizationTimeWindow(window_fraction);
   }
-  SimTK::Real getValue(const SimTK::State& s) const override { return contact_.gap(s, link_); }
-  void handleEvent(SimTK::State& s, SimTK::Real, bool&) const override {
-    touching_ = !touching_;  // the witness is ~0 here; its sign is not reliable, the toggle is
-    log_.push_back({s.getTime(), touching_ ? "contact_onset" : "contact_loss", link_ + 1, 0.0});
-    ++count_;
-  }
+  SimTK::Real getValue(const SimTK::State& s) const override { return events_.witness(s, witness_, false); }
+  // The witness is ~0 here; its sign is not reliable, the toggle inside PlantEvents is.
+  void handleEvent(SimTK::State& s, SimTK::Real, bool&) const override { events_.crossed(s, witness_); }
 
  private:
-  const ObstacleContact& contact_;
-  int link_;
-  std::vector<RunEvent>& log_;
-  long& count_;
-  mutable bool touching_;
+  PlantEvents& events_;
+  int witness_;
 };
 
 std::unique_ptr<SimTK::Integrator> makeIntegrator(const Scenario& sc, const SimTK::MultibodySystem& system) {
@@ -77,15 +67,15 @@ std::unique_ptr<SimTK::Integrator> makeIntegrator(const Scenario& sc, const SimT
   return integ;
 }
 
-// One contact handler per link; adding handlers changes the topology, so the
+// One handler per witness; adding handlers changes the topology, so the
 // state is rebuilt (at rest at q_initial, as before).
-SimTK::State addContactHandlers(RunContext& c, const SimTK::State& s0, long& contact_events, double window_fraction) {
+SimTK::State addWitnessHandlers(RunContext& c, double window_fraction) {
   SimTK::MultibodySystem& system = c.plant.system();
-  for (int k = 0; k < kNumJoints; ++k)
-    system.addEventHandler(
-        new ContactHandler(*c.contact, k, c.out.events, contact_events, c.contact->gap(s0, k) < 0.0, window_fraction));
+  for (int i = 0; i < c.events->numWitnesses(); ++i)
+    system.addEventHandler(new WitnessHandler(*c.events, i, window_fraction));
   SimTK::State s = system.realizeTopology();
   c.plant.setJointState(s, c.sc.trajectory.q_initial, Vec7::Zero());
+  system.realize(s, SimTK::Stage::Position);
   return s;
 }
 
@@ -95,30 +85,38 @@ void integrateWithSimbody(RunContext& c, SimulationStats* stats) {
   const Scenario& sc = c.sc;
   SimTK::MultibodySystem& system = c.plant.system();
   system.addEventHandler(new ControllerHandler(c));
-  long contact_events = 0;
   // Localisation window = accuracy × time scale × fraction.
   const double window_fraction =
       std::min(1.0, sc.integrator.event_localization / (sc.integrator.accuracy * system.getDefaultTimeScale()));
   SimTK::State s = initialState(c);
-  if (c.contact) s = addContactHandlers(c, s, contact_events, window_fraction);
+  if (c.events->numWitnesses() > 0) s = addWitnessHandlers(c, window_fraction);
+  c.events->start(s);
   controllerTick(c, s);  // tick 0
 
   std::unique_ptr<SimTK::Integrator> integ = makeIntegrator(sc, system);
+  // Return after every accepted step (and event), for PlantEvents::sample;
+  // the steps themselves are the same.
+  integ->setReturnEveryInternalStep(true);
   SimTK::TimeStepper ts(system, *integ);
-  ts.setReportAllSignificantStates(false);
+  ts.setReportAllSignificantStates(true);
+  const double t_end = sc.totalDuration() + 0.5 * sc.controlPeriod();
   try {
     ts.initialize(s);
-    ts.stepTo(sc.totalDuration() + 0.5 * sc.controlPeriod());
+    while (!integ->isSimulationOver() && ts.getState().getTime() < t_end) {
+      ts.stepTo(t_end);
+      c.events->sample(ts.getState());
+    }
   } catch (const std::exception& e) {
     c.failure = std::string("integrator: ") + e.what();
   }
   if (c.failure.empty() && integ->isSimulationOver() &&
       integ->getTerminationReason() == SimTK::Integrator::AnUnrecoverableErrorOccurred)
     c.failure = "integrator: unrecoverable error";
+  c.events->finish(ts.getState().getTime());
   if (stats) {
     stats->steps = integ->getNumStepsTaken();
     stats->realizations = integ->getNumRealizations();
-    stats->contact_events = contact_events;
+    stats->contact_events = c.events->contactEvents();
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include "experiments/sim/force_sources.h"
 #include "experiments/sim/integrator_choice.h"
+#include "experiments/sim/plant_events.h"
 #include "experiments/sim/run_context.h"
 #include "model/joint_friction.h"
 #include "model/kinematics.h"
@@ -60,7 +61,9 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
   Controller controller = makeController(sc, cmodel, start.R);
   controller.strategy = makeStrategy(sc.strategy, sc.control, controller.task);
 
-  RunContext ctx{sc, plant, forces.contact.get(), trajectory, controller, pp.tau_max_Nm, out, -1, ""};
+  PlantEvents events(plant, forces.contact.get(), forces.stops.get(), out.events);
+  RunContext ctx{sc, plant, forces.contact.get(), trajectory, controller, pp.tau_max_Nm, out, -1, "",
+                 forces.stops.get(), &events};
   if (usesCvode(sc.integrator))
     integrateWithCvode(ctx, stats);
   else
