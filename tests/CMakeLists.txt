@@ -18,7 +18,7 @@ endfunction()
 # (-UNDEBUG via lwr_plant -> lwr_simbody).
 lwr_gtest(test_model SOURCES model/test_lwr_parameters.cpp model/test_dynamics_identities.cpp model/test_all_terms.cpp
           LIBS lwr_model yaml-cpp)
-lwr_gtest(test_simbody_agreement SOURCES model/test_simbody_agreement.cpp LIBS lwr_plant)
+lwr_gtest(test_simbody_agreement SOURCES model/test_simbody_agreement.cpp model/test_joint_stops.cpp LIBS lwr_plant)
 
 # contact/, strategies/, analysis/
 lwr_gtest(test_contact SOURCES contact/test_sphere_capsule.cpp LIBS lwr_contact)
@@ -35,6 +35,8 @@ lwr_gtest(test_options SOURCES experiments/scenario/test_options.cpp experiments
 # One executable per library under test (fewer links): the simulator, and the runner.
 lwr_gtest(test_simulator SOURCES experiments/sim/test_simulator.cpp experiments/sim/test_observer.cpp
           experiments/sim/test_cvode_integrator.cpp LIBS lwr_simulator)
+lwr_gtest(test_plant_events SOURCES experiments/sim/test_impact_closed_form.cpp
+          LIBS lwr_simulator)
 lwr_gtest(test_runner SOURCES experiments/sim/test_paper_tests.cpp experiments/sim/test_model_error.cpp
           experiments/sim/test_sensors.cpp experiments/sim/test_saturation.cpp LIBS lwr_runner)
 lwr_gtest(test_app_main SOURCES apps/test_app_main.cpp LIBS lwr_options lwr_model)
