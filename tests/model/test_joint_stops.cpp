@@ -45,16 +45,17 @@ TEST(JointStopLaw, ZeroInsideContinuousAtTheLimitsAndNeverPulling) {
       EXPECT_GE(endStopTorque(c, lo - e, qd, lo, hi), 0.0);
     }
   }
-  // Beyond the ramp: the linear spring-damper, mirrored at the lower limit.
+  // Beyond the ramp: the linear spring-damper, mirrored at the lower limit
+  // (to the roundoff of the depth q - q_max, about 1e-16 rad here).
   const double e = 0.01, qd = 0.5;
-  EXPECT_DOUBLE_EQ(endStopTorque(c, hi + e, qd, lo, hi), -(1e5 * e + 50.0 * qd));
-  EXPECT_DOUBLE_EQ(endStopTorque(c, lo - e, -qd, lo, hi), 1e5 * e + 50.0 * qd);
-  EXPECT_DOUBLE_EQ(endStopTorque(c, hi + e, 0.0, lo, hi), -1e5 * e);
+  EXPECT_NEAR(endStopTorque(c, hi + e, qd, lo, hi), -(1e5 * e + 50.0 * qd), 1e-9);
+  EXPECT_NEAR(endStopTorque(c, lo - e, -qd, lo, hi), 1e5 * e + 50.0 * qd, 1e-9);
+  EXPECT_NEAR(endStopTorque(c, hi + e, 0.0, lo, hi), -1e5 * e, 1e-9);
   // Leaving fast: the damping would pull; the stop gives 0 instead.
   EXPECT_EQ(endStopTorque(c, hi + e, -100.0, lo, hi), 0.0);
   EXPECT_EQ(endStopTorque(c, lo - e, 100.0, lo, hi), 0.0);
   // Inside the ramp the damping grows linearly with the depth.
-  EXPECT_DOUBLE_EQ(endStopTorque(c, hi + 0.5e-3, qd, lo, hi), -(1e5 * 0.5e-3 + 50.0 * 0.5 * qd));
+  EXPECT_NEAR(endStopTorque(c, hi + 0.5e-3, qd, lo, hi), -(1e5 * 0.5e-3 + 50.0 * 0.5 * qd), 1e-9);
   EXPECT_NEAR(endStopPotential(c, hi + e, lo, hi), 0.5 * 1e5 * e * e, 1e-12);
   EXPECT_NEAR(endStopPotential(c, lo - e, lo, hi), 0.5 * 1e5 * e * e, 1e-12);
   EXPECT_EQ(endStopPotential(c, 0.3, lo, hi), 0.0);
