@@ -63,8 +63,8 @@ void controllerTick(RunContext& c, SimTK::State& s) {
   const Vec7 tau_stop = c.stops ? c.stops->torque(q_true, qd_true) : Vec7::Zero();
   c.plant.setJointTorques(s, tau);  // after reading the state: invalidates Dynamics only
 
-  recordTick({t, q_true, qd_true, q, qd, !ctl.ideal_sensors, tau, tau_cmd, tau_ext, tau_stop, r, ctl.monitor, ctl.task, snap,
-              ctl.strategy->mode(in)},
+  recordTick({t, q_true, qd_true, q, qd, !ctl.ideal_sensors, tau, tau_cmd, tau_ext, tau_stop, r, ctl.monitor, ctl.task,
+              snap, ctl.strategy->mode(in)},
              c.out);
 }
 

@@ -6,8 +6,8 @@
 namespace lwr {
 namespace {
 
-constexpr double kLossHysteresis_m = 1e-9;      // CVODE: a contact is lost once reopened by 1 nm
-constexpr double kStopHysteresis_rad = 1e-9;    // CVODE: a stop is left once back inside by 1 nrad
+constexpr double kLossHysteresis_m = 1e-9;    // CVODE: a contact is lost once reopened by 1 nm
+constexpr double kStopHysteresis_rad = 1e-9;  // CVODE: a stop is left once back inside by 1 nrad
 
 }  // namespace
 
@@ -57,7 +57,7 @@ void PlantEvents::forceAndRate(const SimTK::State& s, int k, double& F, double& 
   F = lc.normal_force_N;
   // A link that penetrates but does not act (the deeper-of-adjacent rule) has no force and no rate.
   dF = (lc.active || m.depth_m <= 0.0) ? huntCrossleyForceRate(sphere, m.depth_m, m.rate_m_per_s, m.accel_m_per_s2)
-                                        : 0.0;
+                                       : 0.0;
 }
 
 void PlantEvents::crossed(const SimTK::State& s, int i) {

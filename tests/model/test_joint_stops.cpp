@@ -63,10 +63,10 @@ TEST(JointStopLaw, ZeroInsideContinuousAtTheLimitsAndNeverPulling) {
 }
 
 struct StopRun {
-  double max_depth = 0.0;       // largest q - q_max of the joint (rad)
-  double energy_drift = 0.0;    // largest |E - E0| / T0, T0 the kinetic energy at the start
-  double energy_rise = 0.0;     // largest E(t) - min over earlier E (J), 0 if E never rises
-  double I_eff = 0.0;           // 1 / (M⁻¹)_jj at the start (kg·m²)
+  double max_depth = 0.0;     // largest q - q_max of the joint (rad)
+  double energy_drift = 0.0;  // largest |E - E0| / T0, T0 the kinetic energy at the start
+  double energy_rise = 0.0;   // largest E(t) - min over earlier E (J), 0 if E never rises
+  double I_eff = 0.0;         // 1 / (M⁻¹)_jj at the start (kg·m²)
 };
 
 // Joint j starts 1 mrad below its upper limit at speed v, every other joint
@@ -117,8 +117,10 @@ TEST(JointStopPlant, UndampedStopConservesEnergyAndOvershootsAsItsClosedForm) {
     // ½ I v² = ½ k e²: e = v sqrt(I/k), gravity and the coupling to the other
     // joints (which move freely, hence I = 1/(M⁻¹)_jj) change it a little.
     const double e_closed = v * std::sqrt(r.I_eff / 1e5);
-    std::printf("joint %d at %.2f rad/s into an undamped 1e5 N*m/rad stop: overshoot %.3f mrad (closed form %.3f), "
-                "energy drift %.1e of the kinetic energy\n", j + 1, v, 1e3 * r.max_depth, 1e3 * e_closed, r.energy_drift);
+    std::printf(
+        "joint %d at %.2f rad/s into an undamped 1e5 N*m/rad stop: overshoot %.3f mrad (closed form %.3f), "
+        "energy drift %.1e of the kinetic energy\n",
+        j + 1, v, 1e3 * r.max_depth, 1e3 * e_closed, r.energy_drift);
     EXPECT_NEAR(r.max_depth / e_closed, 1.0, 0.05) << "joint " << j + 1 << " closed form " << e_closed;
     EXPECT_LT(r.energy_drift, 1e-7) << "joint " << j + 1;
   }
@@ -130,7 +132,7 @@ TEST(JointStopPlant, DampedStopOnlyDissipates) {
   std::printf("joint 7 at 3 rad/s: overshoot %.3f mrad undamped, %.3f mrad with the default damping 50 N*m*s/rad\n",
               1e3 * undamped.max_depth, 1e3 * damped.max_depth);
   EXPECT_LT(damped.max_depth, undamped.max_depth);
-  EXPECT_LT(damped.energy_rise, 1e-9);  // J: the energy never rises (integrator roundoff aside)
+  EXPECT_LT(damped.energy_rise, 1e-9);   // J: the energy never rises (integrator roundoff aside)
   EXPECT_GT(damped.energy_drift, 0.05);  // and the stop took a good part of it
 }
 

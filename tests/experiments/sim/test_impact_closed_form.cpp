@@ -53,8 +53,7 @@ Scenario impactScenario(double stiffness) {
   sc.obstacle.stiffness = stiffness;
   sc.obstacle.exponent = 1.0;
   sc.obstacle.damping = 0.0;
-  sc.obstacle.center = capsuleEnd(model, d, 5, wrist.p0_m) +
-                       Vec3(0.0, 0.1 + wrist.radius_m + sc.obstacle.radius, 0.0);
+  sc.obstacle.center = capsuleEnd(model, d, 5, wrist.p0_m) + Vec3(0.0, 0.1 + wrist.radius_m + sc.obstacle.radius, 0.0);
   sc.integrator.event_localization = 1e-9;
   return sc;
 }
@@ -122,10 +121,11 @@ TEST(ImpactClosedForm, PeakForceAndImpulseOfALinearElasticContact) {
     ASSERT_EQ(im.peaks, 1) << "k = " << k;
     const double m_u = effectiveMass(sc, r, im);
     const double F_closed = im.v_n * std::sqrt(k * m_u), J_closed = 2.0 * m_u * im.v_n;
-    std::printf("link %d, k %.0e N/m: v_n %.4f m/s, m_u %.4f kg, contact %.3g s, F_peak %.6g N (closed form %.6g, %+.3f %%), "
-                "impulse %.6g N*s (closed form %.6g, %+.3f %%)\n",
-                im.link, k, im.v_n, m_u, im.t_loss - im.t_onset, im.F_peak, F_closed, 100 * (im.F_peak / F_closed - 1),
-                im.impulse, J_closed, 100 * (im.impulse / J_closed - 1));
+    std::printf(
+        "link %d, k %.0e N/m: v_n %.4f m/s, m_u %.4f kg, contact %.3g s, F_peak %.6g N (closed form %.6g, %+.3f %%), "
+        "impulse %.6g N*s (closed form %.6g, %+.3f %%)\n",
+        im.link, k, im.v_n, m_u, im.t_loss - im.t_onset, im.F_peak, F_closed, 100 * (im.F_peak / F_closed - 1),
+        im.impulse, J_closed, 100 * (im.impulse / J_closed - 1));
     EXPECT_GT(im.v_n, 0.2);
     EXPECT_NEAR(im.F_peak / F_closed, 1.0, 0.02) << "k = " << k;
     EXPECT_NEAR(im.impulse / J_closed, 1.0, 0.03) << "k = " << k;

@@ -68,8 +68,10 @@ TEST(JointStopsRun, ObserverSeesTheStopAsAnExternalTorque) {
     tau_min = std::min(tau_min, r.tau_stop[k][kJ]);
     for (int j = 0; j < kJ; ++j) worst_other = std::max(worst_other, std::abs(r.r[k][j]));
   }
-  std::printf("%zu ticks in the stop: stop torque down to %.3f N*m, max |r7 - filtered tau_stop| %.2e N*m, "
-              "other joints' max |r| %.2e N*m\n", n, tau_min, worst, worst_other);
+  std::printf(
+      "%zu ticks in the stop: stop torque down to %.3f N*m, max |r7 - filtered tau_stop| %.2e N*m, "
+      "other joints' max |r| %.2e N*m\n",
+      n, tau_min, worst, worst_other);
   ASSERT_GT(n, 200u);
   EXPECT_LT(tau_min, -1.0);           // the stop holds the joint against the controller
   EXPECT_LT(worst, 0.01 * -tau_min);  // r7 is the filtered stop torque
@@ -107,12 +109,14 @@ TEST(JointStopsRun, StopBoundsTheOvershootAndBothPathsLocateIt) {
   const double I = 1.0 / crba(model, d, a.q[k]).inverse()(kJ, kJ);
   double v = 0.0;  // the speed at the onset is at most the largest row speed before it, plus one tick's push
   for (std::size_t i = 0; i <= k + 1; ++i) v = std::max(v, std::abs(a.qd[i][kJ]));
-  const double k_s = sc.plant.stop_stiffness, bound = (std::sqrt(k_s * I) + sc.plant.stop_damping) * v + p.tau_max_Nm[kJ];
+  const double k_s = sc.plant.stop_stiffness,
+               bound = (std::sqrt(k_s * I) + sc.plant.stop_damping) * v + p.tau_max_Nm[kJ];
   double depth = 0.0;
   for (std::size_t i = 0; i < a.numTicks(); ++i) depth = std::max(depth, a.q[i][kJ] - p.q_max_rad[kJ]);
-  std::printf("first hit at %.3f rad/s, I %.4f kg*m^2: largest stop torque %.1f N*m (bound %.1f), largest recorded "
-              "depth %.2f mrad (undamped closed form v sqrt(I/k) %.2f mrad)\n",
-              v, I, off_a[0].value, bound, 1e3 * depth, 1e3 * v * std::sqrt(I / k_s));
+  std::printf(
+      "first hit at %.3f rad/s, I %.4f kg*m^2: largest stop torque %.1f N*m (bound %.1f), largest recorded "
+      "depth %.2f mrad (undamped closed form v sqrt(I/k) %.2f mrad)\n",
+      v, I, off_a[0].value, bound, 1e3 * depth, 1e3 * v * std::sqrt(I / k_s));
   EXPECT_GT(off_a[0].value, 0.3 * std::sqrt(k_s * I) * v);
   EXPECT_LT(off_a[0].value, bound);
   EXPECT_LT(depth, v * std::sqrt(I / k_s) + p.tau_max_Nm[kJ] / k_s);
