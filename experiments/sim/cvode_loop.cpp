@@ -152,7 +152,7 @@ void integrateWithCvode(RunContext& c, SimulationStats* stats) {
     const std::string& detail = plant.callback_error;
     c.failure = std::string("integrator: ") + e.what() + (detail.empty() ? "" : " (" + detail + ")");
   }
-  c.events->finish(s.getTime());
+  c.events->finish(static_cast<double>(c.last_tick) * dt);
   if (stats) {
     const CvodeCounters counters = solver.counters();
     stats->steps = counters.steps;

@@ -51,8 +51,8 @@ class PlantEvents {
   void start(const SimTK::State& state);
   // At every accepted step end and located event (see above).
   void sample(const SimTK::State& state);
-  // End of the run (or its failure): contact_open_at_end for every link
-  // still touching, with its impulse up to the last sample; puts the log in
+  // End of the run (or its failure) at the last row's time: contact_open_at_end
+  // for every link still touching, with its impulse up to the last sample; puts the log in
   // time order (stable: events of one instant keep their order).
   void finish(double t_end);
 

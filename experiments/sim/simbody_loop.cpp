@@ -3,6 +3,7 @@
 // stop margins: experiments/sim/plant_events.h) as triggered event handlers
 // located to integrator.event_localization.
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 
@@ -100,11 +101,14 @@ void integrateWithSimbody(RunContext& c, SimulationStats* stats) {
   SimTK::TimeStepper ts(system, *integ);
   ts.setReportAllSignificantStates(true);
   const double t_end = sc.totalDuration() + 0.5 * sc.controlPeriod();
+  const double t_last_row = static_cast<double>(std::lround(sc.totalDuration() / sc.controlPeriod())) * sc.controlPeriod();
   try {
     ts.initialize(s);
     while (!integ->isSimulationOver() && ts.getState().getTime() < t_end) {
       ts.stepTo(t_end);
-      c.events->sample(ts.getState());
+      // The half period after the last tick only lets that tick fire: no row records it.
+      if (ts.getState().getTime() <= t_last_row)
+        c.events->sample(ts.getState());
     }
   } catch (const std::exception& e) {
     c.failure = std::string("integrator: ") + e.what();
@@ -112,7 +116,7 @@ void integrateWithSimbody(RunContext& c, SimulationStats* stats) {
   if (c.failure.empty() && integ->isSimulationOver() &&
       integ->getTerminationReason() == SimTK::Integrator::AnUnrecoverableErrorOccurred)
     c.failure = "integrator: unrecoverable error";
-  c.events->finish(ts.getState().getTime());
+  c.events->finish(static_cast<double>(c.last_tick) * sc.controlPeriod());
   if (stats) {
     stats->steps = integ->getNumStepsTaken();
     stats->realizations = integ->getNumRealizations();

@@ -151,5 +151,40 @@ TEST(ImpactClosedForm, SimbodyAndCvodeRecordTheSameImpact) {
   EXPECT_NEAR(a.impulse, b.impulse, 0.01 * a.impulse);
 }
 
+// A contact still open at the end: the arm's path ends 1 cm inside a soft
+// sphere (1e4 N/m), so the wrist rests pressed against it. The run ends with
+// contact_open_at_end carrying the impulse so far, which the slowly varying
+// recorded force confirms (trapezoid over the 1 kHz rows).
+TEST(ContactEvents, OpenAtEndCarriesTheImpulseSoFar) {
+  const LwrParameters& p = test::defaultParams();
+  Scenario sc = impactScenario(1e4);
+  sc.obstacle.center += Vec3(0.0, 0.15 - 0.1 - 0.01, 0.0);
+  sc.trajectory.rest_after = 0.2;
+  const RunResult r = simulateRun(sc, p, p);
+  ASSERT_TRUE(r.status.ok()) << r.status.text();
+  const RunEvent* open = nullptr;
+  for (const RunEvent& e : r.events)
+    if (e.kind == "contact_open_at_end") open = &e;
+  ASSERT_NE(open, nullptr);
+  EXPECT_NEAR(open->t_s, sc.totalDuration(), 1e-9);
+  // Its last onset, and no loss after it.
+  double t_on = -1.0, t_loss = -1.0;
+  for (const RunEvent& e : r.events) {
+    if (e.index == open->index && e.kind == "contact_onset") t_on = e.t_s;
+    if (e.index == open->index && e.kind == "contact_loss") t_loss = e.t_s;
+  }
+  ASSERT_GE(t_on, 0.0);
+  EXPECT_LT(t_loss, t_on);
+  ASSERT_LT(t_on, sc.totalDuration() - 0.1) << "a long contact";
+  const std::size_t l = static_cast<std::size_t>(open->index - 1);
+  double J = 0.0;  // the row before the onset has F = 0
+  for (std::size_t k = 0; k + 1 < r.numTicks(); ++k)
+    if (r.t[k + 1] > t_on)
+      J += 0.5 * (r.t[k + 1] - r.t[k]) * (r.contact_force[k][l].norm() + r.contact_force[k + 1][l].norm());
+  std::printf("open at end: impulse %.6f N*s, trapezoid of the rows %.6f N*s\n", open->value, J);
+  EXPECT_GT(open->value, 0.1);
+  EXPECT_NEAR(open->value / J, 1.0, 0.01);
+}
+
 }  // namespace
 }  // namespace lwr
