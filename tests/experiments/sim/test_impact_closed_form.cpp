@@ -137,18 +137,28 @@ TEST(ImpactClosedForm, PeakForceAndImpulseOfALinearElasticContact) {
 // Both integration paths record the same first impact.
 TEST(ImpactClosedForm, SimbodyAndCvodeRecordTheSameImpact) {
   const LwrParameters& p = test::defaultParams();
-  Scenario sc = impactScenario(1e10);
-  sc.integrator.accuracy = 1e-9;
-  const Impact a = firstImpact(simulateRun(sc, p, p));
-  sc.integrator.kind = "cvode";
-  const Impact b = firstImpact(simulateRun(sc, p, p));
-  ASSERT_NE(a.link, 0);
-  ASSERT_EQ(b.link, a.link);
-  EXPECT_NEAR(a.t_onset, b.t_onset, 1e-6);
-  EXPECT_NEAR(a.t_loss - a.t_onset, b.t_loss - b.t_onset, 0.01 * (a.t_loss - a.t_onset));
-  EXPECT_NEAR(a.v_n, b.v_n, 1e-3 * a.v_n);
-  EXPECT_NEAR(a.F_peak, b.F_peak, 0.01 * a.F_peak);
-  EXPECT_NEAR(a.impulse, b.impulse, 0.01 * a.impulse);
+  // Undamped, and with Hunt-Crossley damping (the peak's witness then needs δ̈).
+  for (double c : {0.0, 0.5}) {
+    Scenario sc = impactScenario(1e10);
+    sc.obstacle.damping = c;
+    sc.integrator.accuracy = 1e-9;
+    const Impact a = firstImpact(simulateRun(sc, p, p));
+    sc.integrator.kind = "cvode";
+    const Impact b = firstImpact(simulateRun(sc, p, p));
+    ASSERT_NE(a.link, 0);
+    ASSERT_EQ(b.link, a.link);
+    EXPECT_EQ(a.peaks, 1);
+    EXPECT_EQ(b.peaks, 1);
+    EXPECT_NEAR(a.t_onset, b.t_onset, 1e-6) << "c = " << c;
+    EXPECT_NEAR(a.t_loss - a.t_onset, b.t_loss - b.t_onset, 0.01 * (a.t_loss - a.t_onset)) << "c = " << c;
+    EXPECT_NEAR(a.v_n, b.v_n, 1e-3 * a.v_n) << "c = " << c;
+    EXPECT_NEAR(a.F_peak, b.F_peak, 0.01 * a.F_peak) << "c = " << c;
+    EXPECT_NEAR(a.impulse, b.impulse, 0.01 * a.impulse) << "c = " << c;
+    if (c > 0.0) {
+      std::printf("damped c = %.1f s/m: F_peak %.6g N (Simbody) %.6g N (CVODE), impulse %.6g / %.6g N*s\n", c, a.F_peak,
+                  b.F_peak, a.impulse, b.impulse);
+    }
+  }
 }
 
 // A contact still open at the end: the arm's path ends 1 cm inside a soft
