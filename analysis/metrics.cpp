@@ -252,11 +252,13 @@ double maxJointSpeedRatio(const RunResult& run, const MetricsContext& ctx) {
   });
 }
 
-// q_j / q_max_j on the positive side, q_j / q_min_j on the negative side.
+// |q_j − m_j| / h_j, m and h the middle and half-width of joint j's range:
+// 1 at either limit, also for limits that do not straddle 0.
 double positionRatio(const Vec7& q, const MetricsContext& ctx) {
   double m = 0.0;
   for (int j = 0; j < kNumJoints; ++j) {
-    const double ratio = q[j] >= 0.0 ? q[j] / ctx.q_max_rad[j] : q[j] / ctx.q_min_rad[j];
+    const double half = 0.5 * (ctx.q_max_rad[j] - ctx.q_min_rad[j]);
+    const double ratio = std::abs(q[j] - 0.5 * (ctx.q_max_rad[j] + ctx.q_min_rad[j])) / half;
     if (std::isnan(ratio)) return kNaN;
     m = std::max(m, ratio);
   }
@@ -265,7 +267,7 @@ double positionRatio(const Vec7& q, const MetricsContext& ctx) {
 
 double maxJointPositionRatio(const RunResult& run, const MetricsContext& ctx) {
   const bool limits_ok = allFinite(ctx.q_min_rad) && allFinite(ctx.q_max_rad) &&
-                         (ctx.q_min_rad.array() < 0.0).all() && (ctx.q_max_rad.array() > 0.0).all();
+                         (ctx.q_min_rad.array() < ctx.q_max_rad.array()).all();
   if (!hasRows(run.q, run.numTicks()) || !limits_ok) return kNaN;
   return maxOverTicks(run.q.size(), [&](std::size_t k) { return positionRatio(run.q[k], ctx); });
 }

@@ -62,10 +62,12 @@
 //                            compared with the limit rather than tau_cmd != tau
 //                            so the count does not hinge on exact float copies.
 //  max_joint_speed_ratio     max over ticks and joints of |q̇_j| / q̇_max_j.
-//  max_joint_position_ratio  max over ticks and joints of q_j / q_max_j for
-//                            q_j >= 0 and q_j / q_min_j for q_j < 0: 1 at
-//                            either limit, whichever side the joint is on
-//                            (assumes q_min_j < 0 < q_max_j, as on the LWR).
+//  max_joint_position_ratio  max over ticks and joints of |q_j − m_j| / h_j,
+//                            m_j = (q_min_j + q_max_j)/2 the middle and h_j =
+//                            (q_max_j − q_min_j)/2 the half-width of the range:
+//                            0 in the middle, 1 at either limit (for limits
+//                            symmetric about 0, |q_j| / q_max_j); NaN unless
+//                            q_min_j < q_max_j.
 //  task_completed            1 when final_position_error_m < 1 mm,
 //                            final_orientation_error_rad < 1°, no tick has
 //                            mode Mode::Aborted and run.status.ok(); else 0;

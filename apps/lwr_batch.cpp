@@ -102,15 +102,32 @@ po::options_description batchOptions() {
       "run only the cases i with i mod N = K (0 <= K <= N-1, e.g. ${SLURM_ARRAY_TASK_ID}/N under "
       "sbatch --array=0-(N-1)) into a shard file; join the shards with lwr-batch merge")(
       "quiet,q", "no progress bar (it is also off when stderr is not a terminal)")(
+      "strict", "any warning fails its case (checks.strict = true in every case; added to the stored grid text)")(
+      "allow-start-in-contact",
+      "allow cases that start with a link in the obstacle (checks.allow_start_in_contact = true in every case; "
+      "added to the stored grid text)")(
       "dry-run", "print the number of cases and the first ones, run nothing");
   return desc;
 }
 
+// The shorthand flags as lines of the grid, so that the file's grid_file,
+// --resume and merge see them like any fixed option.
+std::string flagLines(const po::variables_map& vm) {
+  std::string lines;
+  if (vm.count("strict")) lines += "strict = true\n";
+  if (vm.count("allow-start-in-contact")) lines += "allow_start_in_contact = true\n";
+  return lines.empty() ? "" : "\n# added by lwr-batch --strict / --allow-start-in-contact\n[checks]\n" + lines;
+}
+
 // --grid FILE or --study NAME (exactly one is given).
 lwr::Grid readGrid(const po::variables_map& vm) {
-  if (vm.count("grid")) return lwr::loadGridFile(vm["grid"].as<std::string>());
+  const std::string extra = flagLines(vm);
+  if (vm.count("grid")) {
+    const std::string path = vm["grid"].as<std::string>();
+    return extra.empty() ? lwr::loadGridFile(path) : lwr::parseGridText(lwr::readGridFile(path) + extra, path);
+  }
   const std::string study = vm["study"].as<std::string>();
-  return lwr::parseGridText(lwr::builtinStudyText(study), "study " + study);
+  return lwr::parseGridText(lwr::builtinStudyText(study) + extra, "study " + study);
 }
 
 lwr::BatchOptions readBatchOptions(const po::variables_map& vm) {
@@ -141,9 +158,10 @@ lwr::BatchOptions readBatchOptions(const po::variables_map& vm) {
 
 void printReport(const lwr::BatchReport& r, const lwr::BatchOptions& options) {
   if (options.shard) std::printf("shard %s: %zu of the grid's ", options.shard->text().c_str(), r.selected);
-  std::printf("%zu cases: %zu run, %zu from parts, %zu failed; %.1f s with %u jobs (%.2f cases/s); "
+  std::printf("%zu cases: %zu run, %zu from parts, %zu failed, %zu with warnings (%zu warnings; attribute "
+              "warnings of each run); %.1f s with %u jobs (%.2f cases/s); "
               "HDF5 writing and assembly %.2f s (%.1f %% of the wall time)\nwrote %s\n",
-              r.cases, r.ran, r.reused, r.failed, r.wall_s, r.jobs,
+              r.cases, r.ran, r.reused, r.failed, r.warned, r.warnings, r.wall_s, r.jobs,
               r.wall_s > 0 ? static_cast<double>(r.ran) / r.wall_s : 0.0, r.io_s,
               r.wall_s > 0 ? 100.0 * r.io_s / r.wall_s : 0.0, options.output.c_str());
   if (r.parts_kept)
@@ -156,7 +174,8 @@ int batchMain(int argc, char** argv) {
   if (vm.count("help")) {
     std::cout << "lwr-batch " << LWR_SOFTWARE_VERSION
               << ": a grid of lwr-sim scenarios on all cores, into one HDF5 file.\n"
-                 "Exit codes: 0 every case ok, 1 a case failed (recorded with its reason), 2 bad input.\n"
+                 "Exit codes: 0 every case ok, 1 a case failed (recorded with its reason; with --strict: or\n"
+                 "warned), 2 bad input (an invalid case, or one that fails its start checks, names the case).\n"
                  "Grid syntax: docs/batch.md. Option names: lwr-sim --help.\n\n"
                  "  lwr-batch --grid FILE|--study NAME [options]\n"
                  "  lwr-batch merge OUT.h5 SHARD.h5...   join the files of --shard 0/N .. N-1/N (merge --help)\n\n"

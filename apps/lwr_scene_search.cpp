@@ -133,9 +133,15 @@ void evaluate(const lwr::Scenario& base, Candidate& c) {
     sc.obstacle.center = c.center;
     sc.trajectory.q_initial = c.q0;
   }
-  const lwr::RunResult t1 = lwr::runScenario(tests[0]);
-  const lwr::RunResult t2 = lwr::runScenario(tests[1]);
-  const lwr::RunResult t3 = lwr::runScenario(tests[2]);
+  std::vector<lwr::RunResult> runs;
+  try {
+    for (const lwr::Scenario& sc : tests) runs.push_back(lwr::runScenario(sc));
+  } catch (const lwr::InputError&) {  // the start checks refuse it (docs/design.md sec. 12)
+    c.score = -1;
+    c.links = "refused";
+    return;
+  }
+  const lwr::RunResult &t1 = runs[0], &t2 = runs[1], &t3 = runs[2];
   c.first_contact = metric(t1, "first_contact_s");
   c.peak1 = metric(t1, "peak_contact_force_N");
   c.peak2 = metric(t2, "peak_contact_force_N");

@@ -4,6 +4,7 @@
 // metrics. Options: docs/options.md (lwr-sim --help).
 #include <boost/program_options.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -45,16 +46,44 @@ std::string cell(double v, int digits) {
 
 constexpr double kDeg = 180.0 / M_PI;
 
+// "1.41 j7": a ratio to a joint limit and the joint (metric NAME_joint).
+std::string ratioCell(const lwr::RunResult& r, const std::string& name) {
+  const double v = metric(r, name.c_str()), j = metric(r, (name + "_joint").c_str());
+  if (std::isnan(v)) return "-";
+  return cell(v, 2) + (std::isnan(j) ? "" : " j" + cell(j, 0));
+}
+
 void printTable(const std::vector<lwr::RunResult>& runs) {
-  std::printf("\n%-8s %9s %9s %7s %7s %10s %10s %9s %9s %9s  %s\n", "run", "F_peak/N", "v_imp/m/s", "links",
-              "impacts", "e_pos/mm", "e_ori/deg", "relax/s", "abort/s", "rest/s", "status");
+  std::printf("\n%-8s %9s %9s %7s %7s %10s %10s %9s %9s %9s %8s %8s %5s  %s\n", "run", "F_peak/N", "v_imp/m/s", "links",
+              "impacts", "e_pos/mm", "e_ori/deg", "relax/s", "abort/s", "rest/s", "q/range", "qd/lim", "warn", "status");
   for (const lwr::RunResult& r : runs) {
-    std::printf("%-8s %9.1f %9.2f %7s %7.0f %10.2f %10.2f %9.3f %9.3f %9.3f  %s\n", r.name.c_str(),
+    std::printf("%-8s %9.1f %9.2f %7s %7.0f %10.2f %10.2f %9.3f %9.3f %9.3f %8s %8s %5s  %s\n", r.name.c_str(),
                 metric(r, "peak_contact_force_N"), metric(r, "impact_speed_m_per_s"), text(r, "links_hit").c_str(),
                 metric(r, "num_impacts"), 1e3 * metric(r, "max_position_error_m"),
                 metric(r, "max_orientation_error_rad") * kDeg, metric(r, "relax_time_s"), metric(r, "abort_time_s"),
-                metric(r, "rest_time_s"), r.status.text().c_str());
+                metric(r, "rest_time_s"), ratioCell(r, "max_joint_position_ratio").c_str(),
+                ratioCell(r, "max_joint_speed_ratio").c_str(), cell(metric(r, "num_warnings"), 0).c_str(),
+                r.status.text().c_str());
   }
+  std::printf("(q/range: max |q - middle| / half-range, 1 at a limit; qd/lim: max |qd| / speed limit; jN: the joint)\n");
+}
+
+// Each run's warnings (the run attribute `warnings`, one per line).
+void printWarnings(const std::vector<lwr::RunResult>& runs) {
+  bool any = false;
+  for (const lwr::RunResult& r : runs) {
+    const std::string w = text(r, "warnings");
+    if (w == "-") continue;
+    if (!any) std::printf("\nwarnings (docs/design.md sec. 12):\n");
+    any = true;
+    std::size_t start = 0;
+    while (start <= w.size()) {
+      const std::size_t end = std::min(w.find('\n', start), w.size());
+      std::printf("  %s: %s\n", r.name.c_str(), w.substr(start, end - start).c_str());
+      start = end + 1;
+    }
+  }
+  if (!any) std::printf("\nwarnings: none\n");
 }
 
 // The paper's figures for its three tests (sec. VI), as text ("-" where the
@@ -112,7 +141,11 @@ po::options_description programOptions() {
       "attributes (every option of the table, model.file as stored) and the new file holds the same run, bit for "
       "bit, unless scenario options below change it")(
       "run", po::value<std::string>()->value_name("NAME"), "the run of --from FILE.h5 (e.g. test2, case-0003)")(
-      "config", po::value<std::string>()->value_name("FILE"), "INI file of options (the command line wins)");
+      "config", po::value<std::string>()->value_name("FILE"), "INI file of options (the command line wins)")(
+      "strict", "any warning fails its run (status 'failed: strict: <first warning>', exit 1); the same as "
+                "--checks.strict true")(
+      "allow-start-in-contact", "allow a link to overlap the obstacle at t = 0 (a pre-loaded contact); the same as "
+                                "--checks.allow_start_in_contact true");
   po::options_description all;
   all.add(general).add(lwr::scenarioOptions());
   return all;
@@ -122,8 +155,9 @@ po::options_description programOptions() {
 struct Plan {
   std::string output = "results.h5";
   std::string scenario_file, from_file, from_run;
+  std::string strategy;  // --strategy NAME alone: the paper's path once with it, run NAME
   int test = 0;
-  bool paperTests() const { return scenario_file.empty() && from_file.empty(); }
+  bool paperTests() const { return scenario_file.empty() && from_file.empty() && strategy.empty(); }
 };
 
 Plan readPlan(const po::variables_map& merged) {
@@ -142,16 +176,20 @@ Plan readPlan(const po::variables_map& merged) {
     if (p.test < 1 || p.test > 3)
       throw lwr::OptionError("--test: " + std::to_string(p.test) + " is not allowed; allowed: 1, 2, 3");
   }
+  // --strategy NAME without --test, --scenario or --from: one run of the
+  // paper's path with that strategy, named NAME (docs/design.md sec. 8).
+  if (p.paperTests() && p.test == 0 && merged.count("strategy")) p.strategy = merged["strategy"].as<std::string>();
   // The thresholds are what distinguishes the paper's three tests: setting
   // them for all three at once would make them the same experiment.
   if (p.paperTests() && merged.count("name"))
-    throw lwr::OptionError("--name: the paper's runs are named test1, test2, test3; allowed with --scenario FILE");
+    throw lwr::OptionError("--name: the paper's runs are named test1, test2, test3; allowed with --scenario FILE "
+                           "or --strategy NAME");
   if (p.paperTests() && p.test == 0)
-    for (const char* name : {"monitor.r_relax", "monitor.r_abort", "strategy"})
+    for (const char* name : {"monitor.r_relax", "monitor.r_abort"})
       if (merged.count(name))
         throw lwr::OptionError(std::string("--") + name +
                                " would erase the difference between the paper's three tests; "
-                               "use it with --test N or --scenario FILE");
+                               "use it with --test N, --strategy NAME or --scenario FILE");
   return p;
 }
 
@@ -162,6 +200,9 @@ std::vector<lwr::Scenario> scenariosOf(const Plan& p, const po::variables_map& m
     scenarios = {stored->scenario};
   } else if (!p.scenario_file.empty()) {
     scenarios = {lwr::loadScenarioFile(p.scenario_file)};
+  } else if (!p.strategy.empty()) {
+    scenarios = {lwr::Scenario{}};
+    scenarios[0].name = p.strategy;  // --name, below, may rename it
   } else {
     scenarios = lwr::paperTests(lwr::Scenario{});
     if (p.test > 0) scenarios = {scenarios[static_cast<std::size_t>(p.test - 1)]};
@@ -170,6 +211,8 @@ std::vector<lwr::Scenario> scenariosOf(const Plan& p, const po::variables_map& m
     const std::string name = s.name;
     lwr::applyOptions(merged, s);
     if (p.paperTests()) s.name = name;  // the paper's runs keep their names
+    if (merged.count("strict")) s.checks.strict = true;
+    if (merged.count("allow-start-in-contact")) s.checks.allow_start_in_contact = true;
     lwr::validateScenario(s);
   }
   return scenarios;
@@ -181,11 +224,17 @@ int simMain(int argc, char** argv) {
   if (vm.count("help")) {
     std::cout << "lwr-sim " << LWR_SOFTWARE_VERSION
               << ": De Luca & Ferrajoli (IROS 2008), collision detection and reaction of a 7R arm.\n"
-                 "Runs the paper's three tests (test1, test2, test3) unless --test, --scenario or --from is given;\n"
-                 "every scenario option below overrides that parameter in each run. SI units; joints 1..7.\n"
+                 "Runs the paper's three tests (test1, test2, test3) unless --test, --scenario, --from or --strategy\n"
+                 "is given; every scenario option below overrides that parameter in each run. SI units; joints 1..7.\n"
+                 "  lwr-sim --strategy NAME   runs the paper's path once with that strategy, as run NAME\n"
+                 "  (with --test N: test N with that strategy, as run testN).\n"
+                 "Before a run: start checks (q_initial inside the limits, no link in the obstacle, the line\n"
+                 "reachable), exit 2 naming the option; after it, its warnings (joint limits, speed, saturation,\n"
+                 "task not completed, contacts between ticks, settings that do nothing): docs/design.md sec. 12.\n"
                  "  lwr-sim --from FILE.h5 --run NAME   runs a stored run again from its parameters into a new\n"
                  "  file (-o): the same datasets and attributes, bit for bit (provenance aside).\n"
-                 "Exit codes: 0 success, 1 a run failed, 2 bad input (no output file is written).\n\n"
+                 "Exit codes: 0 success, 1 a run failed (with --strict: or warned), 2 bad input (no output file\n"
+                 "is written).\n\n"
               << all << "\n";
     return kOk;
   }
@@ -207,6 +256,7 @@ int simMain(int argc, char** argv) {
   }
   lwr::writeRunsToHdf5(plan.output, runs, {commandLine(argc, argv), ""}, {});
   printTable(runs);
+  printWarnings(runs);
   if (plan.paperTests() && plan.test == 0) printPaperComparison(runs);
   std::printf("\nwrote %s\n", plan.output.c_str());
   for (const lwr::RunResult& r : runs)

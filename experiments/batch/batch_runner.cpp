@@ -10,6 +10,7 @@
 #include <mutex>
 #include <thread>
 
+#include "analysis/metrics.h"
 #include "experiments/batch/batch_parts.h"
 #include "experiments/io/hdf5_writer.h"
 #include "experiments/scenario/options.h"
@@ -164,6 +165,11 @@ class BatchRun {
                                       {"host", host_},
                                       {"jobs", static_cast<double>(report_.jobs)}};
     if (!f.run.status.ok()) ++report_.failed;
+    const double warnings = metricValue(f.run.metrics, "num_warnings");
+    if (warnings > 0.0) {
+      ++report_.warned;
+      report_.warnings += static_cast<std::size_t>(warnings);
+    }
     const auto io_start = Clock::now();
     writeRunsToHdf5(part_paths_[f.case_index], {f.run}, FileInfo{options_.command_line, ""},
                     summaryParameters(grid_), part_options);

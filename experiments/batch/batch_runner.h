@@ -72,6 +72,8 @@ struct BatchReport {
   std::size_t reused = 0;  // taken from existing parts (resume)
   std::size_t ran = 0;     // run by this call
   std::size_t failed = 0;  // cases whose status is not ok (ran by this call)
+  std::size_t warned = 0;  // cases with warnings (metric num_warnings > 0; ran by this call)
+  std::size_t warnings = 0;  // their warnings in all
   unsigned jobs = 0;
   double wall_s = 0.0;
   double io_s = 0.0;       // HDF5: part files and assemblies (the writer thread)

@@ -14,6 +14,7 @@
 #include "experiments/scenario/ini.h"
 #include "experiments/scenario/options.h"
 #include "experiments/sim/runner.h"
+#include "experiments/sim/start_checks.h"
 
 namespace lwr {
 namespace {
@@ -280,11 +281,13 @@ class Expander {
     return varied_.size();
   }
 
-  // Every case is checked before anything runs: a grid fails at once, not
-  // after hours, and names the case and its values.
+  // Every case is checked before anything runs, its options and its start
+  // (experiments/sim/start_checks.h): a grid fails at once, not after hours,
+  // and names the case and its values.
   bool validate(GridCase& c, std::size_t total) const {
     try {
       validateScenario(c.scenario);
+      start_checker_.check(c.scenario);
       return true;
     } catch (const OptionError& e) {
       if (p_.skip_invalid_) return false;
@@ -298,6 +301,7 @@ class Expander {
 
   const Parser& p_;
   std::vector<const Axis*> varied_;
+  mutable StartChecker start_checker_;  // models and verdicts shared by the cases
 };
 
 }  // namespace
@@ -314,13 +318,15 @@ Grid parseGridText(const std::string& text, const std::string& source) {
   return Expander(parser).expand(text);
 }
 
-Grid loadGridFile(const std::string& path) {
+std::string readGridFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw OptionError("--grid: cannot read '" + path + "'");
   std::stringstream buf;
   buf << in.rdbuf();
-  return parseGridText(buf.str(), path);
+  return buf.str();
 }
+
+Grid loadGridFile(const std::string& path) { return parseGridText(readGridFile(path), path); }
 
 std::vector<std::string> summaryParameters(const Grid& grid) {
   std::vector<std::string> out;

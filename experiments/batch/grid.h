@@ -10,7 +10,7 @@
 //   damping = linspace(0, 1, 5)   # n >= 1 values from a to b
 //   center = 0.38,-0.05,0.56; 0.40,-0.05,0.56   # vectors: ';' between values
 //   [grid]
-//   invalid = error               # or skip: drop cases that fail validateScenario
+//   invalid = error               # or skip: drop cases that fail validateScenario or the start checks
 //   [sample]                      # Monte Carlo: n draws per product cell
 //   n = 100
 //   seed = 1
@@ -60,9 +60,12 @@ struct Grid {
 
 // Parses and expands a grid. Bad input throws OptionError naming
 // "source:line" and the allowed range, or "source: case-0003 (...)" for a
-// case that fails validateScenario when `invalid = error` (the default).
+// case that fails validateScenario or its start checks
+// (experiments/sim/start_checks.h) when `invalid = error` (the default).
 Grid parseGridText(const std::string& text, const std::string& source);
 Grid loadGridFile(const std::string& path);
+// The text of a grid file (OptionError naming --grid if it cannot be read).
+std::string readGridFile(const std::string& path);
 
 // Built-in studies (lwr-batch --study NAME): the grid files
 // experiments/studies/<name>.ini, embedded in the binary at build time

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "experiments/sim/recorder.h"
+#include "experiments/sim/run_failure.h"
 #include "experiments/sim/run_context.h"
 #include "model/all_terms.h"
 #include "model/joint_friction.h"
@@ -29,11 +30,12 @@ void controllerTick(RunContext& c, SimTK::State& s) {
   c.plant.system().realize(s, SimTK::Stage::Velocity);
   const Vec7 q_true = c.plant.jointQ(s), qd_true = c.plant.jointU(s);
   if (!q_true.allFinite() || !qd_true.allFinite()) {
-    c.failure = "non-finite joint state at t = " + std::to_string(s.getTime()) + " s";
+    c.failure = nonFiniteReason(s.getTime(), q_true, qd_true, c.out);
     return;
   }
   if (qd_true.cwiseAbs().maxCoeff() > kRunawaySpeed_rad_per_s) {
-    c.failure = "runaway joint speed at t = " + std::to_string(s.getTime()) + " s";
+    const ContactSnapshot snap = c.contact ? c.contact->evaluate(s) : ContactSnapshot{};
+    c.failure = runawayReason(s.getTime(), qd_true, kRunawaySpeed_rad_per_s, c.contact ? &snap : nullptr);
     return;
   }
   const double t = k * dt;

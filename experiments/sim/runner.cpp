@@ -1,8 +1,11 @@
 #include "experiments/sim/runner.h"
 
 #include "analysis/metrics.h"
+#include "analysis/run_warnings.h"
 #include "experiments/scenario/options.h"
+#include "experiments/scenario/scenario_warnings.h"
 #include "experiments/sim/simulator.h"
+#include "experiments/sim/start_checks.h"
 #include "strategies/collision_monitor.h"
 
 namespace lwr {
@@ -28,9 +31,42 @@ LwrParameters loadControllerModel(const Scenario& scenario) {
   return p;
 }
 
+namespace {
+
+WarningContext warningContext(const Scenario& scenario, const LwrParameters& params) {
+  WarningContext w;
+  w.q_min_rad = params.q_min_rad;
+  w.q_max_rad = params.q_max_rad;
+  w.qd_max_rad_per_s = params.qd_max_rad_per_s;
+  w.tau_max_Nm = params.tau_max_Nm;
+  w.checks = scenario.checks;
+  w.saturation_clips = scenario.control.saturation;
+  w.abort_requested = abortRequested(scenario);
+  return w;
+}
+
+// The warnings of the settings and of the record (docs/design.md sec. 12),
+// stored as the attribute `warnings` and the metric num_warnings; with
+// checks.strict the first one fails a run that was ok.
+void attachWarnings(const Scenario& scenario, const LwrParameters& params, std::vector<std::string> start,
+                    RunResult& run) {
+  const WarningContext ctx = warningContext(scenario, params);
+  std::vector<std::string> warnings = scenarioWarnings(scenario);
+  for (std::string& w : start) warnings.push_back(std::move(w));
+  for (std::string& w : runWarnings(run, run.metrics, ctx)) warnings.push_back(std::move(w));
+  for (auto& m : jointLimitMetrics(run, ctx)) run.metrics.push_back(std::move(m));
+  run.metrics.emplace_back("num_warnings", static_cast<double>(warnings.size()));
+  run.text_metrics.emplace_back("warnings", joinWarnings(warnings));
+  if (scenario.checks.strict && !warnings.empty() && run.status.ok())
+    run.status = RunStatus::failure("strict: " + warnings.front());
+}
+
+}  // namespace
+
 RunResult runScenario(const Scenario& scenario) {
   const LwrParameters params = loadScenarioModel(scenario);
   const LwrParameters controller = loadControllerModel(scenario);
+  std::vector<std::string> start_warnings = checkStart(scenario, params, controller);  // bad input: throws
   SimulationStats stats;
   RunResult run = simulateRun(scenario, params, controller, &stats);
   run.parameters = scenarioAttributes(scenario);
@@ -42,6 +78,7 @@ RunResult runScenario(const Scenario& scenario) {
   run.metrics.emplace_back("integrator_steps", static_cast<double>(stats.steps));
   run.metrics.emplace_back("integrator_realizations", static_cast<double>(stats.realizations));
   run.text_metrics.emplace_back("links_hit", linksHitString(run));
+  attachWarnings(scenario, params, std::move(start_warnings), run);
   return run;
 }
 
@@ -51,6 +88,9 @@ std::vector<Scenario> paperTests(const Scenario& base) {
     tests[i].name = "test" + std::to_string(i + 1);
     tests[i].strategy.kind = "relax";  // eq. (26), sec. VI
   }
+  // Test 1 is relax without thresholds, which is nullspace bit for bit
+  // (eq. 24); named so, it carries no "setting that does nothing" warning.
+  tests[0].strategy.kind = "nullspace";
   tests[0].monitor.r_relax = 0.0;  // test 1: no r_relax, no r_abort
   tests[0].monitor.r_abort = 0.0;
   tests[1].monitor.r_relax = 3.0;  // test 2: r_relax = 3 N·m

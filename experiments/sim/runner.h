@@ -19,12 +19,17 @@ LwrParameters loadScenarioModel(const Scenario& scenario);
 // model.controller_mass_scale.
 LwrParameters loadControllerModel(const Scenario& scenario);
 
-// Simulates and fills parameters, metrics and text metrics.
+// Checks the start (experiments/sim/start_checks.h: OptionError before
+// anything runs), simulates and fills parameters, metrics, text metrics and
+// the warnings (text metric `warnings`, metric num_warnings; docs/design.md
+// sec. 12). With checks.strict a warning fails the run ("strict: <first
+// warning>"); the metrics are those of the motion, computed before.
 RunResult runScenario(const Scenario& scenario);
 
-// The paper's tests 1, 2, 3 (runs "test1".."test3", strategy relax) on top of
-// `base`: test 1 without thresholds, test 2 r_relax = 3 N·m, test 3 r_relax =
-// 3 N·m and r_abort = 4 N·m (sec. VI).
+// The paper's tests 1, 2, 3 (runs "test1".."test3") on top of `base`: test 1
+// strategy nullspace (the paper's relax without thresholds, the same torques
+// bit for bit), tests 2 and 3 strategy relax, test 2 r_relax = 3 N·m, test 3
+// r_relax = 3 N·m and r_abort = 4 N·m (sec. VI).
 std::vector<Scenario> paperTests(const Scenario& base);
 
 }  // namespace lwr

@@ -1,0 +1,82 @@
+#pragma once
+// Start checks (docs/design.md sec. 12): what would make a run one that no
+// real arm could make, found before anything is simulated and refused as bad
+// input (OptionError, exit 2), naming the option:
+//  1. trajectory.q_initial inside the plant's joint limits (limits included):
+//     the joint 1..7, its value and the limit;
+//  2. no link capsule overlapping the obstacle at q_initial (obstacle.center:
+//     the links and how deep), unless checks.allow_start_in_contact;
+//  3. the reference line reachable: damped least-squares IK of the plant's
+//     flange pose (position and the constant orientation R_0) at samples
+//     1 cm apart along the line, each warm-started from the previous one,
+//     joints kept inside their limits; every sample must be reached within
+//     1 mm and 1 deg (the tolerances of task_completed). A sample that is not
+//     is searched for on the other branches (IK from 200 deterministic seeds
+//     inside the limits): found, the walk goes on from there and the run gets
+//     a start warning (the controller cannot jump branches, so it will
+//     leave the limits or the line there); not found, the line is refused,
+//     classified by the walk's IK without the limits: reachable only past a
+//     limit (which joint, the value it needs) or not at all.
+// They need the model (kinematics, limits, capsules), so they are not part of
+// validateScenario. What the controller does along the way (the null-space
+// drift of the redundant joints) cannot be foreseen here: that stays a
+// warning of the run (analysis/run_warnings.h).
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "experiments/scenario/scenario.h"
+#include "model/lwr_parameters.h"
+
+namespace lwr {
+
+// A link overlapping the obstacle at q_initial.
+struct StartContact {
+  int link = 0;          // 1..7
+  double depth_m = 0.0;  // penetration δ = −gap > 0
+};
+// Every link in contact at q_initial (empty with obstacle.enabled off).
+std::vector<StartContact> startContacts(const Scenario& sc, const LwrParameters& plant);
+
+struct PathReach {
+  bool reachable = true;
+  int samples = 0;             // samples of the line checked (up to the first miss)
+  double s_reached_m = 0.0;    // arc length of the last sample reached
+  double s_missed_m = 0.0;     // the first sample missed (when !reachable)
+  double position_error_m = 0.0;     // the limit-respecting IK's error there
+  double orientation_error_rad = 0.0;
+  int beyond_joint = 0;        // 1..7: without the limits the sample is reached with this joint beyond its limit
+  double beyond_q_rad = 0.0;   // that joint's value then
+  // The first sample that the walk along the line misses but another branch
+  // reaches inside the limits (a wrist flip, a joint turned by 2π): every
+  // pose is reachable, but not by following the line from q_initial.
+  double s_branch_m = std::numeric_limits<double>::quiet_NaN();
+  int branch_joint = 0;        // 1..7: the joint the walk would need beyond its limit there (0: none found)
+  double branch_q_rad = 0.0;
+};
+// IK along the line of sc.trajectory as the simulator builds it: the start is
+// the controller model's flange at q_initial plus start_offset, R_0 its
+// orientation; the poses are reached by the plant's kinematics and limits.
+PathReach pathReach(const Scenario& sc, const LwrParameters& plant, const LwrParameters& controller);
+
+// Checks 1-3 in that order; throws OptionError at the first that fails.
+// Returns the warnings foreseen at the start: a line whose poses are all
+// reachable inside the limits, but only on another branch than the one the
+// controller follows from q_initial (PathReach::s_branch_m).
+std::vector<std::string> checkStart(const Scenario& sc, const LwrParameters& plant, const LwrParameters& controller);
+
+// checkStart for many scenarios (the cases of a grid): the models are loaded
+// once per model file, and the verdict is kept per distinct value of the
+// options the checks read, so a grid that varies other options pays once.
+class StartChecker {
+ public:
+  void check(const Scenario& sc);  // throws what checkStart throws
+
+ private:
+  const std::vector<LwrParameters>& models(const Scenario& sc);  // {plant, controller}
+  std::map<std::string, std::string> verdicts_;  // key -> "" (ok) or the message
+  std::map<std::string, std::vector<LwrParameters>> models_;  // key -> {plant, controller}
+};
+
+}  // namespace lwr
