@@ -25,7 +25,8 @@ lwr_gtest(test_contact SOURCES contact/test_sphere_capsule.cpp LIBS lwr_contact)
 lwr_gtest(test_collision_monitor SOURCES strategies/test_collision_monitor.cpp LIBS lwr_strategies)
 lwr_gtest(test_strategies_simbody SOURCES strategies/test_strategies_simbody.cpp LIBS lwr_strategies lwr_plant)
 lwr_gtest(test_tick_allocations SOURCES strategies/test_tick_allocations.cpp LIBS lwr_strategies)
-lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_geodesic_angle.cpp LIBS lwr_metrics)
+lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_geodesic_angle.cpp analysis/test_run_warnings.cpp
+          LIBS lwr_metrics)
 
 # experiments/
 lwr_gtest(test_trajectory SOURCES experiments/sim/test_trajectory.cpp LIBS lwr_trajectory)
@@ -89,6 +90,6 @@ if(LWR_BUILD_BENCHMARKS)
                         lwr_warnings)
   target_include_directories(lwr-bench-dynamics PRIVATE ${PROJECT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
   add_executable(lwr-bench-simbody bench/bench_simbody.cpp)
-  target_link_libraries(lwr-bench-simbody PRIVATE lwr_simulator benchmark::benchmark lwr_warnings)
+  target_link_libraries(lwr-bench-simbody PRIVATE lwr_runner benchmark::benchmark lwr_warnings)
   target_include_directories(lwr-bench-simbody PRIVATE ${PROJECT_SOURCE_DIR})
 endif()

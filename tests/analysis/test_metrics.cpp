@@ -247,11 +247,11 @@ TEST(Metrics, JointSpeedAndPositionRatios) {
   RunResult run = quietRun(100);
   run.qd[30][3] = -1.5;  // q̇_max,4 = 1: ratio 1.5
   run.qd[40][0] = 2.0;   // q̇_max,1 = 2: ratio 1
-  run.q[10][1] = -1.8;   // q_min = -2: ratio 0.9
-  run.q[11][1] = 2.0;    // q_max = 2.5: ratio 0.8
+  run.q[10][1] = -1.8;   // range [-2, 2.5]: middle 0.25, half-range 2.25, ratio 2.05 / 2.25
+  run.q[11][1] = 2.0;    // ratio 1.75 / 2.25
   const MetricList m = computeMetrics(run, testContext());
   EXPECT_DOUBLE_EQ(metric(m, "max_joint_speed_ratio"), 1.5);
-  EXPECT_DOUBLE_EQ(metric(m, "max_joint_position_ratio"), 0.9);
+  EXPECT_DOUBLE_EQ(metric(m, "max_joint_position_ratio"), 2.05 / 2.25);
 }
 
 TEST(Metrics, LimitsLeftUnsetGiveNaN) {

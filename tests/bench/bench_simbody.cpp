@@ -15,6 +15,7 @@
 #include "model/crba.h"
 #include "model/gravity.h"
 #include "experiments/sim/simulator.h"
+#include "experiments/sim/start_checks.h"
 #include "tests/bench/bench_states.h"
 #include "tests/bench/ratio_reporter.h"
 
@@ -191,6 +192,21 @@ void BM_Scene_CVODE_BDF(benchmark::State& st) { scene(st, "cvode", "implicit", 1
 void BM_Scene_CVODE_Adams(benchmark::State& st) { scene(st, "cvode-adams", "implicit", 1.0); }
 void BM_Scene_Stiff1e7_RKMerson(benchmark::State& st) { scene(st, "rk-merson", "implicit", 1.0, 1e7); }
 void BM_Scene_Stiff1e7_CVODE_BDF(benchmark::State& st) { scene(st, "cvode", "implicit", 1.0, 1e7); }
+// The start checks of every run (experiments/sim/start_checks.h): the
+// default scene (its walk misses at s = 0.73 m and searches the other
+// branches, the expensive case) and a line of 0.5 m that stays inside the
+// limits (89 and 51 IK samples).
+void startChecks(benchmark::State& st, double length_m) {
+  Scenario sc;
+  sc.trajectory.length = length_m;
+  std::size_t warnings = 0;
+  for (auto _ : st) warnings = checkStart(sc, params(), params()).size();
+  st.counters["start_warnings"] = static_cast<double>(warnings);
+}
+void BM_StartChecks_DefaultScene(benchmark::State& st) { startChecks(st, 0.89); }
+void BM_StartChecks_ReachableLine(benchmark::State& st) { startChecks(st, 0.5); }
+BENCHMARK(BM_StartChecks_DefaultScene)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StartChecks_ReachableLine)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Scene_RKMerson)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Scene_RK3)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Scene_Verlet)->Unit(benchmark::kMillisecond)->Iterations(3);
@@ -232,6 +248,8 @@ int main(int argc, char** argv) {
   rep.ratio("BM_Scene_CVODE_Adams", "BM_Scene_RKMerson", "");
   rep.ratio("BM_Scene_CPodes", "BM_Scene_CVODE_BDF", "(two BDF codes, both restarted every tick)");
   rep.ratio("BM_Scene_Stiff1e7_CVODE_BDF", "BM_Scene_Stiff1e7_RKMerson", "(1e7 N/m sphere)");
+  rep.ratio("BM_StartChecks_DefaultScene", "BM_Scene_RKMerson", "(start checks / one run; target <= 0.02)");
+  rep.ratio("BM_StartChecks_ReachableLine", "BM_Scene_RKMerson", "");
   if (rep.has("BM_Scene_RKMerson"))
     std::printf("  paper scene, RK-Merson, implicit rotors: %.2fx faster than real time (target >= 3)\n",
                 1100.0 / (rep.ns("BM_Scene_RKMerson") / 1e6));
