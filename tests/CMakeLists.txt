@@ -32,12 +32,13 @@ lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_geodesic_
 lwr_gtest(test_trajectory SOURCES experiments/sim/test_trajectory.cpp LIBS lwr_trajectory)
 lwr_gtest(test_hdf5_writer SOURCES experiments/io/test_hdf5_writer.cpp experiments/io/test_hdf5_record.cpp LIBS lwr_hdf5)
 lwr_gtest(test_options SOURCES experiments/scenario/test_options.cpp experiments/scenario/test_option_sections.cpp
-          LIBS lwr_options)
+          experiments/scenario/test_scenario_warnings.cpp LIBS lwr_options)
 # One executable per library under test (fewer links): the simulator, and the runner.
 lwr_gtest(test_simulator SOURCES experiments/sim/test_simulator.cpp experiments/sim/test_observer.cpp
           experiments/sim/test_cvode_integrator.cpp LIBS lwr_simulator)
 lwr_gtest(test_runner SOURCES experiments/sim/test_paper_tests.cpp experiments/sim/test_model_error.cpp
-          experiments/sim/test_sensors.cpp experiments/sim/test_saturation.cpp LIBS lwr_runner)
+          experiments/sim/test_sensors.cpp experiments/sim/test_saturation.cpp experiments/sim/test_start_checks.cpp
+          LIBS lwr_runner)
 lwr_gtest(test_app_main SOURCES apps/test_app_main.cpp LIBS lwr_options lwr_model)
 lwr_gtest(test_grid SOURCES experiments/batch/test_grid.cpp LIBS lwr_batch)
 target_compile_definitions(test_grid PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

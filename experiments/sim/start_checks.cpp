@@ -25,7 +25,7 @@ constexpr double kConverged = 1e-7;                   // m, rad: far below the t
 constexpr int kBranchSeeds = 200;                     // seeds looking for another branch at a missed sample
 constexpr int kBranchIterations = 150;
 constexpr double kDamping2 = 1e-6;                    // DLS damping λ² (m², rad²)
-constexpr double kMiddlePull = 0.3;                  // null-space step towards mid-range, per iteration
+constexpr double kMiddlePull = 0.3;                   // null-space step away from the limits, per iteration
 constexpr double kDeg = 180.0 / M_PI;
 
 std::string text(const char* fmt, double a, double b = 0.0, double c = 0.0) {
@@ -46,10 +46,11 @@ Miss poseError(const Model& model, Data& d, const Vec3& p, const Mat3& R, Vec6& 
   return {err.head<3>().norm(), std::abs(rot.angle())};
 }
 
-// A pull of each joint towards the middle of its range, for the null space
-// of the task: it keeps the redundant joint away from its limits where the
-// line allows it (a gradient step on Σ ((q_j − m_j) / h_j)²). Zero for
-// unbounded joints.
+// A pull of each joint away from its limits, for the null space of the
+// task, so that the walk keeps the redundant joint inside its range where the
+// line allows it: a gradient step on Σ x_j⁸ / 8, x_j = (q_j − m_j) / h_j (m, h
+// the middle and half-width of the range), negligible in mid-range and steep
+// near a limit. Zero for unbounded joints.
 Vec7 towardsMiddle(const Vec7& q, const Vec7& lo, const Vec7& hi) {
   Vec7 z = Vec7::Zero();
   for (int j = 0; j < kNumJoints; ++j) {
@@ -121,35 +122,6 @@ int jointBeyond(const Vec7& q, const LwrParameters& plant) {
   return 0;
 }
 
-void checkInitialConfiguration(const Scenario& sc, const LwrParameters& plant) {
-  const Vec7& q = sc.trajectory.q_initial;
-  for (int j = 0; j < kNumJoints; ++j) {
-    const bool above = q[j] > plant.q_max_rad[j], below = q[j] < plant.q_min_rad[j];
-    if (!above && !below) continue;
-    throw OptionError("trajectory.q_initial: joint " + std::to_string(j + 1) + " at " + text("%.6g", q[j]) +
-                      " rad is beyond its " + (above ? "upper limit " : "lower limit ") +
-                      text("%.6g", above ? plant.q_max_rad[j] : plant.q_min_rad[j]) + " rad; allowed: [" +
-                      text("%.6g, %.6g", plant.q_min_rad[j], plant.q_max_rad[j]) + "] rad for joint " +
-                      std::to_string(j + 1) + " (the model's position limits)");
-  }
-}
-
-void checkStartContact(const Scenario& sc, const LwrParameters& plant) {
-  if (sc.checks.allow_start_in_contact) return;
-  const std::vector<StartContact> contacts = startContacts(sc, plant);
-  if (contacts.empty()) return;
-  std::string links;
-  for (const StartContact& c : contacts)
-    links += (links.empty() ? "link " : " and link ") + std::to_string(c.link) + " by " +
-             text("%.1f", 1e3 * c.depth_m) + " mm";
-  const Vec3& c = sc.obstacle.center;
-  throw OptionError("obstacle.center: the sphere (radius " + text("%.4g", sc.obstacle.radius) + " m at " +
-                    text("%.4g, %.4g, %.4g", c.x(), c.y(), c.z()) + " m) overlaps " + links +
-                    " at t = 0 (the start configuration trajectory.q_initial); allowed: no link in contact at the "
-                    "start, or checks.allow_start_in_contact = true (--allow-start-in-contact) for a pre-loaded "
-                    "contact");
-}
-
 // A line whose poses are all reachable, but not continuously from
 // q_initial inside the limits: a warning foreseen before the run.
 std::vector<std::string> branchWarning(const PathReach& r, const LwrParameters& plant) {
@@ -206,6 +178,35 @@ std::string checkKey(const Scenario& sc) {
 }
 
 }  // namespace
+
+void checkInitialConfiguration(const Scenario& sc, const LwrParameters& plant) {
+  const Vec7& q = sc.trajectory.q_initial;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const bool above = q[j] > plant.q_max_rad[j], below = q[j] < plant.q_min_rad[j];
+    if (!above && !below) continue;
+    throw OptionError("trajectory.q_initial: joint " + std::to_string(j + 1) + " at " + text("%.6g", q[j]) +
+                      " rad is beyond its " + (above ? "upper limit " : "lower limit ") +
+                      text("%.6g", above ? plant.q_max_rad[j] : plant.q_min_rad[j]) + " rad; allowed: [" +
+                      text("%.6g, %.6g", plant.q_min_rad[j], plant.q_max_rad[j]) + "] rad for joint " +
+                      std::to_string(j + 1) + " (the model's position limits)");
+  }
+}
+
+void checkStartContact(const Scenario& sc, const LwrParameters& plant) {
+  if (sc.checks.allow_start_in_contact) return;
+  const std::vector<StartContact> contacts = startContacts(sc, plant);
+  if (contacts.empty()) return;
+  std::string links;
+  for (const StartContact& c : contacts)
+    links += (links.empty() ? "link " : " and link ") + std::to_string(c.link) + " by " +
+             text("%.1f", 1e3 * c.depth_m) + " mm";
+  const Vec3& c = sc.obstacle.center;
+  throw OptionError("obstacle.center: the sphere (radius " + text("%.4g", sc.obstacle.radius) + " m at " +
+                    text("%.4g, %.4g, %.4g", c.x(), c.y(), c.z()) + " m) overlaps " + links +
+                    " at t = 0 (the start configuration trajectory.q_initial); allowed: no link in contact at the "
+                    "start, or checks.allow_start_in_contact = true (--allow-start-in-contact) for a pre-loaded "
+                    "contact");
+}
 
 std::vector<StartContact> startContacts(const Scenario& sc, const LwrParameters& plant) {
   std::vector<StartContact> out;

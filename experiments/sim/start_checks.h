@@ -60,6 +60,11 @@ struct PathReach {
 // orientation; the poses are reached by the plant's kinematics and limits.
 PathReach pathReach(const Scenario& sc, const LwrParameters& plant, const LwrParameters& controller);
 
+// Check 1 and check 2 alone (OptionError naming trajectory.q_initial, resp.
+// obstacle.center).
+void checkInitialConfiguration(const Scenario& sc, const LwrParameters& plant);
+void checkStartContact(const Scenario& sc, const LwrParameters& plant);
+
 // Checks 1-3 in that order; throws OptionError at the first that fails.
 // Returns the warnings foreseen at the start: a line whose poses are all
 // reachable inside the limits, but only on another branch than the one the

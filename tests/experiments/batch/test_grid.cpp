@@ -179,6 +179,31 @@ TEST(Grid, BadFilesNameFileLineAndRange) {
   EXPECT_EQ(parseGridText("[grid]\ninvalid = skip\n[monitor]\nr_relax = 3, 5\nr_abort = 4\n", "g.ini").cases.size(), 1u);
 }
 
+// The start checks (experiments/sim/start_checks.h) run on every case before
+// anything does, like validateScenario: the refused case is named with its
+// values and the option, or dropped with invalid = skip.
+TEST(Grid, StartChecksOfEveryCase) {
+  // Joint 7 at 2.5 rad is inside its limits, at 3.2 rad beyond them.
+  const std::string grid = "[trajectory]\nq_initial = -0.543,-0.9413,-0.3881,0.7153,0.3113,-1.5245,2.3474; "
+                           "-0.543,-0.9413,-0.3881,0.7153,0.3113,-1.5245,3.2\n";
+  const std::string bad = errorOf(grid);
+  EXPECT_NE(bad.find("g.ini: case-0001 (trajectory.q_initial = "), std::string::npos) << bad;
+  EXPECT_NE(bad.find("trajectory.q_initial: joint 7 at 3.2 rad"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("invalid = skip"), std::string::npos) << bad;
+  const Grid kept = parseGridText("[grid]\ninvalid = skip\n" + grid, "g.ini");
+  ASSERT_EQ(kept.cases.size(), 1u);
+  EXPECT_EQ(kept.cases[0].scenario.trajectory.q_initial[6], 2.3474);
+}
+
+// A grid may vary the strategy with fixed thresholds: the cases whose
+// strategy ignores them are warned about when they run, not refused.
+TEST(Grid, TheExampleGridOfStrategiesExpands) {
+  const Grid g = loadGridFile(std::string(LWR_SOURCE_DIR) + "/experiments/examples/stiffness_strategies.ini");
+  ASSERT_EQ(g.cases.size(), 9u);
+  EXPECT_EQ(g.cases[0].scenario.strategy.kind, "none");
+  EXPECT_EQ(g.cases[0].scenario.monitor.r_relax, 3.0);
+}
+
 // Numbers of ranges, linspace(), uniform() and [sample] settings are decimal
 // (parseNumber of experiments/scenario/ini.h), as option values are: no hex.
 TEST(Grid, NumbersAreDecimalNeverHex) {

@@ -29,6 +29,25 @@ TEST_F(PaperTests, AllRunsSucceed) {
   for (int i = 1; i <= 3; ++i) EXPECT_TRUE(run(i).status.ok()) << run(i).status.text() << " test " << i;
 }
 
+// Test 1 is the paper's relax without thresholds, run as nullspace: the same
+// run bit for bit, every recorded series and event (eq. 26 reduces to eq. 24).
+TEST_F(PaperTests, Test1AsNullspaceIsRelaxWithoutThresholds) {
+  Scenario relax = paperTests(Scenario{})[0];
+  EXPECT_EQ(relax.strategy.kind, "nullspace");
+  relax.strategy.kind = "relax";
+  const RunResult r = runScenario(relax);
+  const RunResult& n = run(1);
+#define LWR_EXPECT_SAME_SERIES(name, ...) EXPECT_TRUE(r.name == n.name) << #name " differs";
+  LWR_RUN_RECORD_FIELDS(LWR_EXPECT_SAME_SERIES)
+#undef LWR_EXPECT_SAME_SERIES
+  ASSERT_EQ(r.events.size(), n.events.size());
+  for (std::size_t i = 0; i < r.events.size(); ++i) {
+    EXPECT_EQ(r.events[i].t_s, n.events[i].t_s);
+    EXPECT_EQ(r.events[i].kind, n.events[i].kind);
+    EXPECT_EQ(r.events[i].value, n.events[i].value);
+  }
+}
+
 TEST_F(PaperTests, Test1FirstImpactOnLink4AndTaskCompleted) {
   const RunResult& r = run(1);
   std::size_t k = 0;
