@@ -91,6 +91,38 @@ with temp_dir() as tmp:
         r = run("--grid", bad, "-o", os.path.join(tmp, "bad.h5"), cwd=tmp)
         check(r.returncode == 2 and expect in r.stderr, f"bad grid {text!r}: {r.returncode} {r.stderr}")
     check(not os.path.exists(os.path.join(tmp, "bad.h5")), "no file for a bad grid")
+    # A case that fails its start checks (10 mm into link 4 at t = 0) is bad input like an invalid one:
+    # exit 2 naming the case and the option before anything runs, or dropped with invalid = skip.
+    centres = "[obstacle]\ncenter = 0.3632,-0.1331,0.6502; 0.3468,-0.2383,0.6414\n"
+    write(bad, SHORT + centres)
+    r = run("--grid", bad, "-o", os.path.join(tmp, "bad.h5"), cwd=tmp)
+    check(r.returncode == 2 and "case-0001 (obstacle.center = 0.3468,-0.2383,0.6414): obstacle.center:" in r.stderr
+          and "link 4" in r.stderr, f"a case starting in contact: {r.returncode} {r.stderr}")
+    check(not os.path.exists(os.path.join(tmp, "bad.h5")), "no file for a case refused by its start checks")
+    r = run("--dry-run", "--grid", bad, "--allow-start-in-contact", cwd=tmp)
+    check(r.returncode == 0 and r.stdout.startswith("2 cases"), f"--allow-start-in-contact keeps it: {r.stdout}")
+    write(bad, "[grid]\ninvalid = skip\n" + SHORT + centres)
+    r = run("--dry-run", "--grid", bad, cwd=tmp)
+    check(r.returncode == 0 and r.stdout.startswith("1 cases"), f"invalid = skip drops it: {r.stdout} {r.stderr}")
+
+    # Warnings: counted in the end summary; --strict fails the warned cases (exit 1) and is stored.
+    warned = os.path.join(tmp, "warned.ini")
+    write(warned, "strategy = nullspace\n" + SHORT + "[monitor]\nr_relax = 0, 3\n")
+    wf = os.path.join(tmp, "warned.h5")
+    r = run("--grid", warned, "-o", wf, cwd=tmp)
+    with h5py.File(wf, "r") as f:
+        n = [int(x) for x in f["summary"][:]["num_warnings"]]
+        text = f["runs/case-0001"].attrs["warnings"]
+    check(r.returncode == 0 and n[1] == n[0] + 1 and text.startswith("monitor.r_relax = 3 N*m does nothing"),
+          f"the threshold nullspace ignores is one more warning: {n} {text!r}")
+    check(f"{int(n[0] > 0) + 1} with warnings ({sum(n)} warnings" in r.stdout, f"end summary counts them: {r.stdout}")
+    r = run("--grid", warned, "-o", wf, "--strict", cwd=tmp)
+    check(r.returncode == 1, f"--strict with warnings exits 1: {r.returncode} {r.stderr}")
+    with h5py.File(wf, "r") as f:
+        st = f["runs/case-0001"].attrs["status"]
+        check(st.startswith("failed: strict: monitor.r_relax"), f"strict status: {st!r}")
+        check(f["runs/case-0001"].attrs["checks.strict"] == 1.0 and "strict = true" in f.attrs["grid_file"],
+              "--strict is stored in the runs and the grid text")
     r = run("--grid", grid, "--jobs", "0", cwd=tmp)
     check(r.returncode == 2 and "--jobs" in r.stderr, f"--jobs 0 is exit 2: {r.stderr}")
 

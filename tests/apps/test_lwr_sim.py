@@ -21,6 +21,8 @@ with temp_dir() as tmp:
     out = os.path.join(tmp, "paper.h5")
     r = run("--output", out, cwd=tmp)
     check(r.returncode == 0, f"default run exits 0 (got {r.returncode}: {r.stderr})")
+    check("q/range" in r.stdout and "qd/lim" in r.stdout and "warn" in r.stdout,
+          f"the table shows the joint ratios and the warning count: {r.stdout}")
     with h5py.File(out, "r") as f:
         check(sorted(f["runs"].keys()) == ["test1", "test2", "test3"], f"runs: {list(f['runs'].keys())}")
         for key in ("software_version", "git_commit", "created_utc", "command_line", "schema_version"):
@@ -45,6 +47,26 @@ with temp_dir() as tmp:
         check("peak_contact_force_N" in f["summary"].dtype.names, "summary holds the metrics")
         ev = g["events"][:]
         check(len(ev) >= 2 and b"contact_onset" in set(ev["kind"]), "contact events recorded")
+        # Warnings: one line each in the attribute, counted in num_warnings and /summary.
+        check(g.attrs["strategy"] == "nullspace" and f["runs/test2"].attrs["strategy"] == "relax",
+              "test 1 is nullspace (relax without thresholds), tests 2 and 3 relax")
+        for name in ("test1", "test2", "test3"):
+            a = f["runs"][name].attrs
+            lines = a["warnings"].split("\n") if a["warnings"] else []
+            check(a["num_warnings"] == len(lines), f"{name}: num_warnings = the lines of warnings")
+            check(not any("does nothing" in w or "is strategy nullspace" in w for w in lines),
+                  f"{name}: no setting that does nothing in the default run: {lines}")
+            for w in lines:
+                check(f"  {name}: {w}" in r.stdout, f"lwr-sim prints {name}'s warning {w!r}")
+        s = f["summary"][:]
+        check(list(s["num_warnings"]) == [f["runs"][n].attrs["num_warnings"] for n in ("test1", "test2", "test3")],
+              "/summary column num_warnings")
+        speed = f["runs/test1"].attrs["max_joint_speed_ratio"]
+        joint = int(f["runs/test1"].attrs["max_joint_speed_ratio_joint"])
+        limits = np.array([1.91986, 1.91986, 2.23402, 2.23402, 3.56047, 3.21141, 3.21141])
+        qd = np.abs(g["qd"][:]) / limits
+        check(np.isclose(qd.max(), speed) and int(np.argmax(qd.max(axis=0))) + 1 == joint,
+              f"max_joint_speed_ratio and its joint from the rows ({speed}, joint {joint})")
     check(not os.path.exists(out + ".tmp"), "no temporary file left")
 
     # One test, an option override.
@@ -95,6 +117,50 @@ with temp_dir() as tmp:
         check(r.returncode == 2, f"{args}: exit 2 (got {r.returncode}; {r.stderr.strip()})")
         check(needle in r.stderr, f"{args}: message names {needle!r} (got {r.stderr.strip()!r})")
         check(not os.path.exists(bad) and not os.path.exists(bad + ".tmp"), f"{args}: no file left")
+
+    # Start checks: exit 2 before anything runs, naming the option, no file.
+    short = ["--trajectory.duration", "0.3", "--trajectory.rest_before", "0.05", "--trajectory.rest_after", "0.05",
+             "--trajectory.length", "0.4"]
+    overlap = ["--obstacle.center", "0.3468,-0.2383,0.6414"]  # 10 mm into link 4 at q_initial
+    for args, needles in [
+        (["--trajectory.q_initial=-0.543,-0.9413,-0.3881,0.7153,0.3113,-1.5245,3.2"],
+         ["trajectory.q_initial: joint 7 at 3.2 rad", "2.96706"]),
+        (overlap, ["obstacle.center:", "overlaps link 4 by 10.1 mm", "--allow-start-in-contact"]),
+        (["--trajectory.direction", "1,0,0", "--trajectory.length", "0.6", "--trajectory.duration", "0.3"],
+         ["trajectory.length:", "cannot be reached"]),
+    ]:
+        r = run("--test", "1", *args, "-o", bad, cwd=tmp)
+        check(r.returncode == 2, f"{args}: start check exits 2 (got {r.returncode}; {r.stderr.strip()})")
+        for needle in needles:
+            check(needle in r.stderr, f"{args}: message names {needle!r} (got {r.stderr.strip()!r})")
+        check(not os.path.exists(bad) and not os.path.exists(bad + ".tmp"), f"{args}: no file left")
+    outc = os.path.join(tmp, "contact.h5")
+    r = run("--test", "1", *overlap, *short, "--allow-start-in-contact", "-o", outc, cwd=tmp)
+    check(r.returncode == 0, f"--allow-start-in-contact runs it ({r.returncode}: {r.stderr})")
+    with h5py.File(outc, "r") as f:
+        a = f["runs/test1"].attrs
+        check(a["checks.allow_start_in_contact"] == 1.0, "the opt-in is stored with the run")
+        check(f["runs/test1/penetration"][0, 3] > 0.009, "row 0 holds the pre-loaded overlap of link 4")
+
+    # --strict: the first warning fails the run, exit 1; the run is stored.
+    outs = os.path.join(tmp, "strict.h5")
+    r = run("--test", "1", "--strategy", "nullspace", "--monitor.r_relax", "3", *short, "--strict", "-o", outs,
+            cwd=tmp)
+    check(r.returncode == 1, f"--strict with a warning exits 1 (got {r.returncode}: {r.stderr})")
+    with h5py.File(outs, "r") as f:
+        st = f["runs/test1"].attrs["status"]
+        check(st.startswith("failed: strict: monitor.r_relax = 3 N*m does nothing with strategy nullspace"),
+              f"strict status names the first warning: {st!r}")
+        check(f["runs/test1"].attrs["checks.strict"] == 1.0, "checks.strict stored")
+
+    # --strategy NAME without --test: the paper's path once, run NAME.
+    outr = os.path.join(tmp, "reflex.h5")
+    r = run("--strategy", "reflex", *short, "-o", outr, cwd=tmp)
+    check(r.returncode == 0, f"--strategy reflex exits 0 ({r.returncode}: {r.stderr})")
+    with h5py.File(outr, "r") as f:
+        check(list(f["runs"].keys()) == ["reflex"], f"one run named reflex: {list(f['runs'].keys())}")
+        check(f["runs/reflex"].attrs["strategy"] == "reflex", "with strategy reflex")
+    check("reflex " in r.stdout and "paper" not in r.stdout, "its table, without the paper comparison")
 
     r = run("--help", cwd=tmp)
     check(r.returncode == 0 and "obstacle.stiffness" in r.stdout and "N/m^n" in r.stdout, "--help lists options with units")
