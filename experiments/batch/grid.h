@@ -18,7 +18,7 @@
 //   obstacle.center = uniform(0.37,-0.06,0.55; 0.39,-0.04,0.57)
 //
 // Pseudo-option `paper_test = 1, 2, 3`: the paper's test N (paperTests(),
-// strategy relax and its thresholds), applied before every other option.
+// test 1 nullspace, tests 2 and 3 relax with their thresholds), applied before every other option.
 //
 // Case order: the Cartesian product of the varied options, the first varied
 // option (in file order) slowest and the last fastest; with [sample], each
