@@ -86,7 +86,8 @@ TEST(OptionSections, EachSectionVisitsItsOwnOptions) {
   expectPrefix(s.friction, "friction");
   expectPrefix(s.sensors, "sensors");
   expectPrefix(s.integrator, "integrator");
-  EXPECT_EQ(s.strategy.kind, "relax");
+  expectPrefix(s.checks, "checks");
+  EXPECT_EQ(s.strategy.kind, "nullspace");
   EXPECT_EQ(s.integrator.kind, "rk-merson");
 }
 

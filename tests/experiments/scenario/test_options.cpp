@@ -137,7 +137,10 @@ TEST(OptionTable, AttributesAreSiAsStored) {
 TEST(OptionTable, HelpShowsUnitDefaultAndRange) {
   std::ostringstream help;
   help << lwr::scenarioOptions();
-  const std::string text = help.str();
+  // Words only: where the lines wrap depends on the longest option name.
+  std::string text;
+  for (const char c : help.str())
+    if (!(c == ' ' || c == '\n') || (!text.empty() && text.back() != ' ')) text += c == '\n' ? ' ' : c;
   expectContainsAll(text, {"--obstacle.stiffness", "[N/m^n]", "default 1e4", "allowed: > 0",
                            "rk-merson | rk3 | verlet | cpodes", "3 comma-separated values"});
 }
