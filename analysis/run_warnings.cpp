@@ -176,9 +176,10 @@ void shortContactWarning(const RunResult& run, std::vector<std::string>& out) {
                          link, 1e6 * length_s, onset_s);
   if (count > 1) {
     std::string list;
+    int n_links = 0;
     for (int j = 0; j < kNumJoints; ++j)
-      if (links & (1u << j)) list += format("%s%d", list.empty() ? "" : ", ", j + 1);
-    w += format("; %d such contacts in all (links %s)", count, list.c_str());
+      if (links & (1u << j)) list += format("%s%d", n_links++ ? ", " : "", j + 1);
+    w += format("; %d such contacts in all (link%s %s)", count, n_links > 1 ? "s" : "", list.c_str());
   }
   out.push_back(w);
 }

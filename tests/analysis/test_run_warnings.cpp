@@ -173,6 +173,11 @@ TEST(RunWarnings, AContactBetweenTwoTicksIsAWarning) {
   ASSERT_EQ(w.size(), 1u);
   EXPECT_TRUE(contains(w[0], "contact too short for the controller to see: link 4 touched the obstacle for 13 us "
                              "at t = 0.030013 s")) << w[0];
+  run.events.push_back({0.040013, "contact_onset", 5, 0.5});
+  run.events.push_back({0.040020, "contact_loss", 5, 0.1});
+  const std::vector<std::string> two = warningsOf(run);
+  ASSERT_EQ(two.size(), 1u);
+  EXPECT_TRUE(contains(two[0], "; 2 such contacts in all (links 4, 5)")) << two[0];
 }
 
 TEST(RunWarnings, InTheDocumentedOrder) {
