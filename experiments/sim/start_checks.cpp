@@ -162,8 +162,8 @@ std::vector<std::string> checkPath(const Scenario& sc, const LwrParameters& plan
                     allowed + " (here trajectory.length <= " + text("%.3f", r.s_reached_m) + " m)");
 }
 
-// The options the checks read, as text: the memo key of StartChecker.
-std::string checkKey(const Scenario& sc) {
+// The options the path check reads, as text: the memo key of StartChecker.
+std::string pathKey(const Scenario& sc) {
   std::string k = sc.model.file + '\n' + sc.model.controller_file + '\n' + sc.model.controller_dynamics + '\n';
   auto add = [&](const auto& v) {
     for (Eigen::Index i = 0; i < v.size(); ++i) k += text("%.17g,", v[i]);
@@ -172,9 +172,8 @@ std::string checkKey(const Scenario& sc) {
   add(t.q_initial);
   add(t.direction);
   add(t.start_offset);
-  add(Vec3(t.length, sc.obstacle.radius, sc.obstacle.enabled ? 1.0 : 0.0));
-  add(sc.obstacle.center);
-  return k + (sc.checks.allow_start_in_contact ? "allow" : "");
+  add(Vec3(t.length, 0.0, 0.0));
+  return k;
 }
 
 }  // namespace
@@ -322,13 +321,15 @@ const std::vector<LwrParameters>& StartChecker::models(const Scenario& sc) {
 }
 
 void StartChecker::check(const Scenario& sc) {
-  const std::string key = checkKey(sc);
+  const std::vector<LwrParameters>& m = models(sc);
+  checkInitialConfiguration(sc, m[0]);  // cheap: every case
+  checkStartContact(sc, m[0]);
+  const std::string key = pathKey(sc);
   auto it = verdicts_.find(key);
   if (it == verdicts_.end()) {
     std::string verdict;
     try {
-      const std::vector<LwrParameters>& m = models(sc);
-      checkStart(sc, m[0], m[1]);
+      checkPath(sc, m[0], m[1]);
     } catch (const OptionError& e) {
       verdict = e.what();
     }

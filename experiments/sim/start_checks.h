@@ -72,15 +72,17 @@ void checkStartContact(const Scenario& sc, const LwrParameters& plant);
 std::vector<std::string> checkStart(const Scenario& sc, const LwrParameters& plant, const LwrParameters& controller);
 
 // checkStart for many scenarios (the cases of a grid): the models are loaded
-// once per model file, and the verdict is kept per distinct value of the
-// options the checks read, so a grid that varies other options pays once.
+// once per model file, and the verdict of the path check (the expensive one,
+// ~1-3 ms) is kept per distinct line (model files, q_initial, direction,
+// start_offset, length), so a grid that varies other options, the obstacle
+// included, pays it once; checks 1 and 2 take microseconds and run per case.
 class StartChecker {
  public:
   void check(const Scenario& sc);  // throws what checkStart throws
 
  private:
   const std::vector<LwrParameters>& models(const Scenario& sc);  // {plant, controller}
-  std::map<std::string, std::string> verdicts_;  // key -> "" (ok) or the message
+  std::map<std::string, std::string> verdicts_;  // line -> "" (ok) or the path check's message
   std::map<std::string, std::vector<LwrParameters>> models_;  // key -> {plant, controller}
 };
 

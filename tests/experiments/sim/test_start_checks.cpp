@@ -173,6 +173,14 @@ TEST(StartChecks, TheCheckerKeepsEachVerdict) {
   EXPECT_EQ(refusal([&] { checker.check(sc); }), first);
   sc.trajectory.q_initial[6] = Scenario{}.trajectory.q_initial[6];
   EXPECT_EQ(refusal([&] { checker.check(sc); }), "");
+  // The line's verdict is kept, the obstacle is checked per case.
+  sc.obstacle.center = besideLink4(sc, 0.1);
+  EXPECT_TRUE(contains(refusal([&] { checker.check(sc); }), "obstacle.center: "));
+  Scenario far = shortRun();
+  far.trajectory.direction = Vec3(1.0, 0.0, 0.0);  // out of reach at 7 cm
+  EXPECT_TRUE(contains(refusal([&] { checker.check(far); }), "trajectory.length: "));
+  far.obstacle.stiffness = 2e4;
+  EXPECT_TRUE(contains(refusal([&] { checker.check(far); }), "trajectory.length: "));
 }
 
 TEST(StartChecks, ThePaperTestsHaveNoSettingThatDoesNothing) {
