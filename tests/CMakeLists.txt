@@ -27,6 +27,7 @@ lwr_gtest(test_collision_monitor SOURCES strategies/test_collision_monitor.cpp L
 lwr_gtest(test_strategies_simbody SOURCES strategies/test_strategies_simbody.cpp LIBS lwr_strategies lwr_plant)
 lwr_gtest(test_tick_allocations SOURCES strategies/test_tick_allocations.cpp LIBS lwr_strategies)
 lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_contact_episodes.cpp analysis/test_geodesic_angle.cpp
+          analysis/test_run_warnings.cpp
           LIBS lwr_metrics)
 
 # experiments/
@@ -34,7 +35,7 @@ lwr_gtest(test_trajectory SOURCES experiments/sim/test_trajectory.cpp LIBS lwr_t
 lwr_gtest(test_hdf5_writer SOURCES experiments/io/test_hdf5_writer.cpp experiments/io/test_hdf5_record.cpp
           experiments/io/test_model_files_io.cpp LIBS lwr_hdf5 lwr_model)
 lwr_gtest(test_options SOURCES experiments/scenario/test_options.cpp experiments/scenario/test_option_sections.cpp
-          experiments/scenario/test_ini_paths.cpp
+          experiments/scenario/test_ini_paths.cpp experiments/scenario/test_scenario_warnings.cpp
           LIBS lwr_options)
 # One executable per library under test (fewer links): the simulator, and the runner.
 lwr_gtest(test_simulator SOURCES experiments/sim/test_simulator.cpp experiments/sim/test_observer.cpp
@@ -43,7 +44,8 @@ lwr_gtest(test_plant_events SOURCES experiments/sim/test_impact_closed_form.cpp 
           contact/test_contact_rates.cpp
           LIBS lwr_simulator)
 lwr_gtest(test_runner SOURCES experiments/sim/test_paper_tests.cpp experiments/sim/test_model_error.cpp
-          experiments/sim/test_sensors.cpp experiments/sim/test_saturation.cpp LIBS lwr_runner)
+          experiments/sim/test_sensors.cpp experiments/sim/test_saturation.cpp experiments/sim/test_start_checks.cpp
+          LIBS lwr_runner)
 lwr_gtest(test_app_main SOURCES apps/test_app_main.cpp LIBS lwr_options lwr_model)
 lwr_gtest(test_grid SOURCES experiments/batch/test_grid.cpp LIBS lwr_batch)
 target_compile_definitions(test_grid PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -96,6 +98,6 @@ if(LWR_BUILD_BENCHMARKS)
                         lwr_warnings)
   target_include_directories(lwr-bench-dynamics PRIVATE ${PROJECT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
   add_executable(lwr-bench-simbody bench/bench_simbody.cpp)
-  target_link_libraries(lwr-bench-simbody PRIVATE lwr_simulator benchmark::benchmark lwr_warnings)
+  target_link_libraries(lwr-bench-simbody PRIVATE lwr_runner benchmark::benchmark lwr_warnings)
   target_include_directories(lwr-bench-simbody PRIVATE ${PROJECT_SOURCE_DIR})
 endif()

@@ -14,6 +14,7 @@
 #include "experiments/scenario/ini.h"
 #include "experiments/scenario/options.h"
 #include "experiments/sim/runner.h"
+#include "experiments/sim/start_checks.h"
 #include "model/lwr_parameters.h"
 
 namespace lwr {
@@ -310,11 +311,13 @@ class Expander {
     return varied_.size();
   }
 
-  // Every case is checked before anything runs: a grid fails at once, not
-  // after hours, and names the case and its values.
+  // Every case is checked before anything runs, its options and its start
+  // (experiments/sim/start_checks.h): a grid fails at once, not after hours,
+  // and names the case and its values.
   bool validate(GridCase& c, std::size_t total) const {
     try {
       validateScenario(c.scenario);
+      start_checker_.check(c.scenario);
       return true;
     } catch (const OptionError& e) {
       if (p_.skip_invalid_) return false;
@@ -328,6 +331,7 @@ class Expander {
 
   const Parser& p_;
   std::vector<const Axis*> varied_;
+  mutable StartChecker start_checker_;  // models and verdicts shared by the cases
 };
 
 }  // namespace
@@ -344,13 +348,15 @@ Grid parseGridText(const std::string& text, const std::string& source, const std
   return Expander(parser).expand(text);
 }
 
-Grid loadGridFile(const std::string& path) {
+std::string readGridFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw OptionError("--grid: cannot read '" + path + "'");
   std::stringstream buf;
   buf << in.rdbuf();
-  return parseGridText(buf.str(), path, path);
+  return buf.str();
 }
+
+Grid loadGridFile(const std::string& path) { return parseGridText(readGridFile(path), path, path); }
 
 std::vector<std::string> summaryParameters(const Grid& grid) {
   std::vector<std::string> out;

@@ -10,7 +10,7 @@
 //   damping = linspace(0, 1, 5)   # n >= 1 values from a to b
 //   center = 0.38,-0.05,0.56; 0.40,-0.05,0.56   # vectors: ';' between values
 //   [grid]
-//   invalid = error               # or skip: drop cases that fail validateScenario
+//   invalid = error               # or skip: drop cases that fail validateScenario or the start checks
 //   [sample]                      # Monte Carlo: n draws per product cell
 //   n = 100
 //   seed = 1
@@ -18,7 +18,7 @@
 //   obstacle.center = uniform(0.37,-0.06,0.55; 0.39,-0.04,0.57)
 //
 // Pseudo-option `paper_test = 1, 2, 3`: the paper's test N (paperTests(),
-// strategy relax and its thresholds), applied before every other option.
+// test 1 nullspace, tests 2 and 3 relax with their thresholds), applied before every other option.
 //
 // Case order: the Cartesian product of the varied options, the first varied
 // option (in file order) slowest and the last fastest; with [sample], each
@@ -60,12 +60,15 @@ struct Grid {
 
 // Parses and expands a grid. Bad input throws OptionError naming
 // "source:line" and the allowed range, or "source: case-0003 (...)" for a
-// case that fails validateScenario when `invalid = error` (the default).
+// case that fails validateScenario or its start checks
+// (experiments/sim/start_checks.h) when `invalid = error` (the default).
 // `path`: the grid file's path, against whose folder the relative paths of
 // path options resolve (isPathOption; "" for built-in studies: the working
 // directory). Every listed model file must load (named by its line).
 Grid parseGridText(const std::string& text, const std::string& source, const std::string& path = "");
 Grid loadGridFile(const std::string& path);
+// The text of a grid file (OptionError naming --grid if it cannot be read).
+std::string readGridFile(const std::string& path);
 
 // Built-in studies (lwr-batch --study NAME): the grid files
 // experiments/studies/<name>.ini, embedded in the binary at build time
