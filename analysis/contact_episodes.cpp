@@ -38,7 +38,7 @@ double runEnd(const RunResult& run, const std::vector<RunEvent>& events) {
 }
 
 // Keeps the larger of the peak so far and (f, t); a NaN force sticks.
-void raisePeak(LinkContact& c, double f, double t) {
+void raisePeak(LinkContactSpan& c, double f, double t) {
   if (std::isnan(c.peak_force_N)) return;
   if (std::isnan(f)) {
     c.peak_force_N = kNaN;
@@ -51,15 +51,15 @@ void raisePeak(LinkContact& c, double f, double t) {
 
 // Pairs onsets with losses per link (rules in the header); values are used
 // only when the run's events carry them.
-std::vector<LinkContact> contactsFromEvents(const RunResult& run, const std::vector<RunEvent>& events, bool values) {
-  std::vector<LinkContact> out;
+std::vector<LinkContactSpan> contactsFromEvents(const RunResult& run, const std::vector<RunEvent>& events, bool values) {
+  std::vector<LinkContactSpan> out;
   std::array<std::ptrdiff_t, kNumJoints> open;
   open.fill(-1);
   for (const RunEvent& e : events) {
     const std::size_t j = static_cast<std::size_t>(e.index - 1);
     if (e.kind == "contact_onset") {
       if (open[j] >= 0) continue;  // already touching: a repeated onset adds nothing
-      LinkContact c;
+      LinkContactSpan c;
       c.link = e.index;
       c.onset_s = e.t_s;
       if (values) c.onset_normal_speed_m_per_s = e.value;
@@ -69,13 +69,13 @@ std::vector<LinkContact> contactsFromEvents(const RunResult& run, const std::vec
       if (open[j] >= 0 && values) raisePeak(out[static_cast<std::size_t>(open[j])], e.value, e.t_s);
     } else {  // contact_loss, contact_open_at_end
       if (open[j] < 0) {  // touching since the start, no onset recorded
-        LinkContact c;
+        LinkContactSpan c;
         c.link = e.index;
         c.onset_s = runStart(run);
         open[j] = static_cast<std::ptrdiff_t>(out.size());
         out.push_back(c);
       }
-      LinkContact& c = out[static_cast<std::size_t>(open[j])];
+      LinkContactSpan& c = out[static_cast<std::size_t>(open[j])];
       c.loss_s = e.t_s;
       c.open_at_end = e.kind == "contact_open_at_end";
       if (values) c.impulse_Ns = e.value;
@@ -92,13 +92,13 @@ std::vector<LinkContact> contactsFromEvents(const RunResult& run, const std::vec
 }
 
 // Each maximal run of ticks with penetration > 0 on a link (the fallback).
-std::vector<LinkContact> contactsFromRows(const RunResult& run) {
-  std::vector<LinkContact> out;
+std::vector<LinkContactSpan> contactsFromRows(const RunResult& run) {
+  std::vector<LinkContactSpan> out;
   const std::size_t n = run.numTicks();
   for (int j = 0; j < kNumJoints; ++j) {
     for (std::size_t k = 0; k < n; ++k) {
       if (!(run.penetration[k][j] > 0.0)) continue;
-      LinkContact c;
+      LinkContactSpan c;
       c.link = j + 1;
       c.onset_s = run.t[k];
       while (k < n && run.penetration[k][j] > 0.0) ++k;
@@ -112,7 +112,7 @@ std::vector<LinkContact> contactsFromRows(const RunResult& run) {
 
 // Folds the rows inside c into its peak, first_tick and (without values) its
 // onset speed. Returns whether c counts (the load rule of the header).
-bool addRows(const RunResult& run, bool values, LinkContact& c) {
+bool addRows(const RunResult& run, bool values, LinkContactSpan& c) {
   const std::size_t n = run.numTicks();
   const int j = c.link - 1;
   const bool have_forces = run.contact_force.size() == n;
@@ -129,17 +129,17 @@ bool addRows(const RunResult& run, bool values, LinkContact& c) {
     }
     if (have_penetration && run.penetration[k][j] > 0.0) {
       active = true;
-      if (c.first_tick == LinkContact::kNoTick) c.first_tick = k;
+      if (c.first_tick == LinkContactSpan::kNoTick) c.first_tick = k;
     }
   }
-  if (!values && c.first_tick != LinkContact::kNoTick && run.penetration_rate.size() == n)
+  if (!values && c.first_tick != LinkContactSpan::kNoTick && run.penetration_rate.size() == n)
     c.onset_normal_speed_m_per_s = run.penetration_rate[c.first_tick][j];
   const bool loaded = active || !(c.peak_force_N <= 0.0) || c.impulse_Ns > 0.0;  // NaN peak: cannot exclude
   return loaded || (!values && !rows_inside);
 }
 
 // Whether c's peak beats best's: larger, or NaN (a NaN peak, once chosen, stays).
-bool beats(const LinkContact& c, const LinkContact* best) {
+bool beats(const LinkContactSpan& c, const LinkContactSpan* best) {
   if (best == nullptr) return true;
   if (std::isnan(best->peak_force_N)) return false;
   return std::isnan(c.peak_force_N) || c.peak_force_N > best->peak_force_N;
@@ -147,9 +147,9 @@ bool beats(const LinkContact& c, const LinkContact* best) {
 
 // The episode's peak, its link contact (ties: the earliest onset), and the sums.
 void describeEpisode(ContactEpisode& e) {
-  const LinkContact* peak = nullptr;
+  const LinkContactSpan* peak = nullptr;
   e.impulse_Ns = 0.0;
-  for (const LinkContact& c : e.contacts) {
+  for (const LinkContactSpan& c : e.contacts) {
     e.links_mask |= 1u << (c.link - 1);
     e.impulse_Ns += c.impulse_Ns;  // NaN when one is missing
     if (beats(c, peak)) peak = &c;
@@ -174,26 +174,26 @@ bool contactKnown(const RunResult& run) {
          run.penetration.size() == run.numTicks();
 }
 
-std::vector<LinkContact> linkContacts(const RunResult& run) {
+std::vector<LinkContactSpan> linkContacts(const RunResult& run) {
   const std::vector<RunEvent> events = contactEventsInOrder(run);
   const bool values = contactEventsCarryValues(run);
-  std::vector<LinkContact> raw;
+  std::vector<LinkContactSpan> raw;
   if (!events.empty())
     raw = contactsFromEvents(run, events, values);
   else if (run.penetration.size() == run.numTicks())
     raw = contactsFromRows(run);
-  std::vector<LinkContact> counted;
-  for (LinkContact& c : raw)
+  std::vector<LinkContactSpan> counted;
+  for (LinkContactSpan& c : raw)
     if (addRows(run, values, c)) counted.push_back(c);
-  std::stable_sort(counted.begin(), counted.end(), [](const LinkContact& a, const LinkContact& b) {
+  std::stable_sort(counted.begin(), counted.end(), [](const LinkContactSpan& a, const LinkContactSpan& b) {
     return a.onset_s < b.onset_s || (a.onset_s == b.onset_s && a.link < b.link);
   });
   return counted;
 }
 
-std::vector<ContactEpisode> contactEpisodes(const std::vector<LinkContact>& contacts, double merge_gap_s) {
+std::vector<ContactEpisode> contactEpisodes(const std::vector<LinkContactSpan>& contacts, double merge_gap_s) {
   std::vector<ContactEpisode> episodes;
-  for (const LinkContact& c : contacts) {
+  for (const LinkContactSpan& c : contacts) {
     // Overlapping or touching contacts are one episode even with no merge gap.
     ContactEpisode* last = episodes.empty() ? nullptr : &episodes.back();
     if (last != nullptr && (c.onset_s <= last->loss_s || c.onset_s - last->loss_s < merge_gap_s)) {
@@ -219,7 +219,7 @@ std::vector<ContactEpisode> contactEpisodes(const RunResult& run, double merge_g
 
 unsigned linksHitMask(const RunResult& run) {
   unsigned mask = 0;
-  for (const LinkContact& c : linkContacts(run)) mask |= 1u << (c.link - 1);
+  for (const LinkContactSpan& c : linkContacts(run)) mask |= 1u << (c.link - 1);
   return mask;
 }
 

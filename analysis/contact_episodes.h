@@ -40,7 +40,7 @@
 namespace lwr {
 
 // One link's contact, onset to loss.
-struct LinkContact {
+struct LinkContactSpan {
   static constexpr std::size_t kNoTick = std::numeric_limits<std::size_t>::max();
   int link = 0;                 // 1..7
   double onset_s = 0.0;         // localised onset (or the tick, in the row fallback)
@@ -67,8 +67,8 @@ struct ContactEpisode {
   int peak_link = 0;                   // 1..7 of the largest peak (ties: the earliest onset); 0 if none
   double impulse_Ns = std::numeric_limits<double>::quiet_NaN();  // sum over its link contacts
   double onset_normal_speed_m_per_s = std::numeric_limits<double>::quiet_NaN();  // of the peak link's contact
-  std::size_t peak_link_first_tick = LinkContact::kNoTick;      // that contact's first_tick
-  std::vector<LinkContact> contacts;   // in onset order
+  std::size_t peak_link_first_tick = LinkContactSpan::kNoTick;      // that contact's first_tick
+  std::vector<LinkContactSpan> contacts;   // in onset order
 };
 
 // Whether the run's contact events carry values (rules above).
@@ -76,11 +76,11 @@ bool contactEventsCarryValues(const RunResult& run);
 
 // The counted link contacts of the run, in onset order (ties: link order).
 // Empty when the run has neither contact events nor N rows of penetration.
-std::vector<LinkContact> linkContacts(const RunResult& run);
+std::vector<LinkContactSpan> linkContacts(const RunResult& run);
 
 // The impacts in time order: link contacts merged while the next onset comes
 // less than merge_gap_s after the latest loss so far.
-std::vector<ContactEpisode> contactEpisodes(const std::vector<LinkContact>& contacts, double merge_gap_s);
+std::vector<ContactEpisode> contactEpisodes(const std::vector<LinkContactSpan>& contacts, double merge_gap_s);
 std::vector<ContactEpisode> contactEpisodes(const RunResult& run, double merge_gap_s);
 
 // Whether the run's contact can be judged: it has contact events, or N rows

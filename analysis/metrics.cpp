@@ -64,7 +64,7 @@ const ContactEpisode* peakEpisode(const std::vector<ContactEpisode>& episodes) {
 // with that link penetrating (the rows are the only source of this speed).
 double impactPointSpeed(const RunResult& run, const MetricsContext& ctx, const ContactEpisode* e) {
   const auto* speed = ctx.contact_point_speed_m_per_s;
-  if (e == nullptr || e->peak_link_first_tick == LinkContact::kNoTick || speed == nullptr ||
+  if (e == nullptr || e->peak_link_first_tick == LinkContactSpan::kNoTick || speed == nullptr ||
       !hasRows(*speed, run.numTicks()))
     return kNaN;
   return (*speed)[e->peak_link_first_tick][e->peak_link - 1];
@@ -245,7 +245,7 @@ std::vector<bool> contactInWindow(const RunResult& run, const std::vector<Contac
   std::vector<bool> out(n, false);
   for (std::size_t k = 0; k < n; ++k)
     for (const ContactEpisode& e : episodes)
-      for (const LinkContact& c : e.contacts)
+      for (const LinkContactSpan& c : e.contacts)
         if (c.onset_s <= run.t[k] && run.t[k] - c.loss_s <= window_s + 1e-9) out[k] = true;  // rounded tick times
   return out;
 }

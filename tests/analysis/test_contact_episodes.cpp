@@ -186,7 +186,7 @@ TEST(ContactEvents, ARunEndingInContact) {
   event(run, 0.2955, "contact_onset", 7, 0.2);
   event(run, run.t.back(), "contact_open_at_end", 7, 0.01);
   for (std::size_t k = 296; k <= 299; ++k) touch(run, k, 7, static_cast<double>(k - 290));
-  const std::vector<LinkContact> c = linkContacts(run);
+  const std::vector<LinkContactSpan> c = linkContacts(run);
   ASSERT_EQ(c.size(), 1u);
   EXPECT_TRUE(c[0].open_at_end);
   EXPECT_EQ(c[0].loss_s, run.t.back());
@@ -194,7 +194,7 @@ TEST(ContactEvents, ARunEndingInContact) {
   EXPECT_EQ(c[0].impulse_Ns, 0.01);
 
   run.events.pop_back();  // an onset never closed (written before contact_open_at_end)
-  const std::vector<LinkContact> open = linkContacts(run);
+  const std::vector<LinkContactSpan> open = linkContacts(run);
   ASSERT_EQ(open.size(), 1u);
   EXPECT_TRUE(open[0].open_at_end);
   EXPECT_EQ(open[0].loss_s, run.t.back());
@@ -206,7 +206,7 @@ TEST(ContactEvents, ALossWithoutOnsetStartsAtTheRunsStart) {
   RunResult run = quietRun(100);
   for (std::size_t k = 0; k <= 20; ++k) touch(run, k, 3, 5.0);
   event(run, 0.0205, "contact_loss", 3, 0.0);
-  const std::vector<LinkContact> c = linkContacts(run);
+  const std::vector<LinkContactSpan> c = linkContacts(run);
   ASSERT_EQ(c.size(), 1u);
   EXPECT_EQ(c[0].onset_s, 0.0);
   EXPECT_EQ(c[0].loss_s, 0.0205);
