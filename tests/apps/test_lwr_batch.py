@@ -93,10 +93,10 @@ with temp_dir() as tmp:
     check(not os.path.exists(os.path.join(tmp, "bad.h5")), "no file for a bad grid")
     # A case that fails its start checks (10 mm into link 4 at t = 0) is bad input like an invalid one:
     # exit 2 naming the case and the option before anything runs, or dropped with invalid = skip.
-    centres = "[obstacle]\ncenter = 0.3632,-0.1331,0.6502; 0.3468,-0.2383,0.6414\n"
+    centres = "[obstacle]\ncenter = 0.4275,-0.2196,0.5051; 0.4084,-0.2939,0.4436\n"
     write(bad, SHORT + centres)
     r = run("--grid", bad, "-o", os.path.join(tmp, "bad.h5"), cwd=tmp)
-    check(r.returncode == 2 and "case-0001 (obstacle.center = 0.3468,-0.2383,0.6414): obstacle.center:" in r.stderr
+    check(r.returncode == 2 and "case-0001 (obstacle.center = 0.4084,-0.2939,0.4436): obstacle.center:" in r.stderr
           and "link 4" in r.stderr, f"a case starting in contact: {r.returncode} {r.stderr}")
     check(not os.path.exists(os.path.join(tmp, "bad.h5")), "no file for a case refused by its start checks")
     r = run("--dry-run", "--grid", bad, "--allow-start-in-contact", cwd=tmp)

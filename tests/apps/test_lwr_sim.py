@@ -121,7 +121,7 @@ with temp_dir() as tmp:
     # Start checks: exit 2 before anything runs, naming the option, no file.
     short = ["--trajectory.duration", "0.3", "--trajectory.rest_before", "0.05", "--trajectory.rest_after", "0.05",
              "--trajectory.length", "0.4"]
-    overlap = ["--obstacle.center", "0.3468,-0.2383,0.6414"]  # 10 mm into link 4 at q_initial
+    overlap = ["--obstacle.center", "0.4084,-0.2939,0.4436"]  # 10 mm into link 4 at q_initial
     for args, needles in [
         (["--trajectory.q_initial=-0.543,-0.9413,-0.3881,0.7153,0.3113,-1.5245,3.2"],
          ["trajectory.q_initial: joint 7 at 3.2 rad", "2.96706"]),

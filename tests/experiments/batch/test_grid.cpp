@@ -211,16 +211,16 @@ TEST(Grid, ModelFilesRelativeToTheGridFile) {
 // anything does, like validateScenario: the refused case is named with its
 // values and the option, or dropped with invalid = skip.
 TEST(Grid, StartChecksOfEveryCase) {
-  // Joint 7 at 2.5 rad is inside its limits, at 3.2 rad beyond them.
-  const std::string grid = "[trajectory]\nq_initial = -0.543,-0.9413,-0.3881,0.7153,0.3113,-1.5245,2.3474; "
-                           "-0.543,-0.9413,-0.3881,0.7153,0.3113,-1.5245,3.2\n";
+  // The default start pose, and the same with joint 7 at 3.2 rad, beyond its limits.
+  const std::string grid = "[trajectory]\nq_initial = -0.6409,-1.4735,0.4965,0.1729,-0.4948,-1.5159,-0.5587; "
+                           "-0.6409,-1.4735,0.4965,0.1729,-0.4948,-1.5159,3.2\n";
   const std::string bad = errorOf(grid);
   EXPECT_NE(bad.find("g.ini: case-0001 (trajectory.q_initial = "), std::string::npos) << bad;
   EXPECT_NE(bad.find("trajectory.q_initial: joint 7 at 3.2 rad"), std::string::npos) << bad;
   EXPECT_NE(bad.find("invalid = skip"), std::string::npos) << bad;
   const Grid kept = parseGridText("[grid]\ninvalid = skip\n" + grid, "g.ini");
   ASSERT_EQ(kept.cases.size(), 1u);
-  EXPECT_EQ(kept.cases[0].scenario.trajectory.q_initial[6], 2.3474);
+  EXPECT_EQ(kept.cases[0].scenario.trajectory.q_initial[6], -0.5587);
 }
 
 // A grid may vary the strategy with fixed thresholds: the cases whose

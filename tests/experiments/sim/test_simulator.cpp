@@ -29,6 +29,10 @@ Scenario baseScenario() {
   Scenario sc;
   sc.trajectory.q_initial = testStart();
   sc.obstacle.center = Vec3(0.35, -0.09, 0.60);
+  // This start pose runs joint 7 past its limit along the line; the tests
+  // here are about the contact and the integration, so without the end
+  // stops (tests/experiments/sim/test_joint_stops_run.cpp tests those).
+  sc.plant.joint_stops = false;
   return sc;
 }
 

@@ -155,6 +155,7 @@ TEST(StartChecks, AReachableLinePassesWithoutWarnings) {
 TEST(StartChecks, ALineFollowedOnlyPastJoint7sLimitIsRefused) {
   Scenario sc;
   sc.trajectory.q_initial << -0.543, -0.9413, -0.3881, 0.7153, 0.3113, -1.5245, 2.3474;
+  sc.obstacle.center = Vec3(0.3632, -0.1331, 0.6502);  // that scene's sphere, clear of the arm at t = 0
   const PathReach r = pathReach(sc, model(), model());
   EXPECT_TRUE(r.reachable);
   EXPECT_EQ(r.branch_joint, 7);
