@@ -138,8 +138,9 @@ po::options_description programOptions() {
       "run one custom scenario from an INI file instead of the paper's tests")(
       "from", po::value<std::string>()->value_name("FILE.h5"),
       "run again a run stored by lwr-sim or lwr-batch (with --run NAME): the scenario is rebuilt from the run's "
-      "attributes (every option of the table, model.file as stored) and the new file holds the same run, bit for "
-      "bit, unless scenario options below change it")(
+      "attributes (every option of the table; the model files from the copies stored in FILE.h5 when they "
+      "changed or are gone, checked by their SHA-256) and the new file holds the same run, bit for bit, unless "
+      "scenario options below change it")(
       "run", po::value<std::string>()->value_name("NAME"), "the run of --from FILE.h5 (e.g. test2, case-0003)")(
       "config", po::value<std::string>()->value_name("FILE"), "INI file of options (the command line wins)")(
       "strict", "any warning fails its run (status 'failed: strict: <first warning>', exit 1); the same as "
