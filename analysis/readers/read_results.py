@@ -3,13 +3,15 @@
 
     read_results.py FILE.h5 [RUN] [--plot OUT.png]
 
-Prints the file's provenance, its runs, one run's time series (t, r,
+Prints the file's provenance, the model files it stores (each checked
+against its SHA-256), its runs, one run's time series (t, r,
 contact_force_total and the mode, with the names of the mode values from the
 mode dataset's attribute names: the first run with time series unless RUN is
 given) and the /summary table. The layout is docs/schema.md: SI units, joints and links
 1..7, one row per controller tick, /summary one row per run.
 """
 import argparse
+import hashlib
 import sys
 
 import h5py
@@ -54,6 +56,23 @@ def print_provenance(f, path):
         print(f"batch: {f.attrs['batch_assembled']} of {f.attrs['batch_cases']} cases")
 
 
+def print_model_files(f):
+    """/model_files/<sha256>: the text of every model file the runs used, once,
+    with the path it was given as; each run names its own by the attributes
+    model.file_sha256 and model.controller_file_sha256."""
+    if "model_files" not in f:
+        print("model files: none stored (a file written before they were)")
+        return
+    group = f["model_files"]
+    print(f"model files: {len(group)}")
+    for sha in group:
+        entry = group[sha]
+        content = entry.attrs["content"]
+        ok = hashlib.sha256(content.encode("utf-8")).hexdigest() == sha
+        print(f"  {sha}  {entry.attrs['path']}  {len(content)} characters  "
+              f"{'SHA-256 verified' if ok else 'SHA-256 MISMATCH (damaged)'}")
+
+
 def print_runs(f):
     """The groups under /runs, in the order written."""
     runs = list(f["runs"].keys())
@@ -61,7 +80,10 @@ def print_runs(f):
     for name in runs[:10]:
         g = f["runs"][name]
         rows = g["t"].shape[0] if "t" in g else 0
-        print(f"  {name}  status={g.attrs['status']}  strategy={g.attrs.get('strategy', '?')}  ticks={rows}")
+        warnings = g.attrs.get("num_warnings")
+        print(f"  {name}  status={g.attrs['status']}  strategy={g.attrs.get('strategy', '?')}  ticks={rows}  "
+              f"model={str(g.attrs.get('model.file_sha256', '?'))[:12]}  "
+              f"warnings={'?' if warnings is None else int(warnings)}")
     if len(runs) > 10:
         print(f"  ... ({len(runs) - 10} more)")
     return runs
@@ -123,6 +145,7 @@ def main():
 
     with h5py.File(args.file, "r") as f:
         print_provenance(f, args.file)
+        print_model_files(f)
         runs = print_runs(f)
         name = args.run or next((n for n in runs if "t" in f["runs"][n]), None)
         if name is not None and name not in f["runs"]:

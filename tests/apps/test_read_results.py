@@ -3,10 +3,12 @@
 runs with time series) and a small lwr-batch file (summary only, one varied
 parameter). Its output names the right number of runs and parameters, the
 mode names (the mode dataset's attribute names) and the mode changes by name,
+the stored model files with their SHA-256 checked (recomputed here),
 and the peak contact force it prints (run attribute and /summary row) is the
 value h5py reads directly, to the last digit.
 
 Usage: test_read_results.py LWR-SIM LWR-BATCH SOURCE-DIR"""
+import hashlib
 import os
 import re
 import sys
@@ -58,6 +60,13 @@ with temp_dir() as tmp:
         check(value(out, r"^summary test1 peak_contact_force_N = (\S+)$") == repr(float(s[0]["peak_contact_force_N"])),
               "prints /summary's first row exactly")
         check(value(out, r"^summary: (\d+) rows") == "3", "summary row count")
+        stored = f["model_files"]
+        check(value(out, r"^model files: (\d+)$") == str(len(stored)), f"prints the model file count:\n{out}")
+        for sha in stored:
+            content = stored[sha].attrs["content"]
+            check(hashlib.sha256(content.encode("utf-8")).hexdigest() == sha, "stored under its SHA-256")
+            check(re.search(rf"^  {sha}  .*  SHA-256 verified$", out, re.M) is not None, f"prints {sha[:12]} verified")
+        check(f"model={g.attrs['model.file_sha256'][:12]}" in out, "names each run's model file by its hash")
     check(os.path.isfile(png) and os.path.getsize(png) > 5000, "--plot writes the PNG")
 
     grid = write(os.path.join(tmp, "grid.ini"), SHORT + "[obstacle]\nstiffness = 1e4, 2e4\n")
