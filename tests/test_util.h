@@ -3,7 +3,9 @@
 // limits, and the norm-wise comparison of docs/design.md sec. 10.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "model/lwr_parameters.h"
@@ -14,6 +16,23 @@ namespace lwr::test {
 inline const LwrParameters& defaultParams() {
   static const LwrParameters p = loadLwrParameters(defaultModelFile());
   return p;
+}
+
+// The shipped model file's text (for tests that edit it).
+inline std::string shippedModelText() {
+  std::ifstream in(defaultModelFile());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The start configuration of the scene tests: flange at (0.55, −0.445, 0.35) m,
+// tool pointing down, elbow up (found with experiments/sim/inverse_kinematics).
+// Along the default line its joint 7 runs past +170°.
+inline Vec7 sceneTestStart() {
+  Vec7 q;
+  q << -0.5053, -1.0109, -0.4274, 0.8662, 0.3706, -1.3248, 2.3046;
+  return q;
 }
 
 struct RandomState {

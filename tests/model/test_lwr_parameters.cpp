@@ -13,12 +13,7 @@
 namespace lwr {
 namespace {
 
-std::string shippedText() {
-  std::ifstream in(defaultModelFile());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string shippedText() { return test::shippedModelText(); }
 
 // Loads the shipped file, applies `edit`, and returns the loader's message
 // (empty if it accepted the file).

@@ -13,16 +13,12 @@
 #include "model/lwr_parameters.h"
 #include "model/model_file_checks.h"
 #include "model/yaml_fields.h"
+#include "tests/test_util.h"
 
 namespace lwr {
 namespace {
 
-std::string shippedText() {
-  std::ifstream in(defaultModelFile());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string shippedText() { return test::shippedModelText(); }
 
 // The shipped text with `from` replaced by `to` (exactly once).
 std::string edited(const std::string& from, const std::string& to) {

@@ -23,11 +23,7 @@
 namespace lwr {
 namespace {
 
-Vec7 testStart() {
-  Vec7 q;
-  q << -0.5053, -1.0109, -0.4274, 0.8662, 0.3706, -1.3248, 2.3046;
-  return q;
-}
+Vec7 testStart() { return test::sceneTestStart(); }
 
 Vec3 capsuleEnd(const Model& model, const Data& d, int k, const Vec3& p_link) {
   const Pose pose = linkPose(model, d, k);

@@ -17,13 +17,7 @@
 namespace lwr {
 namespace {
 
-// The start configuration used by these tests: flange at (0.55, −0.445, 0.35) m,
-// tool pointing down, elbow up (found with experiments/inverse_kinematics).
-Vec7 testStart() {
-  Vec7 q;
-  q << -0.5053, -1.0109, -0.4274, 0.8662, 0.3706, -1.3248, 2.3046;
-  return q;
-}
+Vec7 testStart() { return test::sceneTestStart(); }
 
 Scenario baseScenario() {
   Scenario sc;
