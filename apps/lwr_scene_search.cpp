@@ -1,283 +1,182 @@
-// lwr-scene-search: a scripted search for the paper's scene: where to put the sphere so that, in test 1, the first impacts fall
-// on link 4 between 0.25 and 0.5 s, "about halfway along and above the path,
-// close to the elbow". Candidates are placed on the forearm's path in the
-// obstacle-free run: at time t* and distance s from the elbow along link 4's
-// axis, moved ahead along that point's velocity (and up) so the link meets
-// the sphere there. Each candidate runs the paper's three tests and scores one
-// point per trend of the paper it shows (test 1: link 4 first in 0.25-0.5 s,
-// completed; test 2: force ≤ 0.8×, position error ≤ 0.6×, orientation ≥ 3×
-// and recovered; test 3: abort and rest) plus one for the placement (above
-// the path, near its middle); the table is sorted by score, then by whether
-// relaxation cuts the force, then by |F_peak − 55 N|.
-// --poses also varies the start pose (27 IK start configurations); --quick
-// runs a handful of candidates (a smoke test).
-#include <algorithm>
-#include <atomic>
-#include <thread>
-#include <cmath>
-#include <cstdio>
-#include <string>
-#include <vector>
+// lwr-scene-search: places the obstacle of a scenario on a link's path
+// (experiments/sim/scene_placement.h), generates seeded random feasible
+// scenes (experiments/sim/scene_generator.h), or (--search) runs the
+// scripted search for the paper's scene (apps/scene_search_trends.cpp).
+// docs/simulation.md, "Scene", documents what it prints and writes.
+#include <boost/program_options.hpp>
 
-#include "analysis/metrics.h"
-#include "contact/sphere_capsule.h"
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include "apps/app_main.h"
+#include "apps/scene_search_trends.h"
+#include "experiments/scenario/scenario_ini.h"
 #include "experiments/sim/runner.h"
+#include "experiments/sim/scene_generator.h"
+#include "experiments/sim/scene_placement.h"
 #include "experiments/sim/simulator.h"
-#include "experiments/sim/inverse_kinematics.h"
-#include "model/kinematics.h"
+#include "experiments/sim/start_checks.h"
+
+namespace po = boost::program_options;
 
 namespace {
 
-struct Candidate {
-  int pose = 0;
-  lwr::Vec7 q0;
-  lwr::Vec3 center;
-  double t_star, s_m, lift_m;
-  double first_contact = NAN, peak1 = NAN, peak2 = NAN, pos_err1 = NAN, speed1 = NAN;
-  // Largest |q - mid| / half-range and |q̇| / q̇_max over the three tests and
-  // joints (a real LWR4 needs the first <= kMaxPositionRatio).
-  double position_ratio = NAN, speed_ratio = NAN;
-  int score = 0;  // how many of the paper's trends this scene shows, 0..7
-  int first_link = 0, impacts = 0;
-  bool link4_only_first = false;
-  std::string links;
-};
+constexpr const char* kHelp =
+    "lwr-scene-search: places the obstacle (a sphere) of a scenario on a link's path.\n"
+    "\n"
+    "  lwr-scene-search [--scenario FILE] --link N (--time T | --time-fraction F) [--distance S] [--lift H]\n"
+    "                   [--radius R] [--out FILE.ini]\n"
+    "      Runs the scenario without the obstacle (strategy none) and puts the sphere's centre where link N's\n"
+    "      point S m along its axis from its proximal joint passes at time T (s, in the run) or at the fraction\n"
+    "      F of the motion, moved ahead along that point's velocity by the sphere's plus the link's radius (so\n"
+    "      the link meets it then) and H m up. Prints the centre; --out writes the scenario plus\n"
+    "      obstacle.center (run it with lwr-sim --scenario FILE.ini). A sphere overlapping the arm at t = 0\n"
+    "      is refused (exit 2). Defaults: --link 4, --distance 0.1, --lift 0, --radius the scenario's.\n"
+    "  lwr-scene-search [--scenario FILE] --random N --out-dir DIR [--seed S] [--threads K]\n"
+    "      N random feasible scenes on top of the scenario: start poses from IK of random flange start points,\n"
+    "      tool down at a random yaw, inside the joint limits by 0.1 rad; the scenario's line; the sphere on\n"
+    "      link 4's path at a random fraction 0.2-0.6 of the motion, 0.04-0.18 m from the elbow, 0-0.05 m up.\n"
+    "      Kept when the start checks pass and the obstacle-free run stays within 95 % of every joint's range\n"
+    "      and 1 cm of the line. Writes DIR/scene_IIII.ini, DIR/scenes.csv, DIR/rejections.csv and prints the\n"
+    "      rejected attempts by reason. Scene i depends only on (S, i): the same at any --threads.\n"
+    "  lwr-scene-search [--scenario FILE] --search [--poses | --quick]\n"
+    "      The scripted search for the paper's scene: candidates on the forearm's path each run the paper's\n"
+    "      three tests, ranked by feasibility (every joint within 95 % of its range) and the paper's trends.\n"
+    "\n"
+    "Exit codes: 0 ok, 1 failed, 2 bad input (the message names the option). docs/simulation.md, \"Scene\".\n";
 
-// Every joint within 95 % of its range in all three tests: a scene a real
-// LWR4 can make without touching its end stops.
-constexpr double kMaxPositionRatio = 0.95;
-
-double metric(const lwr::RunResult& r, const char* name) { return lwr::metricValue(r.metrics, name); }
-
-// The grids of the search: --quick a handful, --poses fewer per pose.
-struct SearchGrid {
-  std::vector<double> times, dists, lifts;
-};
-
-SearchGrid searchGrid(bool quick, bool poses) {
-  if (quick) return {{0.30, 0.36}, {0.12}, {0.0}};
-  if (poses) return {{0.30, 0.36, 0.42}, {0.10, 0.16}, {0.0, 0.05}};
-  return {{0.28, 0.31, 0.34, 0.37, 0.40, 0.43}, {0.06, 0.10, 0.14, 0.18}, {-0.02, 0.0, 0.02}};
+po::options_description cliOptions() {
+  po::options_description d("lwr-scene-search");
+  d.add_options()("help,h", "")("scenario", po::value<std::string>(), "")("link", po::value<int>(), "")(
+      "time", po::value<double>(), "")("time-fraction", po::value<double>(), "")("distance", po::value<double>(), "")(
+      "lift", po::value<double>(), "")("radius", po::value<double>(), "")("out", po::value<std::string>(), "")(
+      "random", po::value<int>(), "")("seed", po::value<long long>(), "")("threads", po::value<int>(), "")(
+      "out-dir", po::value<std::string>(), "")("search", "")("poses", "")("quick", "");
+  return d;
 }
 
-// Start poses: the default, and (--poses) the flange at other start points
-// with the tool down, turned about the vertical by a yaw, and the elbow swung
-// by the IK seed's joint 3. The yaw matters for joint 7: along the line it
-// turns with joint 1 (about 1.5 rad on the default path), so a start near one
-// end of its range runs it past its limit.
-std::vector<lwr::Vec7> startPoses(const lwr::Scenario& base, const lwr::LwrParameters& params,
-                                  const lwr::Model& model, bool poses) {
-  std::vector<lwr::Vec7> starts{base.trajectory.q_initial};
-  if (!poses) return starts;
-  lwr::Mat3 down;
-  down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
-  for (double yaw : {0.0, M_PI / 2, M_PI})
-    for (double x0 : {0.45, 0.55, 0.65})
-      for (double z0 : {0.25, 0.35, 0.45})
-        for (double q3 : {-0.8, 0.0, 0.8}) {
-          lwr::Vec7 seed;
-          seed << -0.3, -0.4, q3, 1.6, 0.0, -0.9, -yaw;
-          const lwr::Mat3 R = Eigen::AngleAxisd(yaw, lwr::Vec3::UnitZ()).toRotationMatrix() * down;
-          const lwr::IkResult ik = lwr::solveFlangePose(model, lwr::Vec3(x0, -0.445, z0), R, seed, 500, 1e-9);
-          // The line starts at FK(q0) anyway: a millimetre off the target point is fine.
-          const bool in_limits = (ik.q.array() > params.q_min_rad.array()).all() &&
-                                 (ik.q.array() < params.q_max_rad.array()).all();
-          if (ik.position_error_m < 1e-3 && ik.orientation_error_rad < 1e-2 && in_limits) starts.push_back(ik.q);
-        }
-  return starts;
-}
-
-// Whether a sphere at `center` overlaps any link capsule of the arm in the
-// configuration of `d` (contact/sphere_capsule.h's gap).
-bool overlapsArm(const lwr::Model& model, const lwr::Data& d, const lwr::LwrParameters& params,
-                 const lwr::Vec3& center, double radius_m) {
-  lwr::ObstacleConfig sphere;  // only the geometry matters here
-  sphere.center = center;
-  sphere.radius = radius_m;
-  for (int j = 0; j < lwr::kNumJoints; ++j) {
-    const lwr::Pose X = lwr::linkPose(model, d, j);
-    const lwr::CollisionCapsule& cap = params.capsules[j];
-    if (lwr::sphereCapsuleGeometry(sphere, X.p + X.R * cap.p0_m, X.p + X.R * cap.p1_m, cap.radius_m).gap_m < 0.0)
-      return true;
-  }
-  return false;
-}
-
-// The candidates of one start pose: spheres on the forearm's path in the
-// obstacle-free run, none overlapping the arm at rest at t = 0.
-void addCandidates(const lwr::Scenario& base, const lwr::LwrParameters& params, const lwr::Model& model,
-                   const SearchGrid& grid, int pose, std::vector<Candidate>& cands) {
-  lwr::Scenario free = base;
-  free.obstacle.enabled = false;
-  free.strategy.kind = "none";
-  const lwr::RunResult nominal = lwr::simulateRun(free, params, params);
-  if (!nominal.status.ok()) return;
-  // A pose whose free motion already leaves 95 % of a joint's range (|q - mid|
-  // / half-range) or the path by 1 cm cannot give a feasible scene: skip it.
-  const lwr::Vec7 mid = 0.5 * (params.q_max_rad + params.q_min_rad), half = 0.5 * (params.q_max_rad - params.q_min_rad);
-  for (std::size_t k = 0; k < nominal.numTicks(); ++k)
-    if ((nominal.q[k] - mid).cwiseAbs().cwiseQuotient(half).maxCoeff() > kMaxPositionRatio ||
-        nominal.e_pos[k].norm() > 1e-2)
-      return;
-  lwr::Data d;
-  for (double t : grid.times)
-    for (double s : grid.dists)
-      for (double lift : grid.lifts) {
-        const std::size_t k = static_cast<std::size_t>(std::lround(t / base.controlPeriod()));
-        auto point = [&](std::size_t i) {
-          lwr::forwardKinematics(model, d, nominal.q[i]);
-          const lwr::Pose link4 = lwr::linkPose(model, d, 3);
-          return lwr::Vec3(link4.p + link4.R * lwr::Vec3(0, 0, s));
-        };
-        const lwr::Vec3 p = point(k), v = (point(k + 1) - point(k - 1)) / (2 * base.controlPeriod());
-        // Skip spheres that would already overlap the arm at rest at t = 0.
-        lwr::forwardKinematics(model, d, nominal.q[0]);
-        Candidate c;
-        c.pose = pose;
-        c.q0 = base.trajectory.q_initial;
-        c.t_star = t;
-        c.s_m = s;
-        c.lift_m = lift;
-        // Ahead of the link by the two radii (just touching at t*), and up.
-        c.center = p + v.normalized() * (base.obstacle.radius + 0.07) + lwr::Vec3(0, 0, lift);
-        if (!overlapsArm(model, d, params, c.center, base.obstacle.radius)) cands.push_back(c);
-      }
-}
-
-// Runs the paper's three tests with the candidate's sphere and start pose
-// and scores the paper's trends, one point each; placement (above the path,
-// within 0.25 m of its middle) one more.
-void evaluate(const lwr::Scenario& base, Candidate& c) {
-  std::vector<lwr::Scenario> tests = lwr::paperTests(base);
-  for (lwr::Scenario& sc : tests) {
-    sc.obstacle.center = c.center;
-    sc.trajectory.q_initial = c.q0;
-  }
-  std::vector<lwr::RunResult> runs;
-  try {
-    for (const lwr::Scenario& sc : tests) runs.push_back(lwr::runScenario(sc));
-  } catch (const lwr::InputError&) {  // the start checks refuse it (docs/design.md sec. 12)
-    c.score = -1;
-    c.links = "refused";
-    return;
-  }
-  const lwr::RunResult &t1 = runs[0], &t2 = runs[1], &t3 = runs[2];
-  c.first_contact = metric(t1, "first_contact_s");
-  c.peak1 = metric(t1, "peak_contact_force_N");
-  c.peak2 = metric(t2, "peak_contact_force_N");
-  c.pos_err1 = metric(t1, "max_position_error_m");
-  c.speed1 = metric(t1, "impact_speed_m_per_s");
-  c.impacts = static_cast<int>(metric(t1, "num_impacts"));
-  c.links = lwr::linksHitString(t1);
-  c.position_ratio = c.speed_ratio = 0.0;
-  for (const lwr::RunResult* r : {&t1, &t2, &t3}) {
-    // NaN-safe: a run without the metric (failed early) makes the scene infeasible.
-    const double pr = metric(*r, "max_joint_position_ratio"), sr = metric(*r, "max_joint_speed_ratio");
-    c.position_ratio = std::isnan(pr) ? INFINITY : std::max(c.position_ratio, pr);
-    c.speed_ratio = std::isnan(sr) ? INFINITY : std::max(c.speed_ratio, sr);
-  }
-  const double deg = M_PI / 180;
-  c.score = (metric(t1, "task_completed") == 1.0) + (c.peak2 <= 0.8 * c.peak1) +
-            (metric(t2, "max_position_error_m") <= 0.6 * c.pos_err1) +
-            (metric(t2, "max_orientation_error_rad") >= 3 * metric(t1, "max_orientation_error_rad") &&
-             metric(t2, "final_orientation_error_rad") < deg) +
-            (!std::isnan(metric(t3, "abort_time_s")) && metric(t3, "rest_time_s") < tests[2].totalDuration()) +
-            (c.center.z() > t1.x.front()[2] + 0.05 &&
-             (c.center.head<2>() - 0.5 * (t1.x_d.front().head<2>() + t1.x_d.back().head<2>())).norm() < 0.25);
-  // Which links touch at the first contact tick.
-  for (std::size_t k = 0; k < t1.numTicks(); ++k) {
-    if (t1.penetration[k].maxCoeff() <= 0.0) continue;
-    c.link4_only_first = t1.penetration[k][3] > 0.0 && (t1.penetration[k].array() > 0.0).count() == 1;
-    t1.penetration[k].maxCoeff(&c.first_link);
-    ++c.first_link;
-    break;
+// Options of one mode only: any other given is an error naming it.
+void allowOnly(const po::variables_map& vm, const std::string& mode, std::initializer_list<const char*> allowed) {
+  for (const auto& [name, value] : vm) {
+    bool ok = name == "scenario";
+    for (const char* a : allowed) ok = ok || name == a;
+    if (!ok) throw lwr::OptionError("--" + name + ": not an option of " + mode + " (see --help)");
   }
 }
 
-// Candidates are independent runs: two worker threads (one Simbody system each).
-void evaluateAll(const lwr::Scenario& base, std::vector<Candidate>& cands) {
-  std::atomic<std::size_t> next{0};
-  auto work = [&]() {
-    for (std::size_t idx = next++; idx < cands.size(); idx = next++) evaluate(base, cands[idx]);
-  };
-  std::thread helper(work);
-  work();
-  helper.join();
+std::string vecText(const lwr::Vec3& v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.6g,%.6g,%.6g", v.x(), v.y(), v.z());
+  return buf;
 }
 
-// Link 4 alone first, between 0.25 and 0.5 s.
-bool good(const Candidate& c) { return c.link4_only_first && c.first_contact >= 0.25 && c.first_contact <= 0.5; }
-
-bool feasible(const Candidate& c) { return c.position_ratio <= kMaxPositionRatio; }
-
-// Feasible first, then by score, then link 4 first, then relaxation cutting
-// the force (paper), then |F_peak - 55 N|.
-void rank(std::vector<Candidate>& cands) {
-  for (Candidate& c : cands) c.score += good(c) ? 1 : 0;
-  std::sort(cands.begin(), cands.end(), [&](const Candidate& a, const Candidate& b) {
-    if (feasible(a) != feasible(b)) return feasible(a);
-    if (a.score != b.score) return a.score > b.score;
-    if (good(a) != good(b)) return good(a);
-    const bool cut_a = a.peak2 < a.peak1, cut_b = b.peak2 < b.peak1;
-    if (cut_a != cut_b) return cut_a;
-    return std::abs(a.peak1 - 55.0) < std::abs(b.peak1 - 55.0);
-  });
+int place(const po::variables_map& vm, lwr::Scenario sc) {
+  allowOnly(vm, "the placement", {"link", "time", "time-fraction", "distance", "lift", "radius", "out"});
+  if (vm.count("radius")) {
+    char r[32];
+    std::snprintf(r, sizeof r, "%.17g", vm["radius"].as<double>());
+    lwr::setOption(sc, "obstacle.radius", r);
+  }
+  lwr::SceneTarget t;
+  if (vm.count("link")) t.link = vm["link"].as<int>();
+  if (vm.count("time")) t.time_s = vm["time"].as<double>();
+  if (vm.count("time-fraction")) t.time_fraction = vm["time-fraction"].as<double>();
+  if (vm.count("distance")) t.distance_m = vm["distance"].as<double>();
+  if (vm.count("lift")) t.lift_m = vm["lift"].as<double>();
+  const lwr::LwrParameters plant = lwr::loadScenarioModel(sc), controller = lwr::loadControllerModel(sc);
+  lwr::targetTime(sc, t);  // bad target options before anything runs
+  const lwr::Scenario free = lwr::obstacleFreeScenario(sc);
+  lwr::checkStart(free, plant, controller);
+  const lwr::RunResult run = lwr::simulateRun(free, plant, controller);
+  const lwr::Placement p = lwr::placeObstacle(sc, plant, run, t);
+  const lwr::Scenario placed = lwr::placedScenario(sc, p);
+  lwr::checkStart(placed, plant, controller);
+  std::printf("link %d at %.4f s, %.4g m from its proximal joint: point %s m, velocity %s m/s\n", t.link, p.time_s,
+              t.distance_m, vecText(p.point).c_str(), vecText(p.velocity).c_str());
+  std::printf("obstacle-free run: joints within %.3f of their half-ranges (|q - mid| / half-range)\n",
+              lwr::maxJointRangeRatio(run, plant));
+  std::printf("--obstacle.center %s\n", vecText(p.center).c_str());
+  if (vm.count("out")) {
+    const std::string path = vm["out"].as<std::string>();
+    lwr::writeScenarioIni(placed, path, "written by " + std::string("lwr-scene-search") + ": link " +
+                                            std::to_string(t.link) + " at " + std::to_string(p.time_s) + " s");
+    std::printf("wrote %s\n", path.c_str());
+  }
+  return lwr::app::kOk;
 }
 
-void printResults(const std::vector<Candidate>& cands, const std::vector<lwr::Vec7>& starts) {
-  std::printf("%5s %4s %-26s %5s %5s %6s %8s %6s %7s %8s %7s %8s %6s %9s %6s %6s\n", "score", "pose", "centre (m)", "t*",
-              "s", "lift", "contact", "first", "links", "F1/N", "v1", "F2/N", "F2/F1", "e1/mm", "q/lim", "qd/lim");
-  for (const Candidate& c : cands)
-    std::printf("%5d %4d %7.3f,%7.3f,%7.3f    %5.2f %5.2f %6.2f %8.3f %6s %7s %8.1f %7.2f %8.1f %6.2f %9.2f %6.2f %6.2f\n",
-                c.score, c.pose, c.center.x(), c.center.y(), c.center.z(), c.t_star, c.s_m, c.lift_m, c.first_contact,
-                c.link4_only_first ? "4" : std::to_string(c.first_link).c_str(), c.links.c_str(), c.peak1, c.speed1,
-                c.peak2, c.peak2 / c.peak1, 1e3 * c.pos_err1, c.position_ratio, c.speed_ratio);
-  std::printf("\nstart poses (trajectory.q_initial, rad):\n");
-  for (std::size_t i = 0; i < starts.size(); ++i) {
-    std::printf("  %2zu:", i);
-    for (int j = 0; j < lwr::kNumJoints; ++j) std::printf("%c%.4f", j ? ',' : ' ', starts[i][j]);
-    std::printf("\n");
+void writeTables(const lwr::SceneSet& set, const std::string& dir) {
+  std::ofstream scenes(dir + "/scenes.csv");
+  scenes << "index,ok,attempts,file,q_initial_1,q_initial_2,q_initial_3,q_initial_4,q_initial_5,q_initial_6,"
+            "q_initial_7,center_x,center_y,center_z,link,time_s,distance_m,lift_m,range_ratio\n";
+  for (const lwr::GeneratedScene& g : set.scenes) {
+    char name[32];
+    std::snprintf(name, sizeof name, "scene_%04zu.ini", g.index);
+    scenes << g.index << "," << g.ok << "," << g.attempts << "," << (g.ok ? name : "");
+    for (int j = 0; j < lwr::kNumJoints; ++j) scenes << "," << g.scenario.trajectory.q_initial[j];
+    for (int i = 0; i < 3; ++i) scenes << "," << g.placement.center[i];
+    scenes << "," << g.target.link << "," << g.placement.time_s << "," << g.target.distance_m << "," << g.target.lift_m
+           << "," << g.range_ratio << "\n";
+    if (g.ok) lwr::writeScenarioIni(g.scenario, dir + "/" + name, "lwr-scene-search --random: scene " +
+                                                                       std::to_string(g.index));
   }
-  if (!cands.empty() && good(cands.front()) && feasible(cands.front())) {
-    const Candidate& b = cands.front();
-    std::printf("\nbest: --obstacle.center %.4f,%.4f,%.4f --trajectory.q_initial", b.center.x(), b.center.y(),
-                b.center.z());
-    for (int j = 0; j < lwr::kNumJoints; ++j) std::printf("%c%.4f", j ? ',' : ' ', b.q0[j]);
-    std::printf("\n");
+  std::ofstream rej(dir + "/rejections.csv");
+  rej << "reason,attempts\naccepted," << set.accepted << "\n";
+  for (int r = 0; r < lwr::kNumSceneRejections; ++r)
+    rej << lwr::sceneRejectionName(static_cast<lwr::SceneRejection>(r)) << "," << set.rejected[r] << "\n";
+  if (!scenes || !rej) throw std::runtime_error(dir + ": cannot write the tables");
+}
+
+int randomScenes(const po::variables_map& vm, const lwr::Scenario& sc) {
+  allowOnly(vm, "--random", {"random", "seed", "threads", "out-dir"});
+  const int n = vm["random"].as<int>();
+  if (n < 1 || n > 100000) throw lwr::OptionError("--random: " + std::to_string(n) + " is out of range; allowed: 1..100000");
+  if (!vm.count("out-dir")) throw lwr::OptionError("--out-dir: required with --random");
+  lwr::SceneGeneratorConfig cfg;
+  if (vm.count("seed")) {
+    const long long s = vm["seed"].as<long long>();
+    if (s < 0 || s > 4294967295LL)
+      throw lwr::OptionError("--seed: " + std::to_string(s) + " is out of range; allowed: 0..4294967295");
+    cfg.seed = static_cast<std::uint32_t>(s);
   }
+  const int threads = vm.count("threads") ? vm["threads"].as<int>()
+                                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const std::string dir = vm["out-dir"].as<std::string>();
+  std::filesystem::create_directories(dir);
+  const lwr::SceneSet set = lwr::generateScenes(sc, cfg, 0, static_cast<std::size_t>(n), threads);
+  writeTables(set, dir);
+  std::printf("%-16s %8s %7s\n", "attempts", "count", "share");
+  std::printf("%-16s %8ld %6.1f%%\n", "accepted", set.accepted, 100.0 * set.accepted / set.attempts);
+  for (int r = 0; r < lwr::kNumSceneRejections; ++r)
+    std::printf("%-16s %8ld %6.1f%%\n", lwr::sceneRejectionName(static_cast<lwr::SceneRejection>(r)), set.rejected[r],
+                100.0 * set.rejected[r] / set.attempts);
+  std::printf("%-16s %8ld\nwrote %ld scenes to %s\n", "total", set.attempts, set.accepted, dir.c_str());
+  return set.accepted == n ? lwr::app::kOk : lwr::app::kRunFailed;
+}
+
+int run(int argc, char** argv) {
+  const po::options_description desc = cliOptions();
+  const po::variables_map vm = lwr::parseCommandLine(argc, argv, desc);
+  if (vm.count("help")) {
+    std::fputs(kHelp, stdout);
+    return lwr::app::kOk;
+  }
+  const lwr::Scenario sc =
+      vm.count("scenario") ? lwr::loadScenarioFile(vm["scenario"].as<std::string>()) : lwr::Scenario{};
+  if (vm.count("search")) {
+    allowOnly(vm, "--search", {"search", "poses", "quick"});
+    if (vm.count("poses") && vm.count("quick")) throw lwr::OptionError("--poses, --quick: give at most one");
+    return lwr::app::runTrendSearch(sc, vm.count("quick") > 0, vm.count("poses") > 0);
+  }
+  if (vm.count("random")) return randomScenes(vm, sc);
+  if (vm.count("poses") || vm.count("quick"))
+    throw lwr::OptionError("--" + std::string(vm.count("poses") ? "poses" : "quick") + ": an option of --search");
+  return place(vm, sc);
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const std::string arg = argc > 1 ? argv[1] : "";
-  if (arg == "--help" || arg == "-h") {
-    std::printf(
-        "lwr-scene-search [--poses | --quick]: searches the sphere's centre (and with --poses the start pose)\n"
-        "for the paper's scene; every candidate runs the paper's three tests. Scenes where some joint leaves\n"
-        "95 %% of its range (|q - mid| / half-range > 0.95) in any test rank last. Prints the ranked table\n"
-        "and the best scene's options. docs/simulation.md, \"Scene\".\n");
-    return 0;
-  }
-  if (argc > 2 || (argc == 2 && arg != "--quick" && arg != "--poses")) {
-    std::fprintf(stderr, "lwr-scene-search: unknown argument '%s'; allowed: --poses, --quick, --help\n",
-                 argc > 2 ? argv[2] : arg.c_str());
-    return 2;
-  }
-  const bool quick = arg == "--quick";
-  const bool poses = arg == "--poses";
-  lwr::Scenario base;
-  const lwr::LwrParameters params = lwr::loadScenarioModel(base);
-  const lwr::Model model = lwr::buildModel(params);
-  const std::vector<lwr::Vec7> starts = startPoses(base, params, model, poses);
-  std::vector<Candidate> cands;
-  for (std::size_t pose = 0; pose < starts.size(); ++pose) {
-    base.trajectory.q_initial = starts[pose];
-    addCandidates(base, params, model, searchGrid(quick, poses), static_cast<int>(pose), cands);
-  }
-  std::fprintf(stderr, "lwr-scene-search: %zu candidates, 3 runs each\n", cands.size());
-  evaluateAll(base, cands);
-  rank(cands);
-  printResults(cands, starts);
-  return 0;
-}
+int main(int argc, char** argv) { return lwr::app::guarded("lwr-scene-search", run, argc, argv); }
