@@ -110,6 +110,7 @@ int place(const po::variables_map& vm, lwr::Scenario sc) {
 
 void writeTables(const lwr::SceneSet& set, const std::string& dir) {
   std::ofstream scenes(dir + "/scenes.csv");
+  scenes.precision(17);  // the values read back exactly
   scenes << "index,ok,attempts,file,q_initial_1,q_initial_2,q_initial_3,q_initial_4,q_initial_5,q_initial_6,"
             "q_initial_7,center_x,center_y,center_z,link,time_s,distance_m,lift_m,range_ratio\n";
   for (const lwr::GeneratedScene& g : set.scenes) {

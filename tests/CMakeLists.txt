@@ -46,6 +46,8 @@ lwr_gtest(test_plant_events SOURCES experiments/sim/test_impact_closed_form.cpp 
 lwr_gtest(test_runner SOURCES experiments/sim/test_paper_tests.cpp experiments/sim/test_model_error.cpp
           experiments/sim/test_sensors.cpp experiments/sim/test_saturation.cpp experiments/sim/test_start_checks.cpp
           LIBS lwr_runner)
+lwr_gtest(test_scenes SOURCES experiments/sim/test_scene_placement.cpp experiments/sim/test_scene_generator.cpp
+          LIBS lwr_scenes)
 lwr_gtest(test_app_main SOURCES apps/test_app_main.cpp LIBS lwr_options lwr_model)
 lwr_gtest(test_grid SOURCES experiments/batch/test_grid.cpp LIBS lwr_batch)
 target_compile_definitions(test_grid PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -31,6 +31,18 @@ Vec3 linkPoint(const Model& model, const LwrParameters& plant, const Vec7& q, in
   return X.p + X.R * local;
 }
 
+// The unit vector of v across link j's capsule axis (v itself for a sphere);
+// zero when v runs along the axis.
+Vec3 aheadDirection(const Model& model, const LwrParameters& plant, const Vec7& q, int j, const Vec3& v) {
+  const CollisionCapsule& cap = plant.capsules[j];
+  if ((cap.p1_m - cap.p0_m).norm() == 0.0) return v.normalized();
+  Data d;
+  forwardKinematics(model, d, q);
+  const Vec3 a = (linkPose(model, d, j).R * (cap.p1_m - cap.p0_m)).normalized();
+  const Vec3 across = v - v.dot(a) * a;
+  return across.norm() < 1e-6 * v.norm() ? Vec3::Zero() : Vec3(across.normalized());
+}
+
 void checkTarget(const LwrParameters& plant, const SceneTarget& t) {
   if (t.link < 1 || t.link > kNumJoints)
     throw OptionError("--link: " + std::to_string(t.link) + " is out of range; allowed: 1..7");
@@ -96,15 +108,22 @@ Placement placeObstacle(const Scenario& sc, const LwrParameters& plant, const Ru
     throw OptionError(std::string(time_option) + ": link " + std::to_string(t.link) + "'s point at " +
                       num(t.distance_m) + " m moves at " + num(p.velocity.norm()) +
                       " m/s at " + num(p.time_s) + " s; allowed: a time when it moves (>= 1 mm/s)");
-  // Ahead by the two radii: the link's surface touches the sphere at the target time.
+  // Ahead by the two radii, across the link's axis (the velocity without its
+  // component along the axis): the sphere is then the sum of the radii from
+  // the axis, the target point the closest, so the link's surface touches it
+  // at the target time; along the full velocity it would already overlap.
+  const Vec3 ahead_dir = aheadDirection(model, plant, free_run.q[k], j, p.velocity);
+  if (ahead_dir.norm() == 0.0)
+    throw OptionError(std::string(time_option) + ": link " + std::to_string(t.link) + "'s point at " +
+                      num(p.time_s) + " s moves along the link's axis; allowed: a time when it moves across it");
   const double ahead = sc.obstacle.radius + plant.capsules[j].radius_m;
-  p.center = p.point + ahead * p.velocity.normalized() + Vec3(0, 0, t.lift_m);
+  p.center = p.point + ahead * ahead_dir + Vec3(0, 0, t.lift_m);
   const std::vector<StartContact> touching = startContacts(placedScenario(sc, p), plant);
   if (!touching.empty()) {
     std::string links;
     for (const StartContact& c : touching)
       links += (links.empty() ? "" : ", ") + std::to_string(c.link) + " (" + num(1e3 * c.depth_m) + " mm)";
-    throw OptionError("--time, --distance, --lift: the sphere placed at (" + num(p.center.x()) + ", " +
+    throw OptionError(std::string(time_option) + ", --distance, --lift: the sphere placed at (" + num(p.center.x()) + ", " +
                       num(p.center.y()) + ", " + num(p.center.z()) + ") m overlaps the arm at t = 0: link " +
                       links + "; allowed: a placement clear of the arm at the start");
   }

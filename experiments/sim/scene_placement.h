@@ -2,8 +2,8 @@
 // Placing the obstacle of a scenario on a link's path (docs/simulation.md,
 // "Scene"): the sphere's centre where the target link's point passes at the
 // target time in the obstacle-free run, moved ahead along that point's
-// velocity by the sum of the radii (so the link meets the sphere there) and
-// lifted. Used by lwr-scene-search and the random scene generator
+// velocity (its component across the link's axis) by the sum of the radii,
+// so the link meets the sphere there, and lifted. Used by lwr-scene-search and the random scene generator
 // (experiments/sim/scene_generator.h).
 #include <cmath>
 #include <string>

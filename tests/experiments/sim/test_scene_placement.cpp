@@ -1,0 +1,130 @@
+// The obstacle placed on a link's path (experiments/sim/scene_placement.h),
+// checked in real runs: the first contact (from the run's events) is on the
+// target link near the target time; an overlapping start is refused.
+#include <gtest/gtest.h>
+
+#include "experiments/scenario/option_error.h"
+#include "experiments/scenario/options.h"
+#include "experiments/scenario/scenario_ini.h"
+#include "experiments/sim/runner.h"
+#include "experiments/sim/scene_placement.h"
+#include "experiments/sim/simulator.h"
+#include "experiments/sim/start_checks.h"
+
+namespace {
+
+struct Placed {
+  lwr::Placement p;
+  lwr::FirstContact first;
+};
+
+// Places for `t` on the default scene (sphere radius `radius`) and runs test 1 with it.
+Placed placeAndRun(const lwr::SceneTarget& t, double radius) {
+  lwr::Scenario sc;
+  sc.obstacle.radius = radius;
+  const lwr::LwrParameters plant = lwr::loadScenarioModel(sc);
+  const lwr::RunResult free = lwr::simulateRun(lwr::obstacleFreeScenario(sc), plant, plant);
+  Placed out;
+  out.p = lwr::placeObstacle(sc, plant, free, t);
+  lwr::Scenario test1 = lwr::paperTests(lwr::placedScenario(sc, out.p))[0];
+  test1.trajectory.rest_after = 0.0;  // nothing to see after the motion; a faster test
+  out.first = lwr::firstContact(lwr::simulateRun(test1, plant, plant));
+  return out;
+}
+
+TEST(ScenePlacement, FirstContactOnTheTargetLinkNearTheTargetTime) {
+  // The target point runs into the sphere at the target time (the sphere is
+  // the sum of the radii across the link's axis from it); lifted, the sphere
+  // is above the point's path and is met a little later, by the link's side.
+  struct Case {
+    int link;
+    double fraction, distance, lift, radius;
+  };
+  for (const Case& c : {Case{4, 0.3, 0.10, 0.0, 0.1}, Case{4, 0.5, 0.15, 0.01, 0.1}, Case{2, 0.4, 0.15, 0.0, 0.15}}) {
+    lwr::SceneTarget t;
+    t.link = c.link;
+    t.time_fraction = c.fraction;
+    t.distance_m = c.distance;
+    t.lift_m = c.lift;
+    const Placed r = placeAndRun(t, c.radius);
+    const double t_target = 0.1 + c.fraction * 0.9;  // rest_before + f·duration (the defaults)
+    EXPECT_NEAR(r.p.time_s, t_target, 1e-3);
+    EXPECT_EQ(r.first.link, c.link) << "link " << c.link << " at " << c.fraction;
+    EXPECT_GE(r.first.t_s, t_target - 0.002) << "link " << c.link;
+    EXPECT_LE(r.first.t_s, t_target + (c.lift > 0 ? 0.03 : 0.002)) << "link " << c.link;
+    // The centre is the sum of the radii ahead of the point, plus the lift.
+    const double ahead = c.radius + 0.07;  // the capsules of links 2 and 4: 0.07 m
+    EXPECT_NEAR((r.p.center - lwr::Vec3(0, 0, c.lift) - r.p.point).norm(), ahead, 1e-12);
+    // Ahead: at right angles to the link's axis, forward along the velocity.
+    EXPECT_GT((r.p.center - lwr::Vec3(0, 0, c.lift) - r.p.point).dot(r.p.velocity), 0.0);
+    std::printf("link %d f %.2f: target %.4f s, first contact %.4f s on link %d\n", c.link, c.fraction, t_target,
+                r.first.t_s, r.first.link);
+  }
+}
+
+TEST(ScenePlacement, RefusesASphereOverlappingTheArmAtTheStart) {
+  lwr::Scenario sc;
+  sc.obstacle.radius = 0.25;
+  const lwr::LwrParameters plant = lwr::loadScenarioModel(sc);
+  const lwr::RunResult free = lwr::simulateRun(lwr::obstacleFreeScenario(sc), plant, plant);
+  lwr::SceneTarget t;
+  t.time_fraction = 0.02;  // the arm has hardly moved: a 0.25 m sphere ahead of the elbow reaches links 3 and 4
+  try {
+    lwr::placeObstacle(sc, plant, free, t);
+    FAIL() << "an overlapping placement was accepted";
+  } catch (const lwr::OptionError& e) {
+    EXPECT_NE(std::string(e.what()).find("--time-fraction, --distance, --lift"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("overlaps the arm at t = 0"), std::string::npos) << e.what();
+  }
+  // The same sphere, smaller, placed later, is clear of the start (start check 2 agrees).
+  sc.obstacle.radius = 0.1;
+  t.time_fraction = 0.3;
+  const lwr::Placement p = lwr::placeObstacle(sc, plant, free, t);
+  EXPECT_TRUE(lwr::startContacts(lwr::placedScenario(sc, p), plant).empty());
+}
+
+TEST(ScenePlacement, BadTargetsNameTheirOption) {
+  lwr::Scenario sc;
+  const lwr::LwrParameters plant = lwr::loadScenarioModel(sc);
+  const lwr::RunResult free = lwr::simulateRun(lwr::obstacleFreeScenario(sc), plant, plant);
+  auto message = [&](lwr::SceneTarget t) {
+    try {
+      lwr::placeObstacle(sc, plant, free, t);
+    } catch (const lwr::OptionError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  lwr::SceneTarget t;
+  t.time_s = 0.4;
+  lwr::SceneTarget bad = t;
+  bad.link = 8;
+  EXPECT_EQ(message(bad).rfind("--link:", 0), 0u) << message(bad);
+  bad = t;
+  bad.distance_m = 0.3;  // link 4's capsule is 0.2 m long
+  EXPECT_EQ(message(bad).rfind("--distance:", 0), 0u) << message(bad);
+  bad = t;
+  bad.time_s = 0.05;  // at rest before the motion
+  EXPECT_EQ(message(bad).rfind("--time:", 0), 0u) << message(bad);
+  bad.time_fraction = 0.5;  // both given
+  EXPECT_EQ(message(bad).rfind("--time, --time-fraction:", 0), 0u) << message(bad);
+}
+
+TEST(ScenarioIni, ReadsBackToTheSameScenario) {
+  lwr::Scenario sc;
+  sc.name = "written";
+  sc.obstacle.center = lwr::Vec3(0.1 / 3, -0.2, 2.0 / 7);
+  sc.trajectory.q_initial[6] = 1.0 / 3;
+  sc.obstacle.stiffness = 12345.678;
+  const std::string path = ::testing::TempDir() + "scenario_ini_roundtrip.ini";
+  lwr::writeScenarioIni(sc, path, "a comment\nof two lines");
+  const lwr::Scenario back = lwr::loadScenarioFile(path);
+  for (const auto& [name, value] : lwr::scenarioAttributes(sc)) {
+    const auto other = lwr::scenarioAttributes(back);
+    const auto it = std::find_if(other.begin(), other.end(), [&](const auto& kv) { return kv.first == name; });
+    ASSERT_NE(it, other.end()) << name;
+    EXPECT_TRUE(it->second == value) << name;
+  }
+}
+
+}  // namespace
