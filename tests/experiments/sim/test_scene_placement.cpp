@@ -64,11 +64,12 @@ TEST(ScenePlacement, FirstContactOnTheTargetLinkNearTheTargetTime) {
 
 TEST(ScenePlacement, RefusesASphereOverlappingTheArmAtTheStart) {
   lwr::Scenario sc;
-  sc.obstacle.radius = 0.25;
+  sc.obstacle.radius = 0.1;
   const lwr::LwrParameters plant = lwr::loadScenarioModel(sc);
   const lwr::RunResult free = lwr::simulateRun(lwr::obstacleFreeScenario(sc), plant, plant);
   lwr::SceneTarget t;
-  t.time_fraction = 0.02;  // the arm has hardly moved: a 0.25 m sphere ahead of the elbow reaches links 3 and 4
+  t.time_fraction = 0.05;  // the arm has hardly moved, and 10 cm down the sphere sits in links 3-5
+  t.lift_m = -0.1;
   try {
     lwr::placeObstacle(sc, plant, free, t);
     FAIL() << "an overlapping placement was accepted";
@@ -76,9 +77,8 @@ TEST(ScenePlacement, RefusesASphereOverlappingTheArmAtTheStart) {
     EXPECT_NE(std::string(e.what()).find("--time-fraction, --distance, --lift"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("overlaps the arm at t = 0"), std::string::npos) << e.what();
   }
-  // The same sphere, smaller, placed later, is clear of the start (start check 2 agrees).
-  sc.obstacle.radius = 0.1;
-  t.time_fraction = 0.3;
+  // Not lowered, the sphere just touches the forearm's path: clear of the start (start check 2 agrees).
+  t.lift_m = 0.0;
   const lwr::Placement p = lwr::placeObstacle(sc, plant, free, t);
   EXPECT_TRUE(lwr::startContacts(lwr::placedScenario(sc, p), plant).empty());
 }
