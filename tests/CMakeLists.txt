@@ -69,6 +69,7 @@ lwr_pytest(scripts.checks scripts/test_checks.py ${CMAKE_CURRENT_SOURCE_DIR})
 # The programs end to end: exit codes, no half-written file, what they write.
 lwr_pytest(apps.lwr_dynamics apps/test_lwr_dynamics.py $<TARGET_FILE:lwr-dynamics>)
 lwr_pytest(apps.lwr_sim apps/test_lwr_sim.py $<TARGET_FILE:lwr-sim>)
+lwr_pytest(apps.lwr_scene_search apps/test_lwr_scene_search.py $<TARGET_FILE:lwr-scene-search> $<TARGET_FILE:lwr-sim>)
 lwr_pytest(apps.lwr_sim_from apps/test_lwr_sim_from.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>)
 lwr_pytest(apps.lwr_report apps/test_lwr_report.py $<TARGET_FILE:lwr-sim> ${CMAKE_BINARY_DIR}/bin/lwr-report)
 lwr_pytest(apps.lwr_report_batch apps/test_lwr_report_batch.py $<TARGET_FILE:lwr-batch> ${CMAKE_BINARY_DIR}/bin/lwr-report)
