@@ -110,6 +110,7 @@ void addCandidates(const lwr::Scenario& base, const lwr::LwrParameters& params, 
         target.time_s = t;
         target.distance_m = s;
         target.lift_m = lift;
+        target.across_axis = false;  // the placement the default scene was chosen with
         Candidate c;
         try {
           c.center = lwr::placeObstacle(base, params, nominal, target).center;

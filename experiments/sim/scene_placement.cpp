@@ -112,7 +112,8 @@ Placement placeObstacle(const Scenario& sc, const LwrParameters& plant, const Ru
   // component along the axis): the sphere is then the sum of the radii from
   // the axis, the target point the closest, so the link's surface touches it
   // at the target time; along the full velocity it would already overlap.
-  const Vec3 ahead_dir = aheadDirection(model, plant, free_run.q[k], j, p.velocity);
+  const Vec3 ahead_dir =
+      t.across_axis ? aheadDirection(model, plant, free_run.q[k], j, p.velocity) : Vec3(p.velocity.normalized());
   if (ahead_dir.norm() == 0.0)
     throw OptionError(std::string(time_option) + ": link " + std::to_string(t.link) + "'s point at " +
                       num(p.time_s) + " s moves along the link's axis; allowed: a time when it moves across it");

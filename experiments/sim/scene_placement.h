@@ -20,6 +20,10 @@ struct SceneTarget {
   double time_fraction = NAN;   // fraction of the motion, 0..1: t = rest_before + f·duration
   double distance_m = 0.1;      // along the link's capsule axis from its proximal joint
   double lift_m = 0.0;          // added to the centre's height (world z)
+  // Ahead across the link's axis (the link meets the sphere at the target
+  // time); false: along the full velocity, as lwr-scene-search --search has
+  // always placed (the default scene was chosen so; docs/simulation.md, "Scene").
+  bool across_axis = true;
 };
 
 struct Placement {
