@@ -101,8 +101,8 @@ int place(const po::variables_map& vm, lwr::Scenario sc) {
   std::printf("--obstacle.center %s\n", vecText(p.center).c_str());
   if (vm.count("out")) {
     const std::string path = vm["out"].as<std::string>();
-    lwr::writeScenarioIni(placed, path, "written by " + std::string("lwr-scene-search") + ": link " +
-                                            std::to_string(t.link) + " at " + std::to_string(p.time_s) + " s");
+    lwr::writeScenarioIni(placed, path, "lwr-scene-search: the sphere on link " + std::to_string(t.link) + " at " +
+                                            std::to_string(p.time_s) + " s");
     std::printf("wrote %s\n", path.c_str());
   }
   return lwr::app::kOk;
@@ -145,6 +145,7 @@ int randomScenes(const po::variables_map& vm, const lwr::Scenario& sc) {
   }
   const int threads = vm.count("threads") ? vm["threads"].as<int>()
                                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (threads < 1) throw lwr::OptionError("--threads: " + std::to_string(threads) + " is out of range; allowed: >= 1");
   const std::string dir = vm["out-dir"].as<std::string>();
   std::filesystem::create_directories(dir);
   const lwr::SceneSet set = lwr::generateScenes(sc, cfg, 0, static_cast<std::size_t>(n), threads);

@@ -29,6 +29,7 @@ with temp_dir() as tmp:
                          (["--random", "0", "--out-dir", "d"], "--random"),
                          (["--random", "2"], "--out-dir"),
                          (["--random", "2", "--out-dir", "d", "--seed", "-1"], "--seed"),
+                         (["--random", "2", "--out-dir", "d", "--threads", "0"], "--threads"),
                          (["--quick"], "--quick"),
                          (["--search", "--time", "0.4"], "--time"),
                          (["--bogus"], "--bogus")):
