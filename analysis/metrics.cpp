@@ -110,16 +110,32 @@ ContactMetrics contactMetrics(const RunResult& run, const MetricsContext& ctx,
   return m;
 }
 
-// Some |r_j| > r_low,j: the collision monitor's detection test, eq. (23)
-// (and, with the torque limits, a saturated command).
+// Some |r_j| > r_low,j: the collision monitor's test, eq. (23).
 bool detects(const Vec7& r, const Vec7& r_low) { return (r.cwiseAbs().array() > r_low.array()).any(); }
 
+// Per tick, whether the monitor's detection test holds: some |r_j| above the
+// tick's threshold (the recorded r_low when the run has it, else the
+// context's constant one) at this tick and the spike_ticks − 1 before it
+// (strategies/collision_monitor.h). Empty when it cannot be judged.
+std::vector<bool> detectionSeries(const RunResult& run, const MetricsContext& ctx) {
+  const std::size_t n = run.numTicks();
+  const bool per_tick = hasRows(run.r_low, n);
+  if (!hasRows(run.r, n) || (!per_tick && !allFinite(ctx.r_low_Nm)) || ctx.spike_ticks < 1) return {};
+  std::vector<bool> out(n, false);
+  int above = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    above = detects(run.r[k], per_tick ? run.r_low[k] : ctx.r_low_Nm) ? above + 1 : 0;
+    out[k] = above >= ctx.spike_ticks;
+  }
+  return out;
+}
+
 // t of the first tick at or after t_from that detects; NaN if none (or t_from is NaN).
-double detectionTime(const RunResult& run, const MetricsContext& ctx,
+double detectionTime(const RunResult& run, const std::vector<bool>& detect,
                      double t_from = -std::numeric_limits<double>::infinity()) {
   const std::size_t n = run.numTicks();
-  if (!hasRows(run.r, n) || !allFinite(ctx.r_low_Nm) || std::isnan(t_from)) return kNaN;
-  return firstTime(run, n, [&](std::size_t k) { return run.t[k] >= t_from && detects(run.r[k], ctx.r_low_Nm); });
+  if (!hasRows(detect, n) || std::isnan(t_from)) return kNaN;
+  return firstTime(run, n, [&](std::size_t k) { return run.t[k] >= t_from && detect[k]; });
 }
 
 double firstModeTime(const RunResult& run, int mode) {
@@ -257,13 +273,13 @@ std::vector<bool> contactInWindow(const RunResult& run, const std::vector<Contac
 struct FalseAlarms {
   double count = kNaN, tick_fraction = kNaN;
 };
-FalseAlarms falseAlarms(const RunResult& run, const MetricsContext& ctx, const std::vector<bool>& contact) {
+FalseAlarms falseAlarms(const RunResult& run, const std::vector<bool>& detect, const std::vector<bool>& contact) {
   const std::size_t n = run.numTicks();
-  if (!hasRows(run.r, n) || !hasRows(contact, n) || !allFinite(ctx.r_low_Nm)) return {};
+  if (!hasRows(detect, n) || !hasRows(contact, n)) return {};
   std::size_t edges = 0, free = 0, above_free = 0;
   bool above_prev = false;
   for (std::size_t k = 0; k < n; ++k) {
-    const bool above = detects(run.r[k], ctx.r_low_Nm);
+    const bool above = detect[k];
     if (!contact[k]) {
       edges += above && !above_prev;
       ++free;
@@ -291,11 +307,12 @@ Vec7 freeMotionResidualRms(const RunResult& run, const std::vector<bool>& contac
 MetricList computeMetrics(const RunResult& run, const MetricsContext& ctx) {
   const std::vector<ContactEpisode> episodes = contactEpisodes(run, ctx.episode_merge_gap_s);
   const ContactMetrics c = contactMetrics(run, ctx, episodes);
-  const double detection = detectionTime(run, ctx);
+  const std::vector<bool> detect = detectionSeries(run, ctx);
+  const double detection = detectionTime(run, detect);
   // Empty (hence NaN false alarms and RMS) when contact cannot be judged.
   const std::vector<bool> contact_window =
       c.known ? contactInWindow(run, episodes, ctx.false_alarm_window_s) : std::vector<bool>();
-  const FalseAlarms false_alarms = falseAlarms(run, ctx, contact_window);
+  const FalseAlarms false_alarms = falseAlarms(run, detect, contact_window);
   const std::vector<double> pos_err = positionErrors(run);
   const std::vector<double> ori_err = orientationErrors(run);
 
@@ -326,7 +343,7 @@ MetricList computeMetrics(const RunResult& run, const MetricsContext& ctx) {
       {"peak_contact_time_s", c.peak_time_s},
       {"false_alarm_count", false_alarms.count},
       {"false_alarm_tick_fraction", false_alarms.tick_fraction},
-      {"contact_detection_delay_s", detectionTime(run, ctx, c.first_contact_s) - c.first_contact_s},
+      {"contact_detection_delay_s", detectionTime(run, detect, c.first_contact_s) - c.first_contact_s},
       {"contact_impulse_Ns", c.impulse_Ns},
       {"total_contact_impulse_Ns", c.total_impulse_Ns},
   };

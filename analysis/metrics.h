@@ -49,7 +49,10 @@
 //                            run. Both 0 without contact, NaN when the events
 //                            carry no values.
 //  detection_time_s          (extra) t of the first tick with some
-//                            |r_j| > r_low_j, before contact or not.
+//                            |r_j| > r_low_j, before contact or not. Here
+//                            and below r_low_j is the tick's recorded r_low
+//                            (else ctx.r_low_Nm), and the test holds once it
+//                            is met for ctx.spike_ticks consecutive ticks.
 //  detection_delay_s         detection_time_s - first_contact_s; negative for
 //                            a false alarm before the first contact.
 //  false_alarm_tick_fraction (extra) fraction of the free-motion ticks (no
@@ -113,7 +116,12 @@ struct MetricsContext {
   Vec7 q_min_rad = Vec7::Constant(std::numeric_limits<double>::quiet_NaN());
   Vec7 q_max_rad = Vec7::Constant(std::numeric_limits<double>::quiet_NaN());
   Vec7 tau_max_Nm = Vec7::Constant(std::numeric_limits<double>::quiet_NaN());
-  Vec7 r_low_Nm = Vec7::Constant(std::numeric_limits<double>::quiet_NaN());  // detection thresholds
+  // The detection thresholds for a run without the per-tick series r_low (a
+  // run that has it is judged on it: dynamic thresholds, docs/schema.md).
+  Vec7 r_low_Nm = Vec7::Constant(std::numeric_limits<double>::quiet_NaN());
+  // The monitor's spike rejection: detection once the thresholds have been
+  // exceeded for this many consecutive ticks (monitor.spike_ticks).
+  int spike_ticks = 1;
   double episode_merge_gap_s = 0.005;   // contact episodes closer than this are one impact
   double rest_speed_rad_per_s = 0.01;   // ‖q̇‖∞ below this counts as rest
   // A detection (some |r_j| rising above r_low,j) with no contact in the

@@ -53,6 +53,7 @@ inline constexpr std::array<const char*, 0> kNoValueNames{};
   X(r, Vec7, "N*m", "momentum residual (observer output)", Always, kNoValueNames) \
   X(CD, double, "1", "collision detection index, eq. (23)", Always, kNoValueNames) \
   X(r_CD, double, "N*m", "residual of the detection index, eq. (25)", Always, kNoValueNames) \
+  X(r_low, Vec7, "N*m", "detection thresholds r_low,j(t) the monitor used at t_k, eq. (23)", Always, kNoValueNames) \
   X(x, Vec6, "m,m,m,rad,rad,rad", "end-effector position and ZYX angles of R R0^T", Always, kNoValueNames) \
   X(x_d, Vec6, "m,m,m,rad,rad,rad", "desired end-effector position and ZYX angles", Always, kNoValueNames) \
   X(e_pos, Vec3, "m", "position error x_d - x", Always, kNoValueNames) \

@@ -5,8 +5,27 @@
 #include <string>
 
 namespace lwr {
+namespace {
 
-CollisionMonitor::CollisionMonitor(const MonitorConfig& c) : config_(c), r_low_(detectionThresholds(c)) {
+bool anyPositive(const Vec7& v) { return (v.array() > 0.0).any(); }
+
+void requireNonNegative(const Vec7& v, const char* option, const char* unit) {
+  if (!(v.minCoeff() >= 0.0))
+    throw std::invalid_argument(std::string(option) + ": every joint's must be >= 0 " + unit);
+}
+
+}  // namespace
+
+Vec7 dynamicThresholds(const MonitorConfig& m, const ThresholdInputs& in) {
+  return detectionThresholds(m) + m.r_low_qd.cwiseProduct(in.qd.cwiseAbs()) +
+         m.r_low_qdd.cwiseProduct(in.qdd_ref.cwiseAbs()) + m.r_low_tau.cwiseProduct(in.tau_model.cwiseAbs());
+}
+
+CollisionMonitor::CollisionMonitor(const MonitorConfig& c)
+    : config_(c),
+      r_low_(detectionThresholds(c)),
+      r_low_t_(r_low_),
+      dynamic_(anyPositive(c.r_low_qd) || anyPositive(c.r_low_qdd) || anyPositive(c.r_low_tau)) {
   if (!(r_low_.minCoeff() > 0.0)) throw std::invalid_argument("monitor.r_low: every joint's must be > 0 N*m");
   const double low = r_low_.maxCoeff();
   if (c.r_relax < 0.0 || (c.r_relax > 0.0 && !(c.r_relax > low)))
@@ -18,12 +37,21 @@ CollisionMonitor::CollisionMonitor(const MonitorConfig& c) : config_(c), r_low_(
                                 " N*m; allowed: 0 (none) or > monitor.r_relax (or max monitor.r_low) = " +
                                 std::to_string(floor) + " N*m");
   if (!(c.relax_hysteresis >= 0.0)) throw std::invalid_argument("monitor.relax_hysteresis: must be >= 0 N*m");
+  requireNonNegative(c.r_low_qd, "monitor.r_low_qd", "N*m*s/rad");
+  requireNonNegative(c.r_low_qdd, "monitor.r_low_qdd", "N*m*s^2/rad");
+  requireNonNegative(c.r_low_tau, "monitor.r_low_tau", "");
+  if (c.spike_ticks < 1)
+    throw std::invalid_argument("monitor.spike_ticks: " + std::to_string(c.spike_ticks) + "; allowed: >= 1");
 }
 
-Mode CollisionMonitor::update(double t_s, const Vec7& r) {
+Mode CollisionMonitor::update(double t_s, const Vec7& r, const ThresholdInputs& in) {
+  // Static thresholds stay r0 itself, not r0 + 0·|x|: bit-identical to the
+  // constant monitor, and immune to a non-finite input.
+  if (dynamic_) r_low_t_ = dynamicThresholds(config_, in);
   int j_cd = 0, j_rcd = 0;
-  CD_ = (r.cwiseAbs().cwiseQuotient(r_low_)).maxCoeff(&j_cd);  // eq. (23)
-  r_CD_ = r.cwiseAbs().maxCoeff(&j_rcd);                       // eq. (25)
+  CD_ = (r.cwiseAbs().cwiseQuotient(r_low_t_)).maxCoeff(&j_cd);  // eq. (23)
+  r_CD_ = r.cwiseAbs().maxCoeff(&j_rcd);                         // eq. (25)
+  above_ticks_ = CD_ > 1.0 ? (above_ticks_ < config_.spike_ticks ? above_ticks_ + 1 : above_ticks_) : 0;
   if (detecting()) detected_ = true;
   Mode next;
   int joint = j_cd;

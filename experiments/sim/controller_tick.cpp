@@ -13,6 +13,17 @@ namespace {
 
 constexpr double kRunawaySpeed_rad_per_s = 100.0;  // far above any LWR joint (max 3.6 rad/s)
 
+// What the dynamic thresholds follow (strategies/collision_monitor.h): the
+// measured q̇, the torque commanded over the previous tick, and the joint
+// acceleration the controller's model predicts for it at this tick's state.
+ThresholdInputs thresholdInputs(const Data& terms, const Vec7& qd, const Vec7& tau_prev) {
+  ThresholdInputs in;
+  in.qd = qd;
+  in.tau_model = tau_prev;
+  in.qdd_ref = terms.M.ldlt().solve(tau_prev - terms.Cqd - terms.g);
+  return in;
+}
+
 }  // namespace
 
 SimTK::State initialState(RunContext& c) {
@@ -50,7 +61,10 @@ void controllerTick(RunContext& c, SimTK::State& s) {
   const Vec7 f = isZeroFriction(ctl.friction_model) ? Vec7::Zero() : frictionTorque(ctl.friction_model, qd);
   const Vec7 tau_seen = ctl.ideal_sensors ? ctl.tau_applied_prev : ctl.sensors.measuredTorque(ctl.tau_applied_prev);
   const Vec7 r = ctl.observer.update(ctl.terms.M, ctl.terms.CTqd, ctl.terms.g, qd, tau_seen, f);
-  ctl.monitor.update(t, r);
+  if (ctl.monitor.dynamic())
+    ctl.monitor.update(t, r, thresholdInputs(ctl.terms, qd, ctl.tau_applied_prev));
+  else
+    ctl.monitor.update(t, r);
   const ControlInput in{t, q, qd, r, ctl.monitor, ctl.terms};
   const Vec7 tau_cmd = ctl.strategy->torque(in);
   const Vec7 tau = c.sc.control.saturation ? Vec7(tau_cmd.cwiseMax(-c.tau_max).cwiseMin(c.tau_max)) : tau_cmd;

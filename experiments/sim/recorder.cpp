@@ -25,6 +25,7 @@ RecordRow makeRow(const TickSample& s) {
   row.r = s.r;
   row.CD = s.monitor.CD();
   row.r_CD = s.monitor.rCD();
+  row.r_low = s.monitor.thresholds();
   row.x = s.task.x();
   row.x_d = s.task.xDesired();
   row.e_pos = s.task.error().head<3>();

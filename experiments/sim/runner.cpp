@@ -75,7 +75,8 @@ RunResult runScenario(const Scenario& scenario) {
   MetricsContext ctx = makeMetricsContext(params.qd_max_rad_per_s, params.q_min_rad, params.q_max_rad,
                                           params.tau_max_Nm);
   ctx.contact_point_speed_m_per_s = &run.contact_point_speed;
-  ctx.r_low_Nm = detectionThresholds(scenario.monitor);  // the run's own thresholds
+  ctx.r_low_Nm = detectionThresholds(scenario.monitor);  // the run's own thresholds (run.r_low has them per tick)
+  ctx.spike_ticks = scenario.monitor.spike_ticks;
   run.metrics = computeMetrics(run, ctx);
   run.metrics.emplace_back("integrator_steps", static_cast<double>(stats.steps));
   run.metrics.emplace_back("integrator_realizations", static_cast<double>(stats.realizations));

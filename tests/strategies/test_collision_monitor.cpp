@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -170,6 +173,133 @@ TEST(CollisionMonitor, DefaultsAreThePapersAndTheScaleApplies) {
   CollisionMonitor m(scaled);
   EXPECT_EQ(m.update(0, on(3, 1.5)), Mode::Tracking);  // below 2 x r_low,4 = 2
   EXPECT_DOUBLE_EQ(m.CD(), 0.75);
+}
+
+}  // namespace
+}  // namespace lwr
+
+namespace lwr {
+namespace {
+
+// The dynamic thresholds against a hand computation, joint by joint:
+// r_low,j = s r_low,j + a_j |q̇_j| + b_j |q̈_ref,j| + c_j |τ_j| with every
+// input of mixed sign.
+TEST(CollisionMonitorThresholds, DynamicFormulaPerJoint) {
+  MonitorConfig c = paperThresholds(0, 0);
+  c.r_low_scale = 0.5;
+  c.r_low_qd << 1, 0, 2, 0, 0.5, 0, 0.25;
+  c.r_low_qdd << 0, 0.1, 0, 0.2, 0, 0, 0.05;
+  c.r_low_tau << 0.1, 0.1, 0, 0, 0.2, 0.3, 0;
+  ThresholdInputs in;
+  in.qd << -1, 2, 0.5, -3, 4, 1, -2;
+  in.qdd_ref << 5, -10, 3, 2, -1, 7, 20;
+  in.tau_model << -20, 30, 5, 1, -2.5, 10, 3;
+  // s r_low = (1, 1, 0.5, 0.5, 0.5, 0.2, 0.2).
+  const double expected[7] = {1 + 1 * 1 + 0.1 * 20,  1 + 0.1 * 10 + 0.1 * 30,  0.5 + 2 * 0.5,  0.5 + 0.2 * 2,
+                              0.5 + 0.5 * 4 + 0.2 * 2.5, 0.2 + 0.3 * 10, 0.2 + 0.25 * 2 + 0.05 * 20};
+  const Vec7 r_low = dynamicThresholds(c, in);
+  for (int j = 0; j < kNumJoints; ++j) EXPECT_NEAR(r_low[j], expected[j], 1e-14) << "joint " << j + 1;
+  CollisionMonitor m(c);
+  ASSERT_TRUE(m.dynamic());
+  // Joint 3: 1.4 N*m is above the static 0.5 and below the dynamic 1.5.
+  EXPECT_EQ(m.update(0, on(2, 1.4), in), Mode::Tracking);
+  EXPECT_EQ(m.thresholds(), r_low);
+  EXPECT_DOUBLE_EQ(m.CD(), 1.4 / 1.5);
+  EXPECT_EQ(m.update(1e-3, on(2, 1.6), in), Mode::Reacting);
+  // The thresholds follow the inputs tick by tick: at rest they fall back to s r_low.
+  EXPECT_EQ(m.update(2e-3, on(2, 0.6), ThresholdInputs{}), Mode::Reacting);
+  EXPECT_EQ(m.thresholds(), detectionThresholds(c));
+}
+
+// Coefficients 0 (the defaults): the thresholds are r_low_scale r_low itself
+// whatever the inputs, even non-finite ones.
+TEST(CollisionMonitorThresholds, DefaultsAreStatic) {
+  const MonitorConfig defaults;
+  EXPECT_EQ(defaults.r_low_qd, Vec7::Zero());
+  EXPECT_EQ(defaults.r_low_qdd, Vec7::Zero());
+  EXPECT_EQ(defaults.r_low_tau, Vec7::Zero());
+  EXPECT_EQ(defaults.spike_ticks, 1);
+  CollisionMonitor m(paperThresholds(0, 0));
+  EXPECT_FALSE(m.dynamic());
+  ThresholdInputs in;
+  in.qd.setConstant(std::numeric_limits<double>::infinity());
+  in.tau_model.setConstant(100.0);
+  m.update(0, on(3, 0.5), in);
+  EXPECT_EQ(m.thresholds(), paperThresholds(0, 0).r_low);
+  EXPECT_DOUBLE_EQ(m.CD(), 0.5);
+}
+
+// Spike rejection, m = 3: a spike of one tick (or of m − 1) is no detection;
+// a step is detected at its m-th tick, m − 1 ticks after it began.
+TEST(CollisionMonitorThresholds, SpikeTicksRejectSpikesAndDelayAStepByMMinusOneTicks) {
+  for (int m_ticks : {1, 2, 3, 5}) {
+    MonitorConfig c = paperThresholds(0, 0);
+    c.spike_ticks = m_ticks;
+    CollisionMonitor spike(c);
+    // Spikes of m − 1 ticks, separated by one quiet tick.
+    for (int rep = 0; rep < 3 && m_ticks > 1; ++rep) {
+      for (int k = 0; k < m_ticks - 1; ++k) {
+        spike.update(0, on(3, 5.0));
+        EXPECT_GT(spike.CD(), 1.0);  // CD itself is not filtered
+        EXPECT_FALSE(spike.detecting()) << "m = " << m_ticks;
+      }
+      EXPECT_EQ(spike.update(0, on(3, 0.2)), Mode::Tracking);
+    }
+    EXPECT_FALSE(spike.detected()) << "m = " << m_ticks;
+    CollisionMonitor step(c);
+    step.update(0, Vec7::Zero());
+    int first = -1;
+    std::vector<ModeChange> ev;
+    for (int k = 0; k < 10; ++k) {
+      step.update(1e-3 * k, on(5, 1.0));  // above r_low,6 = 0.4 from k = 0 on
+      if (step.lastChange()) ev.push_back(*step.lastChange());
+      if (first < 0 && step.detecting()) first = k;
+    }
+    EXPECT_EQ(first, m_ticks - 1) << "m = " << m_ticks;
+    ASSERT_EQ(ev.size(), 1u);
+    EXPECT_EQ(ev[0].mode, Mode::Reacting);
+    EXPECT_EQ(ev[0].joint, 6);
+    EXPECT_DOUBLE_EQ(ev[0].t_s, 1e-3 * (m_ticks - 1));
+    // Falling below the threshold ends the detection at once.
+    EXPECT_EQ(step.update(0.02, on(5, 0.3)), Mode::Tracking);
+  }
+}
+
+// Spike rejection applies to the detection CD > 1 only: r_relax and r_abort
+// act on the tick r_CD crosses them (docs/design.md sec. 5).
+TEST(CollisionMonitorThresholds, RelaxAndAbortAreNotDelayed) {
+  MonitorConfig c = paperThresholds(3, 4);
+  c.spike_ticks = 4;
+  CollisionMonitor m(c);
+  EXPECT_EQ(m.update(0, on(1, 3.5)), Mode::Relaxed);  // first tick above r_relax
+  EXPECT_FALSE(m.detecting());
+  EXPECT_EQ(m.update(1e-3, on(1, 2.5)), Mode::Tracking);  // CD > 1 for 2 ticks < 4
+  EXPECT_EQ(m.update(2e-3, on(1, 2.5)), Mode::Tracking);
+  EXPECT_EQ(m.update(3e-3, on(1, 2.5)), Mode::Reacting);  // the 4th tick in a row
+  EXPECT_EQ(m.update(4e-3, on(1, 4.5)), Mode::Aborted);
+}
+
+TEST(CollisionMonitorThresholds, BadCoefficientsNameTheOption) {
+  const auto message = [](MonitorConfig c) {
+    try {
+      CollisionMonitor m(c);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  MonitorConfig c = paperThresholds(0, 0);
+  c.r_low_qd[2] = -1;
+  EXPECT_NE(message(c).find("monitor.r_low_qd"), std::string::npos);
+  c = paperThresholds(0, 0);
+  c.r_low_qdd[0] = -1;
+  EXPECT_NE(message(c).find("monitor.r_low_qdd"), std::string::npos);
+  c = paperThresholds(0, 0);
+  c.r_low_tau[6] = -0.1;
+  EXPECT_NE(message(c).find("monitor.r_low_tau"), std::string::npos);
+  c = paperThresholds(0, 0);
+  c.spike_ticks = 0;
+  EXPECT_NE(message(c).find("monitor.spike_ticks"), std::string::npos);
 }
 
 }  // namespace
