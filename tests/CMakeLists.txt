@@ -44,6 +44,7 @@ lwr_gtest(test_plant_events SOURCES experiments/sim/test_impact_closed_form.cpp 
           contact/test_contact_rates.cpp
           LIBS lwr_simulator)
 lwr_gtest(test_runner SOURCES experiments/sim/test_paper_tests.cpp experiments/sim/test_model_error.cpp
+          experiments/sim/test_dynamic_thresholds.cpp
           experiments/sim/test_sensors.cpp experiments/sim/test_saturation.cpp experiments/sim/test_start_checks.cpp
           LIBS lwr_runner)
 lwr_gtest(test_app_main SOURCES apps/test_app_main.cpp LIBS lwr_options lwr_model)
