@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -328,6 +329,34 @@ TEST(Metrics, FalseAlarmsAndFreeMotionResidual) {
   EXPECT_NEAR(metric(m, "free_motion_residual_rms_Nm_3"), 0.2, 1e-15);
   EXPECT_NEAR(metric(m, "free_motion_residual_rms_Nm_1"), std::sqrt(5 * 9.0 / 228), 1e-12);
   EXPECT_EQ(metric(m, "free_motion_residual_rms_Nm_2"), 0.0);
+}
+
+// The detection metrics judge on the run's per-tick thresholds r_low when it
+// has them (dynamic thresholds), and apply the monitor's spike rejection.
+// r_low,1 = 2 N·m; contact on ticks 100..120.
+TEST(Metrics, DetectionUsesPerTickThresholdsAndSpikeTicks) {
+  RunResult run = quietRun(300);
+  for (std::size_t k = 20; k <= 22; ++k) run.r[k][0] = 3.0;  // a pulse of 3 ticks
+  run.r[50][0] = 3.0;                                        // a spike of 1 tick
+  for (std::size_t k = 100; k <= 120; ++k) touch(run, k, 4, 10.0);
+  for (std::size_t k = 104; k <= 110; ++k) run.r[k][0] = 3.0;  // the collision
+  MetricsContext ctx = testContext();
+  ctx.spike_ticks = 2;  // the spike goes, the pulse and the collision count from their 2nd tick
+  MetricList m = computeMetrics(run, ctx);
+  EXPECT_EQ(metric(m, "detection_time_s"), run.t[21]);
+  EXPECT_EQ(metric(m, "false_alarm_count"), 1.0);
+  EXPECT_DOUBLE_EQ(metric(m, "false_alarm_tick_fraction"), 2.0 / 228.0);  // ticks 21, 22
+  EXPECT_DOUBLE_EQ(metric(m, "contact_detection_delay_s"), run.t[105] - run.t[100]);
+  // Per-tick thresholds: 4 N·m on joint 1 over ticks 0..60 hide the pulse and
+  // the spike; the constant ones of the context are then not used.
+  ctx = testContext();
+  run.r_low.assign(300, ctx.r_low_Nm);
+  for (std::size_t k = 0; k <= 60; ++k) run.r_low[k][0] = 4.0;
+  ctx.r_low_Nm.setConstant(std::numeric_limits<double>::quiet_NaN());
+  m = computeMetrics(run, ctx);
+  EXPECT_EQ(metric(m, "detection_time_s"), run.t[104]);
+  EXPECT_EQ(metric(m, "false_alarm_count"), 0.0);
+  EXPECT_DOUBLE_EQ(metric(m, "contact_detection_delay_s"), run.t[104] - run.t[100]);
 }
 
 TEST(Metrics, EmptyRunIsNaNExceptCounts) {
