@@ -64,10 +64,16 @@ def residuals_figure(s, out, formats):
     a = s.g.attrs
     for j in range(7):
         ax.plot(s.t, r[:, j], color=JOINT_COLORS[j], label=f"r_{j + 1}")
-    rlow = np.atleast_1d(a.get("monitor.r_low", np.zeros(7)))
-    for j in range(7):
-        ax.axhline(rlow[j], color=JOINT_COLORS[j], ls=":", lw=0.8)
-        ax.axhline(-rlow[j], color=JOINT_COLORS[j], ls=":", lw=0.8)
+    if "r_low" in s.g:  # the thresholds the monitor used, per tick (dynamic thresholds)
+        rlow_t = s.g["r_low"][:]
+        for j in range(7):
+            ax.plot(s.t, rlow_t[:, j], color=JOINT_COLORS[j], ls=":", lw=0.8)
+            ax.plot(s.t, -rlow_t[:, j], color=JOINT_COLORS[j], ls=":", lw=0.8)
+    else:
+        rlow = np.atleast_1d(a.get("monitor.r_low", np.zeros(7)))
+        for j in range(7):
+            ax.axhline(rlow[j], color=JOINT_COLORS[j], ls=":", lw=0.8)
+            ax.axhline(-rlow[j], color=JOINT_COLORS[j], ls=":", lw=0.8)
     for key, style in (("monitor.r_relax", "--"), ("monitor.r_abort", "-.")):
         v = float(a.get(key, 0.0))
         if v > 0:
