@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -168,6 +169,18 @@ void printReport(const lwr::BatchReport& r, const lwr::BatchOptions& options) {
     std::printf("parts kept in %s%s\n", r.parts_dir.c_str(), r.failed ? " (--resume reruns the failed cases)" : "");
 }
 
+// The files the batch reads, each with the option that names it (checkOutputFile), once each.
+std::vector<std::pair<std::string, std::string>> inputFiles(const po::variables_map& vm, const lwr::Grid& grid) {
+  std::set<std::pair<std::string, std::string>> files;
+  if (vm.count("grid")) files.emplace("--grid", vm["grid"].as<std::string>());
+  for (const lwr::GridCase& c : grid.cases) {
+    const lwr::ModelConfig& m = c.scenario.model;
+    files.emplace("model.file", m.file.empty() ? lwr::defaultModelFile() : m.file);
+    files.emplace("model.controller_file", m.controller_file);
+  }
+  return {files.begin(), files.end()};
+}
+
 int batchMain(int argc, char** argv) {
   const po::options_description desc = batchOptions();
   const po::variables_map vm = lwr::parseCommandLine(argc, argv, desc);
@@ -194,6 +207,7 @@ int batchMain(int argc, char** argv) {
     printDryRun(grid, options.save, options.shard);
     return kOk;
   }
+  lwr::app::checkOutputFile(options.output, inputFiles(vm, grid));
   const lwr::BatchReport r = lwr::runBatch(grid, options);
   printReport(r, options);
   return r.failed ? kRunFailed : kOk;

@@ -163,8 +163,8 @@ struct Plan {
 Plan readPlan(const po::variables_map& merged) {
   Plan p;
   if (merged.count("output")) p.output = merged["output"].as<std::string>();
-  if (merged.count("scenario")) p.scenario_file = merged["scenario"].as<std::string>();
-  if (merged.count("from")) p.from_file = merged["from"].as<std::string>();
+  if (merged.count("scenario")) lwr::requireRegularFile("--scenario", p.scenario_file = merged["scenario"].as<std::string>());
+  if (merged.count("from")) lwr::requireRegularFile("--from", p.from_file = merged["from"].as<std::string>());
   if (merged.count("run")) p.from_run = merged["run"].as<std::string>();
   if (p.from_file.empty() != p.from_run.empty())
     throw lwr::OptionError("--from FILE.h5 and --run NAME go together: give both or neither");
@@ -218,6 +218,18 @@ std::vector<lwr::Scenario> scenariosOf(const Plan& p, const po::variables_map& m
   return scenarios;
 }
 
+// The files a run reads, each with the option that names it (checkOutputFile).
+std::vector<std::pair<std::string, std::string>> inputFiles(const Plan& p, const po::variables_map& merged,
+                                                            const std::vector<lwr::Scenario>& scenarios) {
+  std::vector<std::pair<std::string, std::string>> files = {{"--scenario", p.scenario_file}, {"--from", p.from_file}};
+  if (merged.count("config")) files.emplace_back("--config", merged["config"].as<std::string>());
+  for (const lwr::Scenario& s : scenarios) {
+    files.emplace_back("--model.file", s.model.file.empty() ? lwr::defaultModelFile() : s.model.file);
+    files.emplace_back("--model.controller_file", s.model.controller_file);
+  }
+  return files;
+}
+
 int simMain(int argc, char** argv) {
   const po::options_description all = programOptions();
   const po::variables_map vm = lwr::parseCommandLine(argc, argv, all);
@@ -239,16 +251,17 @@ int simMain(int argc, char** argv) {
     return kOk;
   }
   po::variables_map merged = vm;
-  if (vm.count("config")) lwr::storeConfigFile(vm["config"].as<std::string>(), all, merged);
+  if (vm.count("config")) {
+    lwr::requireRegularFile("--config", vm["config"].as<std::string>());
+    lwr::storeConfigFile(vm["config"].as<std::string>(), all, merged);
+  }
   const Plan plan = readPlan(merged);
   std::optional<lwr::StoredRun> stored;
   if (!plan.from_file.empty()) stored = lwr::loadStoredRun(plan.from_file, plan.from_run);
   if (stored)
     for (const std::string& note : stored->notes) std::fprintf(stderr, "lwr-sim: note: %s\n", note.c_str());
   const std::vector<lwr::Scenario> scenarios = scenariosOf(plan, merged, stored ? &*stored : nullptr);
-  const std::filesystem::path out_dir = std::filesystem::absolute(plan.output).parent_path();
-  if (!std::filesystem::is_directory(out_dir))
-    throw lwr::OptionError("--output: directory '" + out_dir.string() + "' does not exist");
+  lwr::app::checkOutputFile(plan.output, inputFiles(plan, merged, scenarios));
 
   std::vector<lwr::RunResult> runs;
   for (const lwr::Scenario& s : scenarios) {

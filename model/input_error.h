@@ -6,6 +6,7 @@
 // Anything else is a failure of the program or of the machine: exit 1.
 // Invariants that only a programming error can break are checked with
 // require(), which throws std::logic_error (exit 1), never InputError.
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -19,6 +20,28 @@ class InputError : public std::runtime_error {
 // Throws std::logic_error(message) when `condition` is false.
 inline void require(bool condition, const std::string& message) {
   if (!condition) throw std::logic_error(message);
+}
+
+// Why `path` cannot be read as an input file ("'x' does not exist", "'x' is a
+// directory", "'x' is not a regular file"), or "" when it is a regular file.
+// std::ifstream opens a directory and reads /dev/zero without end, so the
+// readers ask first.
+inline std::string regularFileProblem(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty()) return "the file name is empty";
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st)) return "'" + path + "' does not exist";
+  if (fs::is_directory(st)) return "'" + path + "' is a directory";
+  if (!fs::is_regular_file(st)) return "'" + path + "' is not a regular file (a device, FIFO or socket)";
+  return "";
+}
+
+// Throws InputError("OPTION: <problem>; allowed: a regular file") unless
+// `path` is a regular file.
+inline void requireRegularFile(const std::string& option, const std::string& path) {
+  const std::string problem = regularFileProblem(path);
+  if (!problem.empty()) throw InputError(option + ": " + problem + "; allowed: a regular file");
 }
 
 }  // namespace lwr

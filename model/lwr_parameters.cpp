@@ -43,8 +43,20 @@ Vec3 principalMoments(const Mat3& inertia) {
   return eig.eigenvalues();
 }
 
+// Every model, the controller's too: a positive mass and magnitudes a 7-link
+// arm can have (kMaxLinkMassKg, kMaxLinkInertiaKgM2); 1e300 kg would
+// overflow the engine's mass matrix.
+void checkMagnitudes(const Reader& r, const LinkInertial& link, const std::string& path) {
+  if (!(link.mass_kg > 0.0) || link.mass_kg > kMaxLinkMassKg)
+    r.fail(path + ".mass", "is " + fmt(link.mass_kg) + " kg; allowed: > 0 and <= " + fmt(kMaxLinkMassKg) + " kg");
+  const double largest = link.inertia_com_kg_m2.cwiseAbs().maxCoeff();
+  if (largest > kMaxLinkInertiaKgM2)
+    r.fail(path + ".inertia_com", "has an entry of magnitude " + fmt(largest) + " kg*m^2; allowed: <= " +
+                                      fmt(kMaxLinkInertiaKgM2) + " kg*m^2");
+}
+
+// The plant's model only: an inertia a rigid body can have.
 void checkInertial(const Reader& r, const LinkInertial& link, const std::string& path) {
-  if (!(link.mass_kg > 0.0)) r.fail(path + ".mass", "is " + fmt(link.mass_kg) + " kg; must be > 0");
   const Vec3 p = principalMoments(link.inertia_com_kg_m2);
   const std::string moments = "principal moments (" + fmt(p[0]) + ", " + fmt(p[1]) + ", " + fmt(p[2]) + ") kg*m^2";
   if (!(p[0] > 0.0)) r.fail(path + ".inertia_com", moments + " are not all > 0 (inertia not positive definite)");
@@ -108,6 +120,7 @@ void readLinkDynamics(const Reader& r, const YAML::Node& root, const LoadOptions
   for (int i = 0; i < kNumJoints; ++i) {
     const std::string path = Reader::linkIndex(links_path, i);
     p.links[i] = readInertial(r, links[i], i, path);
+    checkMagnitudes(r, p.links[i], path);
     if (!options.allow_physically_inconsistent) checkInertial(r, p.links[i], path);
   }
   checkUrdfLinkTable(r, set, set_path, urdf, p);
@@ -143,6 +156,26 @@ bool substituteText(const std::string& path, std::string& text) {
   return true;
 }
 
+// A key given twice in one mapping: yaml-cpp keeps both pairs and a lookup
+// finds the first, so the second would be ignored without a word.
+void checkDuplicateKeys(const Reader& r, const YAML::Node& node, const std::string& path) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) checkDuplicateKeys(r, node[i], Reader::index(path, static_cast<int>(i)));
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> first_line;
+  for (const auto& kv : node) {
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "(a non-scalar key)";
+    const int line = kv.first.Mark().line + 1;
+    const auto [it, fresh] = first_line.emplace(key, line);
+    if (!fresh)
+      r.fail(Reader::join(path, key), "is given twice (lines " + std::to_string(it->second) + " and " +
+                                          std::to_string(line) + "); allowed: each key once per mapping");
+    checkDuplicateKeys(r, kv.second, Reader::join(path, key));
+  }
+}
+
 }  // namespace
 
 std::string defaultModelFile() { return LWR_DEFAULT_MODEL_FILE; }
@@ -157,6 +190,7 @@ LwrParameters parseLwrParameters(const std::string& yaml_text, const std::string
     throw ParameterError(source_name + ": not valid YAML: " + e.what());
   }
   if (!root.IsMap()) r.fail("(top level)", "expected a mapping with meta, kinematics, dynamics, drives, collision_geometry");
+  checkDuplicateKeys(r, root, "");
 
   LwrParameters p;
   p.source_file = source_name;
@@ -182,6 +216,8 @@ LwrParameters parseLwrParameters(const std::string& yaml_text, const std::string
 LwrParameters loadLwrParameters(const std::string& path, const LoadOptions& options) {
   std::string text;
   if (!substituteText(path, text)) {
+    const std::string problem = regularFileProblem(path);
+    if (!problem.empty()) throw ParameterError(problem + "; allowed: a regular file (a model YAML)");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw ParameterError(path + ": cannot open the model file");
     std::stringstream buf;

@@ -67,12 +67,19 @@ class ParameterError : public InputError {
   using InputError::InputError;
 };
 
+// Bounds of every link of every model file (docs/model.md): far above any
+// arm (the LWR4's links are 0.4 .. 4.3 kg), far below what overflows.
+constexpr double kMaxLinkMassKg = 1e4;
+constexpr double kMaxLinkInertiaKgM2 = 1e4;
+
 struct LoadOptions {
   // Which set below `dynamics:` to read: "recommended" (physically consistent)
   // or "gaz2016_verbatim" (published, not physically consistent).
   std::string dynamics_set = "recommended";
-  // Skip the mass/inertia physicality checks. For controller-side models only
-  // (model-error studies); a plant must never be built from such a set.
+  // Skip the inertia physicality checks (positive definite, triangle
+  // inequality); the masses and magnitudes are checked always. For
+  // controller-side models only (model-error studies); a plant must never be
+  // built from such a set.
   bool allow_physically_inconsistent = false;
 };
 

@@ -79,6 +79,9 @@ lwr_pytest(apps.read_results apps/test_read_results.py $<TARGET_FILE:lwr-sim> $<
 lwr_pytest(apps.read_results_m apps/test_read_results_m.py $<TARGET_FILE:lwr-sim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(apps.read_results_m PROPERTIES SKIP_RETURN_CODE 77)  # without Octave
 lwr_pytest(apps.lwr_batch apps/test_lwr_batch.py $<TARGET_FILE:lwr-batch>)
+# Bad input that used to get through: exit 2 naming the option or file, before any run, no file written.
+lwr_pytest(apps.bad_input apps/test_bad_input.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>
+           ${PROJECT_SOURCE_DIR}/model/lwr4_params.yaml)
 # The example files of experiments/examples/ run, and the README shows them as they are.
 lwr_pytest(apps.examples apps/test_examples.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch> ${PROJECT_SOURCE_DIR})
 lwr_pytest(apps.lwr_batch_shards apps/test_lwr_batch_shards.py $<TARGET_FILE:lwr-batch>)

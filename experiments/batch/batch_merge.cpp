@@ -107,6 +107,17 @@ ShardFile readShard(const std::string& path) {
     throw OptionError("merge: " + quoted(path) + " does not hold the runs of shard " + shard_text + " of a " +
                       std::to_string(f.cases) + "-case grid: expected " + joinNames(expected) + ", found " +
                       joinNames(runs));
+  // The merge counts the failed cases from each /summary, after writing OUT.
+  std::size_t rows = 0;
+  try {
+    rows = readSummary(path).rows.size();
+  } catch (const std::exception& e) {
+    throw OptionError("merge: " + quoted(path) + " is not a complete lwr-batch shard (no readable /summary: " +
+                      e.what() + ")");
+  }
+  if (rows != expected.size())
+    throw OptionError("merge: " + quoted(path) + ": /summary has " + std::to_string(rows) + " rows, shard " +
+                      shard_text + " has " + std::to_string(expected.size()) + " cases");
   return f;
 }
 

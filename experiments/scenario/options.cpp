@@ -75,7 +75,14 @@ po::variables_map parseCommandLine(int argc, const char* const argv[], const po:
   const int style = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
   po::variables_map vm;
   try {
-    po::store(po::command_line_parser(argc, argv).options(desc).style(style).run(), vm);
+    const po::parsed_options parsed = po::command_line_parser(argc, argv).options(desc).style(style).run();
+    // Without a positional description Boost keeps a stray word with no
+    // option name, and po::store drops it silently.
+    for (const po::option& o : parsed.options)
+      if (o.string_key.empty())
+        throw OptionError("unexpected argument '" + (o.original_tokens.empty() ? "" : o.original_tokens.front()) +
+                          "'; allowed: options only (--name value), see --help");
+    po::store(parsed, vm);
   } catch (const po::error& e) {
     throw OptionError(e.what());
   }

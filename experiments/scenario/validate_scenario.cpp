@@ -1,6 +1,7 @@
 // validateScenario: every field against its row of docs/options.md, then the
 // rules between fields, which no single row can state.
 #include <algorithm>
+#include <cstdint>
 
 #include "experiments/scenario/option_fields.h"
 #include "experiments/scenario/option_values.h"
@@ -49,13 +50,57 @@ void checkExplicitFilter(const Scenario& s) {
                       " makes the explicit filter unstable; allowed: < 2 (or observer.filter exact|implicit)");
 }
 
+// Valid UTF-8: no stray continuation byte, no overlong form, no surrogate, <= U+10FFFF.
+bool validUtf8(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const int n = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
+    if (n < 0 || i + static_cast<std::size_t>(n) >= s.size()) return false;
+    std::uint32_t cp = n == 0 ? c : c & (0x3F >> n);
+    for (int k = 1; k <= n; ++k) {
+      const auto b = static_cast<unsigned char>(s[i + k]);
+      if ((b >> 6) != 0x2) return false;
+      cp = (cp << 6) | (b & 0x3F);
+    }
+    const std::uint32_t min[] = {0, 0x80, 0x800, 0x10000};
+    if (cp < min[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += static_cast<std::size_t>(n) + 1;
+  }
+  return true;
+}
+
+// The run's name is an HDF5 group name (/runs/NAME) and a word of the table.
+void checkName(const std::string& name) {
+  const bool control = std::any_of(name.begin(), name.end(), [](char c) {
+    return static_cast<unsigned char>(c) < 0x20 || c == 0x7F;
+  });
+  const char* why = name.find('/') != std::string::npos ? "contains '/'"
+                    : name == "." || name == ".."        ? "is a path component"
+                    : control                            ? "contains a control character"
+                    : !validUtf8(name)                   ? "is not valid UTF-8"
+                                                         : nullptr;
+  if (!why) return;
+  std::string shown;  // one line: control characters and bytes >= 0x80 as \xNN
+  for (char c : name) {
+    const auto b = static_cast<unsigned char>(c);
+    if (b >= 0x20 && b < 0x7F) {
+      shown += c;
+    } else {
+      const char* hex = "0123456789abcdef";
+      shown += std::string("\\x") + hex[b >> 4] + hex[b & 0xF];
+    }
+  }
+  throw OptionError("name: " + lwr::quoted(shown) + " " + why +
+                      "; allowed: non-empty, valid UTF-8, not . or .., no / and no control characters "
+                      "(an HDF5 group name)");
+}
+
 }  // namespace
 
 void validateScenario(Scenario& s) {
   // Fields may have been set in code, not only through the parser.
   for (const OptionSpec& spec : optionTable()) checkStored(spec, getField(s, spec));
-  if (s.name.find('/') != std::string::npos)
-    throw OptionError("name: " + quoted(s.name) + " contains '/'; allowed: non-empty, no / (HDF5 group name)");
+  checkName(s.name);
   s.trajectory.direction.normalize();  // nonzero was checked above
   checkMaxStep(s);
   checkCvodeRotors(s);

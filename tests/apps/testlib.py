@@ -53,7 +53,7 @@ def run(exe, *args, cwd=None, timeout=TIMEOUT_S):
     """exe with args, stdout and stderr captured as text (a relative exe path is taken from here, not cwd)."""
     cmd = [os.path.abspath(exe) if os.sep in exe else exe, *map(str, args)]
     try:
-        return subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, timeout=timeout)
+        return subprocess.run(cmd, capture_output=True, text=True, errors="replace", cwd=cwd, timeout=timeout)
     except subprocess.TimeoutExpired as e:
         out = e.stdout.decode(errors="replace") if isinstance(e.stdout, bytes) else (e.stdout or "")
         err = e.stderr.decode(errors="replace") if isinstance(e.stderr, bytes) else (e.stderr or "")

@@ -1,0 +1,147 @@
+#!/usr/bin/python3
+"""lwr-sim and lwr-batch on bad input that used to get through: non-regular
+files where a file is read, stray arguments, the output naming an input or a
+directory, a controller model that skips the plant's checks, duplicated YAML
+keys, run names that are not HDF5 group names, huge masses, a shard without
+/summary. Each ends in exit 2 with a one-line message naming the option or
+file and what is allowed, before any run, with no output file written."""
+import os
+import shutil
+import sys
+
+import h5py
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from testlib import SHORT, check, finish, run, temp_dir, write  # noqa: E402
+
+sim, batch, model = sys.argv[1], sys.argv[2], sys.argv[3]
+# Short runs (testlib.SHORT) as command-line options.
+SHORT_OPTIONS = [a for line in SHORT.splitlines()[1:] for k, v in [line.split(" = ")]
+                 for a in (f"--trajectory.{k}", v)]
+
+
+def refused(r, needle, what, output=None):
+    """Exit 2, one line naming `needle`, nothing run, and no `output` file."""
+    err = r.stderr.strip()
+    check(r.returncode == 2, f"{what}: exit 2 (got {r.returncode}: {err})")
+    check(needle in err, f"{what}: the message says {needle!r}: {err!r}")
+    check("\n" not in err and "running" not in err, f"{what}: one line, before any run: {err!r}")
+    if output:
+        check(not os.path.exists(output), f"{what}: no output file {output}")
+        if os.path.exists(output):  # the next case starts without it
+            os.remove(output)
+
+
+def model_text(old, new):
+    with open(model, encoding="utf-8") as fh:
+        text = fh.read()
+    check(old in text, f"the model file holds {old!r}")
+    return text.replace(old, new, 1)
+
+
+with temp_dir() as tmp:
+    out = os.path.join(tmp, "out.h5")
+    folder = os.path.join(tmp, "folder")
+    os.mkdir(folder)
+    scenario = write(os.path.join(tmp, "s.ini"), "strategy = relax\n" + SHORT)
+    config = write(os.path.join(tmp, "c.ini"), SHORT)
+
+    # A directory or a device where a regular file is read.
+    for option in ("--scenario", "--config", "--model.file", "--model.controller_file"):
+        refused(run(sim, option, folder, "-o", out), f"{option}: '{folder}' is a directory; allowed: a regular file",
+                f"lwr-sim {option} DIR", out)
+    refused(run(sim, "--model.file", "/dev/zero", "-o", out, timeout=60),
+            "--model.file: '/dev/zero' is not a regular file", "lwr-sim --model.file /dev/zero", out)
+    refused(run(batch, "--grid", folder, "-o", out), f"--grid: '{folder}' is a directory; allowed: a regular file",
+            "lwr-batch --grid DIR", out)
+
+    # A missing file names its option.
+    missing = os.path.join(tmp, "missing.ini")
+    for option in ("--scenario", "--config", "--model.controller_file"):
+        refused(run(sim, option, missing, "-o", out), f"{option}: '{missing}' does not exist", f"{option} missing", out)
+
+    # A stray word is not an option's value.
+    refused(run(sim, "--test", "1", "-o", out, "extra"), "unexpected argument 'extra'", "lwr-sim stray argument", out)
+    refused(run(batch, "--study", "rotor", "-o", out, "extra"), "unexpected argument 'extra'",
+            "lwr-batch stray argument", out)
+
+    # The output is never an input, nor a directory, nor empty.
+    model_copy = os.path.join(tmp, "model.yaml")
+    shutil.copy(model, model_copy)
+    grid = write(os.path.join(tmp, "g.ini"), SHORT)
+    for exe, args, path, option in [
+            (sim, ["--scenario", scenario], scenario, "--scenario"),
+            (sim, ["--test", "1", "--config", config], config, "--config"),
+            (sim, ["--test", "1", "--model.file", model_copy], model_copy, "--model.file"),
+            (sim, ["--test", "1", "--model.controller_file", model_copy], model_copy, "--model.controller_file"),
+            (batch, ["--grid", grid], grid, "--grid")]:
+        with open(path, "rb") as fh:
+            before = fh.read()
+        r = run(exe, *args, "-o", os.path.join(tmp, ".", os.path.basename(path)))
+        refused(r, f"is the input file of {option}; allowed: another file", f"{os.path.basename(exe)} -o = {option}")
+        with open(path, "rb") as fh:
+            check(fh.read() == before, f"{option}: the input is untouched")
+    refused(run(sim, "--test", "1", "-o", ""), "--output: the file name is empty", "lwr-sim -o ''")
+    for exe in (sim, batch):
+        args = ["--test", "1"] if exe == sim else ["--grid", grid]
+        r = run(exe, *args, "-o", folder, timeout=60)
+        refused(r, f"--output: '{folder}' is a directory; allowed: a file path", f"{os.path.basename(exe)} -o DIR")
+        check(os.listdir(folder) == [], f"{os.path.basename(exe)} -o DIR: nothing written into it")
+
+    # The controller's model file: the masses are checked as the plant's.
+    negative = write(os.path.join(tmp, "negative.yaml"), model_text("{link: 1, mass: 2.60369,", "{link: 1, mass: -1,"))
+    refused(run(sim, "--test", "1", "--model.controller_file", negative, "-o", out),
+            f"--model.controller_file: {negative}: dynamics.recommended.links[0] (link 1).mass: is -1 kg; "
+            "allowed: > 0 and <= 10000 kg", "controller model with a negative mass", out)
+    # ... but the published set, not physically consistent, stays allowed for the controller.
+    r = run(sim, "--test", "1", *SHORT_OPTIONS, "--model.controller_dynamics", "gaz2016_verbatim", "-o", out)
+    check(r.returncode == 0, f"model.controller_dynamics gaz2016_verbatim runs (got {r.returncode}: {r.stderr})")
+    check(os.path.exists(out), "gaz2016_verbatim: the file is written")
+    os.remove(out) if os.path.exists(out) else None
+
+    # A mass or an inertia beyond the documented bounds, in the plant's file.
+    huge = write(os.path.join(tmp, "huge.yaml"), model_text("{link: 1, mass: 2.60369,", "{link: 1, mass: 1e300,"))
+    refused(run(sim, "--test", "1", "--model.file", huge, "-o", out),
+            "dynamics.recommended.links[0] (link 1).mass: is 1e+300 kg; allowed: > 0 and <= 10000 kg",
+            "link mass 1e300", out)
+    big_inertia = write(os.path.join(tmp, "inertia.yaml"),
+                        model_text("{link: 1, mass: 2.60369, com: [-0.0193067, -0.09, -0.0336265], "
+                                   "inertia_com: {ixx: 0.0182955",
+                                   "{link: 1, mass: 2.60369, com: [-0.0193067, -0.09, -0.0336265], "
+                                   "inertia_com: {ixx: 1e300"))
+    refused(run(sim, "--test", "1", "--model.file", big_inertia, "-o", out),
+            "(link 1).inertia_com: has an entry of magnitude 1e+300 kg*m^2; allowed: <= 10000 kg*m^2",
+            "link inertia 1e300", out)
+
+    # A key given twice in the model file.
+    twice = write(os.path.join(tmp, "twice.yaml"), model_text("  units: SI\n", "  units: SI\n  units: imperial\n"))
+    refused(run(sim, "--test", "1", "--model.file", twice, "-o", out),
+            f"--model.file: {twice}: meta.units: is given twice (lines 16 and 17); allowed: each key once",
+            "a duplicated YAML key", out)
+
+    # Run names that are not HDF5 group names, refused before the run.
+    for name, shown, why in [(b".", ".", "is a path component"), (b"..", "..", "is a path component"),
+                             (b"a\x01b", "a\\x01b", "contains a control character"),
+                             (b"run\xff", "run\\xff", "is not valid UTF-8"),
+                             (b"\xe2\x82", "\\xe2\\x82", "is not valid UTF-8")]:
+        path = os.path.join(tmp, "named.ini")
+        with open(path, "wb") as fh:
+            fh.write(b"name = " + name + b"\n" + SHORT.encode())
+        refused(run(sim, "--scenario", path, "-o", out), f"name: '{shown}' {why}; allowed: non-empty, valid UTF-8",
+                f"run name {name!r}", out)
+    write(os.path.join(tmp, "named.ini"), "name = Lauf-\u00e9\n" + SHORT)  # valid UTF-8 passes the check
+    r = run(sim, "--scenario", os.path.join(tmp, "named.ini"), "-o", out)
+    check(r.returncode == 0, f"a UTF-8 run name runs (got {r.returncode}: {r.stderr})")
+
+    # lwr-batch merge: a shard whose /summary is gone.
+    shard = os.path.join(tmp, "shard.h5")
+    write(grid, SHORT + "[obstacle]\nstiffness = 1e4\n")
+    r = run(batch, "--grid", grid, "--shard", "0/1", "-q", "-o", shard)
+    check(r.returncode == 0, f"a one-case shard runs (got {r.returncode}: {r.stderr})")
+    with h5py.File(shard, "a") as f:
+        del f["summary"]
+    merged = os.path.join(tmp, "merged.h5")
+    refused(run(batch, "merge", merged, shard), "is not a complete lwr-batch shard (no readable /summary",
+            "merge of a shard without /summary", merged)
+
+finish("bad input: exit 2 with the option or file named, before any run, no output file")
