@@ -37,6 +37,13 @@ inline std::string regularFileProblem(const std::string& path) {
   return "";
 }
 
+// True when `path` exists but is not a regular file (a missing file is
+// left to the reader's own "cannot open" message).
+inline bool existsNotRegular(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec);
+}
+
 // Throws InputError("OPTION: <problem>; allowed: a regular file") unless
 // `path` is a regular file.
 inline void requireRegularFile(const std::string& option, const std::string& path) {

@@ -216,8 +216,7 @@ LwrParameters parseLwrParameters(const std::string& yaml_text, const std::string
 LwrParameters loadLwrParameters(const std::string& path, const LoadOptions& options) {
   std::string text;
   if (!substituteText(path, text)) {
-    const std::string problem = regularFileProblem(path);
-    if (!problem.empty()) throw ParameterError(problem + "; allowed: a regular file (a model YAML)");
+    if (existsNotRegular(path)) throw ParameterError(regularFileProblem(path) + "; allowed: a regular file (a model YAML)");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw ParameterError(path + ": cannot open the model file");
     std::stringstream buf;

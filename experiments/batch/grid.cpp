@@ -349,8 +349,7 @@ Grid parseGridText(const std::string& text, const std::string& source, const std
 }
 
 std::string readGridFile(const std::string& path) {
-  const std::string problem = regularFileProblem(path);
-  if (!problem.empty()) throw OptionError("--grid: " + problem + "; allowed: a regular file");
+  if (existsNotRegular(path)) throw OptionError("--grid: " + regularFileProblem(path) + "; allowed: a regular file");
   std::ifstream in(path);
   if (!in) throw OptionError("--grid: cannot read '" + path + "'");
   std::stringstream buf;

@@ -59,8 +59,7 @@ std::vector<IniEntry> parseIni(const std::string& text, const std::string& sourc
 }
 
 std::vector<IniEntry> readIni(const std::string& path) {
-  const std::string problem = regularFileProblem(path);
-  if (!problem.empty()) throw OptionError(problem + "; allowed: a regular file (an INI file)");
+  if (existsNotRegular(path)) throw OptionError(regularFileProblem(path) + "; allowed: a regular file (an INI file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw OptionError(path + ": cannot open the file");
   std::stringstream buf;

@@ -57,8 +57,10 @@ with temp_dir() as tmp:
 
     # A missing file names its option.
     missing = os.path.join(tmp, "missing.ini")
-    for option in ("--scenario", "--config", "--model.controller_file"):
+    for option in ("--scenario", "--config"):
         refused(run(sim, option, missing, "-o", out), f"{option}: '{missing}' does not exist", f"{option} missing", out)
+    refused(run(sim, "--model.controller_file", missing, "-o", out),
+            f"--model.controller_file: {missing}: cannot open the model file", "controller file missing", out)
 
     # A stray word is not an option's value.
     refused(run(sim, "--test", "1", "-o", out, "extra"), "unexpected argument 'extra'", "lwr-sim stray argument", out)
@@ -127,7 +129,7 @@ with temp_dir() as tmp:
         path = os.path.join(tmp, "named.ini")
         with open(path, "wb") as fh:
             fh.write(b"name = " + name + b"\n" + SHORT.encode())
-        refused(run(sim, "--scenario", path, "-o", out), f"name: '{shown}' {why}; allowed: non-empty, valid UTF-8",
+        refused(run(sim, "--scenario", path, "-o", out), f'name: "{shown}" {why}; allowed: non-empty, valid UTF-8',
                 f"run name {name!r}", out)
     write(os.path.join(tmp, "named.ini"), "name = Lauf-\u00e9\n" + SHORT)  # valid UTF-8 passes the check
     r = run(sim, "--scenario", os.path.join(tmp, "named.ini"), "-o", out)

@@ -74,7 +74,48 @@ TEST(LwrParameters, NotYaml) {
 TEST(LwrParameters, NegativeMass) {
   const std::string msg = errorAfter([](YAML::Node& r) { r["dynamics"]["recommended"]["links"][3]["mass"] = -1.0; });
   EXPECT_CONTAINS(msg, "dynamics.recommended.links[3] (link 4).mass");
-  EXPECT_CONTAINS(msg, "must be > 0");
+  EXPECT_CONTAINS(msg, "is -1 kg; allowed: > 0 and <= 10000 kg");
+}
+
+// The controller's sets may skip the inertia checks, never the masses and bounds.
+TEST(LwrParameters, MassBoundsHoldForEveryModel) {
+  LoadOptions controller;
+  controller.allow_physically_inconsistent = true;
+  EXPECT_CONTAINS(errorAfter([](YAML::Node& r) { r["dynamics"]["recommended"]["links"][0]["mass"] = 0.0; }, controller),
+                  "links[0] (link 1).mass: is 0 kg; allowed: > 0 and <= 10000 kg");
+  EXPECT_CONTAINS(errorAfter([](YAML::Node& r) { r["dynamics"]["recommended"]["links"][2]["mass"] = 1e300; }),
+                  "links[2] (link 3).mass: is 1e+300 kg; allowed: > 0 and <= 10000 kg");
+  EXPECT_CONTAINS(errorAfter([](YAML::Node& r) {
+                    r["dynamics"]["recommended"]["links"][4]["inertia_com"]["iyz"] = -2e4;
+                  }, controller),
+                  "links[4] (link 5).inertia_com: has an entry of magnitude 20000 kg*m^2; allowed: <= 10000 kg*m^2");
+  controller.dynamics_set = "gaz2016_verbatim";  // not positive definite, within the bounds
+  EXPECT_FALSE(isPhysicallyConsistent(loadLwrParameters(defaultModelFile(), controller)));
+}
+
+// yaml-cpp keeps both pairs of a repeated key and finds the first.
+TEST(LwrParameters, DuplicatedKey) {
+  std::string text = shippedText();
+  const std::string units = "  units: SI\n";
+  const std::size_t at = text.find(units);
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + units.size(), "  units: SI\n");
+  try {
+    parseLwrParameters(text, "twice.yaml");
+    FAIL() << "a repeated key was accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_CONTAINS(e.what(), "twice.yaml: meta.units: is given twice (lines 16 and 17)");
+  }
+  text = shippedText();
+  const std::string mass = "{link: 3, mass: 3.68265";
+  ASSERT_NE(text.find(mass), std::string::npos);
+  text.replace(text.find(mass), mass.size(), "{link: 3, mass: 1, mass: 3.68265");  // inside a flow mapping
+  try {
+    parseLwrParameters(text, "twice.yaml");
+    FAIL() << "a repeated key in a flow mapping was accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_CONTAINS(e.what(), "dynamics.recommended.links[2].mass: is given twice");
+  }
 }
 
 TEST(LwrParameters, TriangleInequality) {
