@@ -164,7 +164,8 @@ Plan readPlan(const po::variables_map& merged) {
   Plan p;
   if (merged.count("output")) p.output = merged["output"].as<std::string>();
   if (merged.count("scenario")) lwr::requireRegularFile("--scenario", p.scenario_file = merged["scenario"].as<std::string>());
-  if (merged.count("from")) lwr::requireRegularFile("--from", p.from_file = merged["from"].as<std::string>());
+  if (merged.count("from")) p.from_file = merged["from"].as<std::string>();
+  if (lwr::existsNotRegular(p.from_file)) lwr::requireRegularFile("--from", p.from_file);  // missing: loadStoredRun says so
   if (merged.count("run")) p.from_run = merged["run"].as<std::string>();
   if (p.from_file.empty() != p.from_run.empty())
     throw lwr::OptionError("--from FILE.h5 and --run NAME go together: give both or neither");

@@ -52,6 +52,8 @@ with temp_dir() as tmp:
                 f"lwr-sim {option} DIR", out)
     refused(run(sim, "--model.file", "/dev/zero", "-o", out, timeout=60),
             "--model.file: '/dev/zero' is not a regular file", "lwr-sim --model.file /dev/zero", out)
+    refused(run(sim, "--from", folder, "--run", "test1", "-o", out),
+            f"--from: '{folder}' is a directory; allowed: a regular file", "lwr-sim --from DIR", out)
     refused(run(batch, "--grid", folder, "-o", out), f"--grid: '{folder}' is a directory; allowed: a regular file",
             "lwr-batch --grid DIR", out)
 
