@@ -12,6 +12,7 @@ CartesianInverseDynamics::CartesianInverseDynamics(const Model& model, const Mat
     : model_(model), R0_(R0), Kp_(Kp_per_s2), Kd_(Kd_per_s) {}
 
 void CartesianInverseDynamics::updateTask(const Data& terms, const Vec7& qd, const TaskReference& ref) {
+  M_llt_.compute(terms.M);
   const Pose flange = flangePose(model_, terms);
   const Vec3 phi = eulerZYX(flange.R * R0_.transpose());
   geometricToAnalytical(phi, terms.J, terms.Jdot_qd, qd, J_, Jdot_qd_);
@@ -29,9 +30,9 @@ Vec7 CartesianInverseDynamics::taskTorque(const Data& terms, const Vec7& tau0, N
   using MatMx7 = Eigen::Matrix<double, m, kNumJoints>;
   using VecM = Eigen::Matrix<double, m, 1>;
   const MatMx7 J = J_.topRows<m>();
-  // Λ and H_M from one Cholesky factorisation of M and one of Λ⁻¹ (eq. 18).
-  const Eigen::LLT<Mat7> Mllt(terms.M);
-  const Eigen::Matrix<double, kNumJoints, m> MinvJT = Mllt.solve(J.transpose());
+  // Λ and H_M from the tick's Cholesky factorisation of M (updateTask) and one
+  // of Λ⁻¹ (eq. 18).
+  const Eigen::Matrix<double, kNumJoints, m> MinvJT = M_llt_.solve(J.transpose());
   const Eigen::LLT<Eigen::Matrix<double, m, m>> Lllt(J * MinvJT);
   const MatMx7 H = Lllt.solve(MinvJT.transpose());  // Λ J M⁻¹ (M symmetric)
   const VecM xdd_cmd = xdd_d_.head<m>() + Kp_ * e_.head<m>() + Kd_ * ed_.head<m>() - Jdot_qd_.head<m>();

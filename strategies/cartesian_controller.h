@@ -41,6 +41,10 @@ class CartesianInverseDynamics {
   const Vec6& error() const { return e_; }
   const Vec6& errorRate() const { return ed_; }
   const Mat6x7& analyticalJacobian() const { return J_; }
+  // The Cholesky factor of the M that updateTask was given: one factorisation
+  // per tick for the task torque (eq. 18) and whoever else needs M⁻¹ then
+  // (the monitor's dynamic thresholds).
+  const Eigen::LLT<Mat7>& massFactor() const { return M_llt_; }
 
  private:
   template <int m>
@@ -49,6 +53,7 @@ class CartesianInverseDynamics {
   const Model& model_;
   Mat3 R0_;
   double Kp_, Kd_;
+  Eigen::LLT<Mat7> M_llt_;
   Mat6x7 J_ = Mat6x7::Zero();
   Vec6 Jdot_qd_ = Vec6::Zero(), x_ = Vec6::Zero(), x_d_ = Vec6::Zero(), e_ = Vec6::Zero(), ed_ = Vec6::Zero(),
        xdd_d_ = Vec6::Zero();

@@ -15,12 +15,14 @@ constexpr double kRunawaySpeed_rad_per_s = 100.0;  // far above any LWR joint (m
 
 // What the dynamic thresholds follow (strategies/collision_monitor.h): the
 // measured q̇, the torque commanded over the previous tick, and the joint
-// acceleration the controller's model predicts for it at this tick's state.
-ThresholdInputs thresholdInputs(const Data& terms, const Vec7& qd, const Vec7& tau_prev) {
+// acceleration the controller's model predicts for it at this tick's state
+// (M⁻¹ from the task's factorisation of this tick, no second one).
+ThresholdInputs thresholdInputs(const Data& terms, const CartesianInverseDynamics& task, const Vec7& qd,
+                                const Vec7& tau_prev) {
   ThresholdInputs in;
   in.qd = qd;
   in.tau_model = tau_prev;
-  in.qdd_ref = terms.M.ldlt().solve(tau_prev - terms.Cqd - terms.g);
+  in.qdd_ref = task.massFactor().solve(tau_prev - terms.Cqd - terms.g);
   return in;
 }
 
@@ -62,7 +64,7 @@ void controllerTick(RunContext& c, SimTK::State& s) {
   const Vec7 tau_seen = ctl.ideal_sensors ? ctl.tau_applied_prev : ctl.sensors.measuredTorque(ctl.tau_applied_prev);
   const Vec7 r = ctl.observer.update(ctl.terms.M, ctl.terms.CTqd, ctl.terms.g, qd, tau_seen, f);
   if (ctl.monitor.dynamic())
-    ctl.monitor.update(t, r, thresholdInputs(ctl.terms, qd, ctl.tau_applied_prev));
+    ctl.monitor.update(t, r, thresholdInputs(ctl.terms, ctl.task, qd, ctl.tau_applied_prev));
   else
     ctl.monitor.update(t, r);
   const ControlInput in{t, q, qd, r, ctl.monitor, ctl.terms};

@@ -175,29 +175,18 @@ void CvodeSolver::reinitialize(double t, const double* y, double initial_step) {
   d.check(CVodeSetInitStep(d.mem, initial_step > 0.0 ? initial_step : 0.0), "CVodeSetInitStep");
 }
 
-CvodeSolver::Result CvodeSolver::advance(double t_stop, double* y) {
-  Impl& d = *impl_;
-  d.check(CVodeSetStopTime(d.mem, t_stop), "CVodeSetStopTime");
-  Result r;
-  realtype t_reached = 0.0;
-  const int flag = CVode(d.mem, t_stop, d.y, &t_reached, CV_NORMAL);
-  d.check(flag, "CVode");
-  r.t = t_reached;
-  std::copy(N_VGetArrayPointer(d.y), N_VGetArrayPointer(d.y) + d.n, y);
-  if (flag == CV_ROOT_RETURN) {
-    r.root = true;
-    r.roots_found.assign(static_cast<std::size_t>(d.m), 0);
-    d.check(CVodeGetRootInfo(d.mem, r.roots_found.data()), "CVodeGetRootInfo");
-  }
-  return r;
-}
+CvodeSolver::Result CvodeSolver::advance(double t_stop, double* y) { return integrate(t_stop, y, CV_NORMAL); }
 
-CvodeSolver::Result CvodeSolver::step(double t_stop, double* y) {
+CvodeSolver::Result CvodeSolver::step(double t_stop, double* y) { return integrate(t_stop, y, CV_ONE_STEP); }
+
+// CVode() towards t_stop in `task` mode (CV_NORMAL: up to t_stop or a root;
+// CV_ONE_STEP: one internal step), never past t_stop.
+CvodeSolver::Result CvodeSolver::integrate(double t_stop, double* y, int task) {
   Impl& d = *impl_;
   d.check(CVodeSetStopTime(d.mem, t_stop), "CVodeSetStopTime");
   Result r;
   realtype t_reached = 0.0;
-  const int flag = CVode(d.mem, t_stop, d.y, &t_reached, CV_ONE_STEP);
+  const int flag = CVode(d.mem, t_stop, d.y, &t_reached, task);
   d.check(flag, "CVode");
   r.t = t_reached;
   r.reached_stop = flag == CV_TSTOP_RETURN || t_reached >= t_stop;

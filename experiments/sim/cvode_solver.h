@@ -94,6 +94,7 @@ class CvodeSolver {
   CvodeCounters counters() const;
 
  private:
+  Result integrate(double t_stop, double* y, int task);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -50,10 +50,11 @@ void PlantEvents::realizeForRates(const SimTK::State& s) const {
   plant_.system().realize(s, accel ? SimTK::Stage::Acceleration : SimTK::Stage::Velocity);
 }
 
-void PlantEvents::forceAndRate(const SimTK::State& s, int k, double& F, double& dF) const {
+void PlantEvents::forceAndRate(const SimTK::State& s, const ContactSnapshot& snap, int k, double& F,
+                               double& dF) const {
   const ObstacleConfig& sphere = contact_->sphere();
   const ObstacleContact::NormalMotion m = contact_->normalMotion(s, k, sphere.damping != 0.0);
-  const LinkContact lc = contact_->evaluate(s).links[static_cast<std::size_t>(k)];
+  const LinkContact& lc = snap.links[static_cast<std::size_t>(k)];
   F = lc.normal_force_N;
   // A link that penetrates but does not act (the deeper-of-adjacent rule) has no force and no rate.
   dF = (lc.active || m.depth_m <= 0.0) ? huntCrossleyForceRate(sphere, m.depth_m, m.rate_m_per_s, m.accel_m_per_s2)
@@ -67,10 +68,10 @@ void PlantEvents::crossed(const SimTK::State& s, int i) {
     LinkTrack& lt = links_[i];
     if (!lt.touching) {
       lt = LinkTrack{true, t, 0.0, 0.0, 0.0};
-      forceAndRate(s, i, lt.F, lt.dF);
+      forceAndRate(s, contact_->evaluate(s), i, lt.F, lt.dF);
       log_.push_back({t, "contact_onset", i + 1, contact_->normalMotion(s, i, false).rate_m_per_s});
     } else {
-      sampleLink(s, i);
+      sampleLink(s, contact_->evaluate(s), i);
       lt.touching = false;
       log_.push_back({t, "contact_loss", i + 1, lt.impulse});
     }
@@ -91,11 +92,12 @@ void PlantEvents::crossed(const SimTK::State& s, int i) {
 
 void PlantEvents::start(const SimTK::State& s) {
   realizeForRates(s);
+  const ContactSnapshot snap = contact_ ? contact_->evaluate(s) : ContactSnapshot{};
   for (int k = 0; contact_ && k < kNumJoints; ++k) {
-    if (!(contact_->gap(s, k) < 0.0)) continue;
+    if (!(snap.links[static_cast<std::size_t>(k)].gap_m < 0.0)) continue;
     LinkTrack& lt = links_[k];
     lt = LinkTrack{true, s.getTime(), 0.0, 0.0, 0.0};
-    forceAndRate(s, k, lt.F, lt.dF);
+    forceAndRate(s, snap, k, lt.F, lt.dF);
     log_.push_back({s.getTime(), "contact_onset", k + 1, contact_->normalMotion(s, k, false).rate_m_per_s});
   }
   for (int j = 0; stops_ && j < kNumJoints; ++j) {
@@ -105,13 +107,13 @@ void PlantEvents::start(const SimTK::State& s) {
   }
 }
 
-void PlantEvents::sampleLink(const SimTK::State& s, int k) {
+void PlantEvents::sampleLink(const SimTK::State& s, const ContactSnapshot& snap, int k) {
   LinkTrack& lt = links_[k];
   const double t1 = s.getTime();
   const double h = t1 - lt.t;
   if (!(h > 0.0)) return;
   double F1 = 0.0, dF1 = 0.0;
-  forceAndRate(s, k, F1, dF1);
+  forceAndRate(s, snap, k, F1, dF1);
   lt.impulse += 0.5 * h * (lt.F + F1) + h * h / 12.0 * (lt.dF - dF1);
   if (lt.dF > 0.0 && dF1 <= 0.0) {
     const HermitePeak p = hermitePeak(lt.t, lt.F, lt.dF, t1, F1, dF1);
@@ -139,8 +141,11 @@ bool PlantEvents::sampling() const {
 void PlantEvents::sample(const SimTK::State& s) {
   if (!sampling()) return;
   realizeForRates(s);
-  for (int k = 0; contact_ && k < kNumJoints; ++k)
-    if (links_[k].touching) sampleLink(s, k);
+  if (contact_) {
+    const ContactSnapshot snap = contact_->evaluate(s);
+    for (int k = 0; k < kNumJoints; ++k)
+      if (links_[k].touching) sampleLink(s, snap, k);
+  }
   if (stops_) sampleStops(s);
 }
 

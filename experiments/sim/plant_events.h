@@ -71,10 +71,12 @@ class PlantEvents {
     bool in_stop = false;
     double max_tau = 0.0;  // largest |τ_stop| since onset (N·m)
   };
-  // F_n and dF_n/dt of link k at `state` (Velocity or Acceleration stage realized here).
-  void forceAndRate(const SimTK::State& state, int k, double& F, double& dF) const;
+  // F_n and dF_n/dt of link k at `state` (Velocity or Acceleration stage
+  // realized), from the contact snapshot `snap` of that state (evaluated once
+  // per sampled state, whichever links touch).
+  void forceAndRate(const SimTK::State& state, const ContactSnapshot& snap, int k, double& F, double& dF) const;
   // Integrates link k's force up to `state` and records a peak inside the step.
-  void sampleLink(const SimTK::State& state, int k);
+  void sampleLink(const SimTK::State& state, const ContactSnapshot& snap, int k);
   void sampleStops(const SimTK::State& state);
   void realizeForRates(const SimTK::State& state) const;
 

@@ -49,11 +49,9 @@ WarningContext warningContext(const Scenario& scenario, const LwrParameters& par
 // The warnings of the settings and of the record (docs/design.md sec. 12),
 // stored as the attribute `warnings` and the metric num_warnings; with
 // checks.strict the first one fails a run that was ok.
-void attachWarnings(const Scenario& scenario, const LwrParameters& params, std::vector<std::string> start,
-                    RunResult& run) {
+void attachWarnings(const Scenario& scenario, const LwrParameters& params, RunResult& run) {
   const WarningContext ctx = warningContext(scenario, params);
   std::vector<std::string> warnings = scenarioWarnings(scenario);
-  for (std::string& w : start) warnings.push_back(std::move(w));
   for (std::string& w : runWarnings(run, run.metrics, ctx)) warnings.push_back(std::move(w));
   for (auto& m : jointLimitMetrics(run, ctx)) run.metrics.push_back(std::move(m));
   run.metrics.emplace_back("num_warnings", static_cast<double>(warnings.size()));
@@ -67,7 +65,7 @@ void attachWarnings(const Scenario& scenario, const LwrParameters& params, std::
 RunResult runScenario(const Scenario& scenario) {
   const LwrParameters params = loadScenarioModel(scenario);
   const LwrParameters controller = loadControllerModel(scenario);
-  std::vector<std::string> start_warnings = checkStart(scenario, params, controller);  // bad input: throws
+  checkStart(scenario, params, controller);  // bad input: throws
   SimulationStats stats;
   RunResult run = simulateRun(scenario, params, controller, &stats);
   run.parameters = scenarioAttributes(scenario);
@@ -81,7 +79,7 @@ RunResult runScenario(const Scenario& scenario) {
   run.metrics.emplace_back("integrator_steps", static_cast<double>(stats.steps));
   run.metrics.emplace_back("integrator_realizations", static_cast<double>(stats.realizations));
   run.text_metrics.emplace_back("links_hit", linksHitString(run));
-  attachWarnings(scenario, params, std::move(start_warnings), run);
+  attachWarnings(scenario, params, run);
   return run;
 }
 

@@ -141,11 +141,11 @@ void checkBranch(const PathReach& r, const LwrParameters& plant) {
                     "follows the whole line inside the limits (docs/design.md sec. 12)");
 }
 
-std::vector<std::string> checkPath(const Scenario& sc, const LwrParameters& plant, const LwrParameters& controller) {
+void checkPath(const Scenario& sc, const LwrParameters& plant, const LwrParameters& controller) {
   const PathReach r = pathReach(sc, plant, controller);
   if (r.reachable) {
     checkBranch(r, plant);
-    return {};
+    return;
   }
   const TrajectoryConfig& t = sc.trajectory;
   const bool at_start = r.samples == 1;
@@ -312,10 +312,10 @@ PathReach pathReach(const Scenario& sc, const LwrParameters& plant, const LwrPar
   return r;
 }
 
-std::vector<std::string> checkStart(const Scenario& sc, const LwrParameters& plant, const LwrParameters& controller) {
+void checkStart(const Scenario& sc, const LwrParameters& plant, const LwrParameters& controller) {
   checkInitialConfiguration(sc, plant);
   checkStartContact(sc, plant);
-  return checkPath(sc, plant, controller);
+  checkPath(sc, plant, controller);
 }
 
 const std::vector<LwrParameters>& StartChecker::models(const Scenario& sc) {

@@ -65,11 +65,11 @@ PathReach pathReach(const Scenario& sc, const LwrParameters& plant, const LwrPar
 void checkInitialConfiguration(const Scenario& sc, const LwrParameters& plant);
 void checkStartContact(const Scenario& sc, const LwrParameters& plant);
 
-// Checks 1-3 in that order; throws OptionError at the first that fails.
-// Returns the warnings foreseen at the start: a line whose poses are all
-// reachable inside the limits, but only on another branch than the one the
-// controller follows from q_initial (PathReach::s_branch_m).
-std::vector<std::string> checkStart(const Scenario& sc, const LwrParameters& plant, const LwrParameters& controller);
+// Checks 1-3 in that order; throws OptionError at the first that fails
+// (also for a line whose poses are all reachable inside the limits, but only
+// on another branch than the one the controller follows from q_initial,
+// PathReach::s_branch_m).
+void checkStart(const Scenario& sc, const LwrParameters& plant, const LwrParameters& controller);
 
 // checkStart for many scenarios (the cases of a grid): the models are loaded
 // once per model file, and the verdict of the path check (the expensive one,

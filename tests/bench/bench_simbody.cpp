@@ -198,9 +198,7 @@ void BM_Scene_Stiff1e7_CVODE_BDF(benchmark::State& st) { scene(st, "cvode", "imp
 void startChecks(benchmark::State& st, double length_m) {
   Scenario sc;
   sc.trajectory.length = length_m;
-  std::size_t warnings = 0;
-  for (auto _ : st) warnings = checkStart(sc, params(), params()).size();
-  st.counters["start_warnings"] = static_cast<double>(warnings);
+  for (auto _ : st) checkStart(sc, params(), params());
 }
 void BM_StartChecks_DefaultScene(benchmark::State& st) { startChecks(st, 0.89); }
 void BM_StartChecks_ReachableLine(benchmark::State& st) { startChecks(st, 0.5); }
