@@ -9,16 +9,20 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "apps/app_main.h"
 #include "experiments/batch/batch_merge.h"
 #include "experiments/batch/batch_runner.h"
+#include "experiments/batch/claims_study.h"
 #include "experiments/batch/grid.h"
 #include "experiments/scenario/options.h"
 #include "lwr_version.h"
@@ -88,7 +92,10 @@ po::options_description batchOptions() {
       "study", po::value<std::string>()->value_name("NAME"),
       "a built-in grid instead of --grid (the files of experiments/studies/): thresholds (r_relax x r_abort x "
       "K_R0), rotor (rotor inertia x the paper's tests), detection (threshold scale x torque noise, strategy none) "
-      "or integrators (6 integrators x contact stiffness x accuracy; run with --jobs 1); docs/batch.md")(
+      "integrators (6 integrators x contact stiffness x accuracy; run with --jobs 1) or claims (the paper's three "
+      "tests on 200 seeded random feasible scenes, obstacle stiffness log-uniform in 1e3..1e5 N/m; the scenes are "
+      "generated first, the analysis is written to /study/claims and printed); docs/batch.md, docs/studies.md")(
+      "quick", "with --study claims: 6 scenes instead of 200 (18 cases, about half a minute)")(
       "output,o", po::value<std::string>()->value_name("FILE.h5"),
       "HDF5 file to write (default results.h5); parts go to FILE.h5.parts/")(
       "jobs,j", po::value<int>()->value_name("N"), "worker threads (default: the number of cores)")(
@@ -181,6 +188,43 @@ std::vector<std::pair<std::string, std::string>> inputFiles(const po::variables_
   return {files.begin(), files.end()};
 }
 
+// --study claims: the scenes first, then their cases as a batch, then the
+// analysis of the file (experiments/batch/claims_study.h).
+int claimsMain(const po::variables_map& vm, int argc, char** argv) {
+  if (vm.count("shard"))
+    throw lwr::OptionError("--shard: not available with --study claims (its analysis needs every case in one "
+                           "file); allowed: without --shard");
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string source = "study claims";
+  const std::string text = lwr::claimsStudyText(vm.count("quick") > 0) + flagLines(vm);
+  const lwr::ClaimsSettings settings = lwr::claimsSettings(text, source);
+  lwr::BatchOptions options = readBatchOptions(vm);
+  options.command_line = commandLine(argc, argv);
+  if (vm.count("dry-run")) {
+    std::printf("up to %zu cases (%s: %zu scenes x the paper's tests 1, 2, 3; the scenes are generated when it "
+                "runs), save: %s\n",
+                3 * settings.scenes, source.c_str(), settings.scenes,
+                options.save == lwr::SaveMode::Series || (options.save == lwr::SaveMode::Auto && 3 * settings.scenes <= 100)
+                    ? "series" : "summary");
+    return kOk;
+  }
+  lwr::app::checkOutputFile(options.output, {{"model.file", lwr::defaultModelFile()}});
+  // Before minutes of scene generation, the refusal runBatch would give.
+  const std::string parts = lwr::partsDirectory(options.output);
+  if (!options.resume && std::filesystem::exists(parts))
+    throw lwr::OptionError("'" + parts + "' exists (an interrupted batch?): use --resume to finish it, or remove it");
+  const unsigned threads = options.jobs ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const lwr::ClaimsStudy study = lwr::buildClaimsStudy(text, source, threads);
+  const lwr::BatchReport r = lwr::runBatch(study.grid, options);
+  printReport(r, options);
+  const lwr::ClaimsAnalysis a = lwr::finishClaimsStudy(options.output, study.generation);
+  lwr::printClaims(stdout, a, study.generation);
+  std::printf("wall time %.1f s (scene generation %.1f s, batch %.1f s); wrote /study/claims to %s\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+              study.generation.generation_wall_s, r.wall_s, options.output.c_str());
+  return r.failed ? kRunFailed : kOk;
+}
+
 int batchMain(int argc, char** argv) {
   const po::options_description desc = batchOptions();
   const po::variables_map vm = lwr::parseCommandLine(argc, argv, desc);
@@ -197,6 +241,8 @@ int batchMain(int argc, char** argv) {
   }
   if (vm.count("grid") == vm.count("study"))
     throw lwr::OptionError("give exactly one of --grid FILE and --study NAME (see --help)");
+  if (vm.count("study") && vm["study"].as<std::string>() == lwr::kClaimsStudy) return claimsMain(vm, argc, argv);
+  if (vm.count("quick")) throw lwr::OptionError("--quick: an option of --study claims only");
   std::optional<lwr::Shard> shard;
   if (vm.count("shard")) shard = lwr::parseShard(vm["shard"].as<std::string>());
   const lwr::Grid grid = readGrid(vm);

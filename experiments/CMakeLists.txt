@@ -79,3 +79,9 @@ target_link_libraries(lwr_batch PUBLIC lwr_runner lwr_options lwr_hdf5 lwr_versi
 add_library(lwr_stored_run io/stored_run.cpp)
 target_include_directories(lwr_stored_run PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_stored_run PUBLIC lwr_hdf5 lwr_options PRIVATE lwr_warnings)
+
+# lwr-batch --study claims: scenes generated first, their cases run as a grid, the analysis of
+# /summary added as /study/claims (experiments/batch/claims_study.h).
+add_library(lwr_claims batch/claims_study.cpp io/claims_hdf5.cpp ${PROJECT_SOURCE_DIR}/analysis/claims_analysis.cpp)
+target_include_directories(lwr_claims PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lwr_claims PUBLIC lwr_batch lwr_scenes PRIVATE lwr_warnings)

@@ -362,12 +362,14 @@ Grid loadGridFile(const std::string& path) { return parseGridText(readGridFile(p
 std::vector<std::string> summaryParameters(const Grid& grid) {
   std::vector<std::string> out;
   for (const std::string& name : grid.varied_options) {
-    if (name == kPaperTest) {
+    const OptionSpec* spec = findOption(name);
+    // Not an option: a pseudo-parameter of the cases' extra_parameters (paper_test; the claims
+    // study's scene, experiments/batch/claims_study.h), a number.
+    if (!spec) {
       out.push_back(name);
       continue;
     }
-    const OptionSpec* spec = findOption(name);
-    if (spec && (spec->type == OptionType::Double || spec->type == OptionType::Int || spec->type == OptionType::Bool))
+    if ((spec->type == OptionType::Double || spec->type == OptionType::Int || spec->type == OptionType::Bool))
       out.push_back(name);
   }
   return out;
@@ -381,7 +383,7 @@ std::vector<std::pair<std::string, std::vector<std::string>>> gridRootLists(cons
   const std::vector<std::string> columns = summaryParameters(grid);
   for (const std::string& name : columns) {
     const OptionSpec* spec = findOption(name);
-    units.push_back(spec ? spec->unit : "-");  // paper_test: a test number
+    units.push_back(spec ? spec->unit : "-");  // paper_test, scene: numbers
   }
   return {{kGridRootLists[0], listed},
           {kGridRootLists[1], grid.sampled_options},

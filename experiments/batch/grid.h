@@ -42,7 +42,7 @@ struct GridCase {
   // The varied options and their values as text (as they would be written
   // on the command line), in file order.
   std::vector<std::pair<std::string, std::string>> varied;
-  // Run parameters that are not table options (paper_test), stored as run
+  // Run parameters that are not table options (paper_test; scene in the claims study), stored as run
   // attributes and /summary columns.
   std::vector<std::pair<std::string, double>> extra_parameters;
   Scenario scenario;      // validated, scenario.name == name
@@ -77,7 +77,8 @@ std::vector<std::string> builtinStudies();
 std::string builtinStudyText(const std::string& name);  // OptionError for an unknown name
 
 // The varied options stored as /summary columns: those stored as doubles
-// (double, int, bool options and paper_test); strings and vectors stay run
+// (double, int, bool options and the pseudo-parameters that are no option:
+// paper_test, the claims study's scene); strings and vectors stay run
 // attributes only.
 std::vector<std::string> summaryParameters(const Grid& grid);
 
