@@ -13,7 +13,10 @@ figures: the trade-off of peak contact force against max position error
 (Pareto front, pareto_front.csv), heat maps of metrics over two varied
 parameters, histograms of Monte-Carlo samples (grids with a [sample]
 section), and for detection studies (/summary column monitor.r_low_scale) an
-ROC-style figure (detection_roc.csv). Per-run figures are drawn for at most
+ROC-style figure (detection_roc.csv), and for the claims study (a /study/claims
+group) the distributions of its test 2 / test 1 ratios with the paper's marked,
+force ratio against position-error ratio by stiffness and link, and the shares
+by group (claims_groups.csv). Per-run figures are drawn for at most
 20 runs unless --run-figures all (or --runs). What a batch varies is read
 from the file's root attributes varied_options, sampled_options,
 parameter_columns and parameter_units, mode names from the attribute names
@@ -30,7 +33,7 @@ import argparse
 import os
 import sys
 
-from . import batch_figures, detection_figures, integrator_figures
+from . import batch_figures, claims_figures, detection_figures, integrator_figures
 from .io import BatchData, ReportInputError, is_batch, open_file, run_names, write_summary_csv
 from .kinematics import DEFAULT_MODEL, Arm
 from .run_figures import RunSeries, comparison_figure, run_figures
@@ -110,13 +113,17 @@ class AnalysisPlan:
     def draw(self, f, args, out, formats):
         data = self.data
         written = batch_figures.tradeoff_figure(data, out, formats)
-        for metric, px, py in (self.heatmaps or batch_figures.default_heatmaps(data)):
+        claims = claims_figures.is_claims_study(f)
+        # A claims file's parameters are the scene and the test: its own figures replace the default heat maps.
+        for metric, px, py in (self.heatmaps or ([] if claims else batch_figures.default_heatmaps(data))):
             written += batch_figures.heatmap_figure(data, metric, px, py, out, formats)
         if args.histograms == "on" or (args.histograms == "auto" and batch_figures.histograms_wanted(data)):
             written += batch_figures.histogram_figure(data, self.hist_metrics, out, formats)
         written += detection_figures.roc_figure(data, out, formats, args.roc_x)
         if integrator_figures.is_integrator_study(f):
             written += integrator_figures.integrator_figure(f, out, formats)
+        if claims:
+            written += claims_figures.claims_figures(f, out, formats)
         return written
 
 
