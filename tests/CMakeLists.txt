@@ -51,6 +51,7 @@ lwr_gtest(test_scenes SOURCES experiments/sim/test_scene_placement.cpp experimen
           LIBS lwr_scenes)
 lwr_gtest(test_app_main SOURCES apps/test_app_main.cpp LIBS lwr_options lwr_model)
 lwr_gtest(test_grid SOURCES experiments/batch/test_grid.cpp LIBS lwr_batch)
+lwr_gtest(test_claims_analysis SOURCES analysis/test_claims_analysis.cpp LIBS lwr_claims)
 target_compile_definitions(test_grid PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Layering (tests/check_layering.py): strategies/ sees only what a real controller sees, no
