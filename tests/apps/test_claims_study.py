@@ -9,11 +9,13 @@
 - every value of /study/claims (per scene and per group) is recomputed here from the raw
   /summary columns with numpy, independently of the project's code, and must be equal;
 - lwr-batch prints the shares of the file; lwr-report draws the claims figures;
+- every attribute and field of /study/claims is named in docs/schema.md;
 - bad input: --quick without --study claims, --shard with it (exit 2, nothing written).
-Usage: test_claims_study.py LWR_BATCH LWR_SCENE_SEARCH LWR_REPORT"""
+Usage: test_claims_study.py LWR_BATCH LWR_SCENE_SEARCH LWR_REPORT SOURCE_DIR"""
 import csv
 import math
 import os
+import re
 import sys
 
 import h5py
@@ -22,7 +24,7 @@ import numpy as np
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 from testlib import check, differences, figure_written, finish, run, temp_dir  # noqa: E402
 
-batch, scene_search, report = sys.argv[1:4]
+batch, scene_search, report, src = sys.argv[1:5]
 SCENES = 6
 ONE_DEG = math.pi / 180.0
 BANDS = [1e3, 10 ** 3.5, 1e4, 10 ** 4.5, 1e5]
@@ -155,6 +157,14 @@ with temp_dir() as tmp:
         check("claims_scene_generation_s" in a["timing"].attrs, "/timing holds the scene generation's wall time")
 
     summary, groups = check_against_summary(one)
+    with open(os.path.join(src, "docs", "schema.md"), encoding="utf-8") as fh:
+        documented = set(re.findall(r"`([^`]+)`", fh.read()))
+    with h5py.File(one, "r") as f:
+        c = f["study/claims"]
+        names = list(c.attrs) + list(c) + list(c["scenes"].dtype.names) + list(c["groups"].dtype.names)
+        names += ["scene", "claims_scene_generation_s"]
+        check(not [n for n in names if n not in documented],
+              f"not in docs/schema.md: {[n for n in names if n not in documented]}")
     cases = check_cases(one)
 
     # The scenes are lwr-scene-search --random's of the same seed (1).
