@@ -110,23 +110,21 @@ ContactMetrics contactMetrics(const RunResult& run, const MetricsContext& ctx,
   return m;
 }
 
-// Some |r_j| > r_low,j: the collision monitor's test, eq. (23).
+// Some |x_j| > limit_j (a torque beyond its limit).
 bool detects(const Vec7& r, const Vec7& r_low) { return (r.cwiseAbs().array() > r_low.array()).any(); }
 
 // Per tick, whether the monitor's detection test holds: some |r_j| above the
 // tick's threshold (the recorded r_low when the run has it, else the
-// context's constant one) at this tick and the spike_ticks − 1 before it
-// (strategies/collision_monitor.h). Empty when it cannot be judged.
+// context's constant one) after the monitor's spike rejection, the same
+// SpikeFilter (strategies/collision_monitor.h). Empty when it cannot be judged.
 std::vector<bool> detectionSeries(const RunResult& run, const MetricsContext& ctx) {
   const std::size_t n = run.numTicks();
   const bool per_tick = hasRows(run.r_low, n);
   if (!hasRows(run.r, n) || (!per_tick && !allFinite(ctx.r_low_Nm)) || ctx.spike_ticks < 1) return {};
+  if (ctx.spike_filter == SpikeFilterKind::Median && ctx.spike_ticks % 2 == 0) return {};
+  SpikeFilter filter(ctx.spike_filter, ctx.spike_ticks);
   std::vector<bool> out(n, false);
-  int above = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    above = detects(run.r[k], per_tick ? run.r_low[k] : ctx.r_low_Nm) ? above + 1 : 0;
-    out[k] = above >= ctx.spike_ticks;
-  }
+  for (std::size_t k = 0; k < n; ++k) out[k] = filter.update(run.r[k], per_tick ? run.r_low[k] : ctx.r_low_Nm);
   return out;
 }
 

@@ -52,7 +52,9 @@
 //                            |r_j| > r_low_j, before contact or not. Here
 //                            and below r_low_j is the tick's recorded r_low
 //                            (else ctx.r_low_Nm), and the test holds once it
-//                            is met for ctx.spike_ticks consecutive ticks.
+//                            is met after the monitor's spike rejection
+//                            (model/spike_filter.h: ctx.spike_filter over
+//                            ctx.spike_ticks ticks).
 //  detection_delay_s         detection_time_s - first_contact_s; negative for
 //                            a false alarm before the first contact.
 //  false_alarm_tick_fraction (extra) fraction of the free-motion ticks (no
@@ -103,6 +105,7 @@
 
 #include "analysis/contact_episodes.h"
 #include "analysis/run_result.h"
+#include "model/spike_filter.h"
 #include "model/types.h"
 
 namespace lwr {
@@ -119,9 +122,11 @@ struct MetricsContext {
   // The detection thresholds for a run without the per-tick series r_low (a
   // run that has it is judged on it: dynamic thresholds, docs/schema.md).
   Vec7 r_low_Nm = Vec7::Constant(std::numeric_limits<double>::quiet_NaN());
-  // The monitor's spike rejection: detection once the thresholds have been
-  // exceeded for this many consecutive ticks (monitor.spike_ticks).
+  // The monitor's spike rejection (model/spike_filter.h): m =
+  // monitor.spike_ticks consecutive ticks above the thresholds, or the
+  // median of the last m residuals above them (monitor.spike_filter).
   int spike_ticks = 1;
+  SpikeFilterKind spike_filter = SpikeFilterKind::Consecutive;
   double episode_merge_gap_s = 0.005;   // contact episodes closer than this are one impact
   double rest_speed_rad_per_s = 0.01;   // ‖q̇‖∞ below this counts as rest
   // A detection (some |r_j| rising above r_low,j) with no contact in the

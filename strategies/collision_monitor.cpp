@@ -25,7 +25,8 @@ CollisionMonitor::CollisionMonitor(const MonitorConfig& c)
     : config_(c),
       r_low_(detectionThresholds(c)),
       r_low_t_(r_low_),
-      dynamic_(anyPositive(c.r_low_qd) || anyPositive(c.r_low_qdd) || anyPositive(c.r_low_tau)) {
+      dynamic_(anyPositive(c.r_low_qd) || anyPositive(c.r_low_qdd) || anyPositive(c.r_low_tau)),
+      spikes_(spikeFilterKind(c.spike_filter), c.spike_ticks) {
   if (!(r_low_.minCoeff() > 0.0)) throw std::invalid_argument("monitor.r_low: every joint's must be > 0 N*m");
   const double low = r_low_.maxCoeff();
   if (c.r_relax < 0.0 || (c.r_relax > 0.0 && !(c.r_relax > low)))
@@ -40,8 +41,6 @@ CollisionMonitor::CollisionMonitor(const MonitorConfig& c)
   requireNonNegative(c.r_low_qd, "monitor.r_low_qd", "N*m*s/rad");
   requireNonNegative(c.r_low_qdd, "monitor.r_low_qdd", "N*m*s^2/rad");
   requireNonNegative(c.r_low_tau, "monitor.r_low_tau", "");
-  if (c.spike_ticks < 1)
-    throw std::invalid_argument("monitor.spike_ticks: " + std::to_string(c.spike_ticks) + "; allowed: >= 1");
 }
 
 Mode CollisionMonitor::update(double t_s, const Vec7& r, const ThresholdInputs& in) {
@@ -51,8 +50,8 @@ Mode CollisionMonitor::update(double t_s, const Vec7& r, const ThresholdInputs& 
   int j_cd = 0, j_rcd = 0;
   CD_ = (r.cwiseAbs().cwiseQuotient(r_low_t_)).maxCoeff(&j_cd);  // eq. (23)
   r_CD_ = r.cwiseAbs().maxCoeff(&j_rcd);                         // eq. (25)
-  above_ticks_ = CD_ > 1.0 ? (above_ticks_ < config_.spike_ticks ? above_ticks_ + 1 : above_ticks_) : 0;
-  if (detecting()) detected_ = true;
+  detecting_ = spikes_.update(r, r_low_t_);
+  if (detecting_) detected_ = true;
   Mode next;
   int joint = j_cd;
   double value = std::abs(r[j_cd]);

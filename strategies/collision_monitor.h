@@ -4,9 +4,11 @@
 // with the thresholds following the motion (docs/design.md sec. 5):
 //   r_low,j(t) = r0,j + a_j |q̇_j| + b_j |q̈_ref,j| + c_j |τ_model,j|,
 // r0 = r_low_scale · r_low; a, b, c = monitor.r_low_qd, r_low_qdd, r_low_tau
-// (all 0 by default: the constant thresholds). Detection (CD > 1) holds once
-// the threshold has been exceeded for monitor.spike_ticks consecutive ticks;
-// r_relax and r_abort compare r_CD at every tick, without that filter.
+// (all 0 by default: the constant thresholds). Detection (CD > 1) goes
+// through the spike rejection of model/spike_filter.h: m = monitor.spike_ticks
+// consecutive ticks above the thresholds, or the median of the last m
+// residuals above them (monitor.spike_filter); r_relax and r_abort compare
+// r_CD at every tick, without that filter, and CD is recorded unfiltered.
 // Modes (docs/design.md sec. 5): reacting while CD > 1; relaxed while r_CD > r_relax
 // (and, with a hysteresis band b, until r_CD falls below r_relax − b);
 // aborted once r_CD > r_abort (latched). r_relax and r_abort are optional
@@ -16,6 +18,7 @@
 #include <optional>
 
 #include "model/mode.h"
+#include "model/spike_filter.h"
 #include "model/types.h"
 #include "strategies/monitor_config.h"
 
@@ -52,7 +55,8 @@ class CollisionMonitor {
   // The monitor section of the scenario (docs/options.md); detection uses
   // detectionThresholds(config). Throws std::invalid_argument naming the
   // option: r_low <= 0, r_relax set but <= max r_low, r_abort set but <=
-  // r_relax (when set), band < 0, a coefficient < 0, spike_ticks < 1.
+  // r_relax (when set), band < 0, a coefficient < 0, spike_ticks < 1 (or
+  // even with the median filter), an unknown spike_filter.
   explicit CollisionMonitor(const MonitorConfig& config);
 
   // One tick: the new mode; lastChange() tells whether this tick changed it.
@@ -69,9 +73,9 @@ class CollisionMonitor {
   double rCD() const { return r_CD_; }
   // The thresholds r_low,j(t) of the last update (N*m).
   const Vec7& thresholds() const { return r_low_t_; }
-  // CD > 1 at this tick and the spike_ticks − 1 before it (eq. 23): the one
-  // test of detection the strategies use.
-  bool detecting() const { return above_ticks_ >= config_.spike_ticks; }
+  // The detection test of eq. (23) after spike rejection (model/spike_filter.h):
+  // the one test of detection the strategies use.
+  bool detecting() const { return detecting_; }
   bool detected() const { return detected_; }  // detecting() at least once
 
  private:
@@ -81,7 +85,8 @@ class CollisionMonitor {
   bool dynamic_ = false;
   Mode mode_ = Mode::Tracking;
   double CD_ = 0.0, r_CD_ = 0.0;
-  int above_ticks_ = 0;  // consecutive ticks up to this one with CD > 1
+  SpikeFilter spikes_;
+  bool detecting_ = false;
   bool detected_ = false;
   std::optional<ModeChange> last_change_;
 };

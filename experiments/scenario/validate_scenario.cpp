@@ -43,6 +43,13 @@ void checkThresholdOrder(const MonitorConfig& m) {
                       " N*m; allowed: 0 (none) or > " + formatNumber(floor) + " N*m");
 }
 
+// The median of an even window has no middle sample (model/spike_filter.h).
+void checkSpikeFilter(const MonitorConfig& m) {
+  if (m.spike_filter == "median" && m.spike_ticks % 2 == 0)
+    throw OptionError("monitor.spike_ticks: " + std::to_string(m.spike_ticks) +
+                      " with monitor.spike_filter median; allowed: an odd number (1, 3, 5, ...)");
+}
+
 void checkExplicitFilter(const Scenario& s) {
   const double gain = s.observer.K_I.maxCoeff() * s.controlPeriod();
   if (s.observer.filter == "explicit" && gain >= 2.0)
@@ -105,6 +112,7 @@ void validateScenario(Scenario& s) {
   checkMaxStep(s);
   checkCvodeRotors(s);
   checkThresholdOrder(s.monitor);
+  checkSpikeFilter(s.monitor);
   checkExplicitFilter(s);
 }
 

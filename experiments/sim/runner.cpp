@@ -1,5 +1,7 @@
 #include "experiments/sim/runner.h"
 
+#include <optional>
+
 #include "analysis/metrics.h"
 #include "analysis/model_files.h"
 #include "analysis/run_warnings.h"
@@ -7,6 +9,7 @@
 #include "experiments/scenario/scenario_warnings.h"
 #include "experiments/sim/simulator.h"
 #include "experiments/sim/start_checks.h"
+#include "experiments/sim/threshold_calibration_run.h"
 #include "strategies/collision_monitor.h"
 
 namespace lwr {
@@ -62,19 +65,25 @@ void attachWarnings(const Scenario& scenario, const LwrParameters& params, RunRe
 
 }  // namespace
 
-RunResult runScenario(const Scenario& scenario) {
-  const LwrParameters params = loadScenarioModel(scenario);
-  const LwrParameters controller = loadControllerModel(scenario);
-  checkStart(scenario, params, controller);  // bad input: throws
+RunResult runScenario(const Scenario& given) {
+  const LwrParameters params = loadScenarioModel(given);
+  const LwrParameters controller = loadControllerModel(given);
+  checkStart(given, params, controller);  // bad input: throws
+  // monitor.calibration: the thresholds of a collision-free run first (docs/design.md sec. 5).
+  std::optional<Calibration> cal;
+  if (given.monitor.calibration != "off") cal = calibrateThresholds(given, params, controller);
+  const Scenario& scenario = cal ? cal->calibrated : given;
   SimulationStats stats;
   RunResult run = simulateRun(scenario, params, controller, &stats);
   run.parameters = scenarioAttributes(scenario);
+  if (cal) addCalibrationAttributes(cal->fit, run);
   recordModelFiles(run, params, controller);  // docs/schema.md, "Model files"
   MetricsContext ctx = makeMetricsContext(params.qd_max_rad_per_s, params.q_min_rad, params.q_max_rad,
                                           params.tau_max_Nm);
   ctx.contact_point_speed_m_per_s = &run.contact_point_speed;
   ctx.r_low_Nm = detectionThresholds(scenario.monitor);  // the run's own thresholds (run.r_low has them per tick)
   ctx.spike_ticks = scenario.monitor.spike_ticks;
+  ctx.spike_filter = spikeFilterKind(scenario.monitor.spike_filter);
   run.metrics = computeMetrics(run, ctx);
   run.metrics.emplace_back("integrator_steps", static_cast<double>(stats.steps));
   run.metrics.emplace_back("integrator_realizations", static_cast<double>(stats.realizations));

@@ -22,7 +22,10 @@ LwrParameters loadControllerModel(const Scenario& scenario);
 // Checks the start (experiments/sim/start_checks.h: OptionError before
 // anything runs), simulates and fills parameters, metrics, text metrics and
 // the warnings (text metric `warnings`, metric num_warnings; docs/design.md
-// sec. 12). With checks.strict a warning fails the run ("strict: <first
+// sec. 12). With monitor.calibration static or dynamic, the thresholds are
+// first fitted to a collision-free run (experiments/sim/threshold_calibration_run.h)
+// and the run, its attributes and metrics use them; the fit is stored as the
+// attributes calibration.*. With checks.strict a warning fails the run ("strict: <first
 // warning>"); the metrics are those of the motion, computed before.
 RunResult runScenario(const Scenario& scenario);
 
