@@ -31,8 +31,8 @@ inline std::string commandLine(int argc, char** argv) {
 // file): FILE.tmp is renamed onto FILE at the end, so an input given as the
 // output would be replaced by HDF5.
 inline void checkOutputFile(const std::string& output,
-                            const std::vector<std::pair<std::string, std::string>>& inputs) {
-  const std::string label = "--output";
+                            const std::vector<std::pair<std::string, std::string>>& inputs,
+                            const std::string& label = "--output") {
   namespace fs = std::filesystem;
   if (output.empty()) throw OptionError(label + ": the file name is empty; allowed: a file path (FILE.h5)");
   std::error_code ec;

@@ -107,6 +107,10 @@ po::options_description batchOptions() {
       "allow-start-in-contact",
       "allow cases that start with a link in the obstacle (checks.allow_start_in_contact = true in every case; "
       "added to the stored grid text)")(
+      "calibrate-thresholds", po::value<std::string>()->value_name("KIND"),
+      "static or dynamic: each case fits its detection thresholds to a collision-free run of its own scenario "
+      "before it runs (monitor.calibration = KIND in every case; added to the stored grid text; "
+      "docs/design.md sec. 5)")(
       "dry-run", "print the number of cases and the first ones, run nothing");
   return desc;
 }
@@ -117,7 +121,14 @@ std::string flagLines(const po::variables_map& vm) {
   std::string lines;
   if (vm.count("strict")) lines += "strict = true\n";
   if (vm.count("allow-start-in-contact")) lines += "allow_start_in_contact = true\n";
-  return lines.empty() ? "" : "\n# added by lwr-batch --strict / --allow-start-in-contact\n[checks]\n" + lines;
+  std::string text = lines.empty() ? "" : "\n# added by lwr-batch --strict / --allow-start-in-contact\n[checks]\n" + lines;
+  if (vm.count("calibrate-thresholds")) {
+    const std::string kind = vm["calibrate-thresholds"].as<std::string>();
+    if (kind != "static" && kind != "dynamic")
+      throw lwr::OptionError("--calibrate-thresholds: '" + kind + "' is not allowed; allowed: static, dynamic");
+    text += "\n# added by lwr-batch --calibrate-thresholds\n[monitor]\ncalibration = " + kind + "\n";
+  }
+  return text;
 }
 
 // --grid FILE or --study NAME (exactly one is given).

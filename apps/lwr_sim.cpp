@@ -15,10 +15,12 @@
 
 #include "analysis/metrics.h"
 #include "apps/app_main.h"
+#include "experiments/io/atomic_file.h"
 #include "experiments/io/hdf5_writer.h"
 #include "experiments/io/stored_run.h"
 #include "experiments/scenario/options.h"
 #include "experiments/sim/runner.h"
+#include "experiments/sim/threshold_calibration_run.h"
 #include "lwr_version.h"
 
 namespace po = boost::program_options;
@@ -143,6 +145,11 @@ po::options_description programOptions() {
       "scenario options below change it")(
       "run", po::value<std::string>()->value_name("NAME"), "the run of --from FILE.h5 (e.g. test2, case-0003)")(
       "config", po::value<std::string>()->value_name("FILE"), "INI file of options (the command line wins)")(
+      "calibrate-thresholds", po::value<std::string>()->value_name("FILE.ini"),
+      "instead of the runs: fit the detection thresholds to a collision-free run of the scenario (the first one; "
+      "the paper's three share its path) and write them as a [monitor] fragment to FILE.ini (for --config); "
+      "the calibration run goes to --output with the fit as attributes calibration.*. Fit: monitor.calibration "
+      "(dynamic unless static is given), safety factor monitor.calibration_safety (docs/design.md sec. 5)")(
       "strict", "any warning fails its run (status 'failed: strict: <first warning>', exit 1); the same as "
                 "--checks.strict true")(
       "allow-start-in-contact", "allow a link to overlap the obstacle at t = 0 (a pre-loaded contact); the same as "
@@ -232,6 +239,22 @@ std::vector<std::pair<std::string, std::string>> inputFiles(const Plan& p, const
   return files;
 }
 
+// --calibrate-thresholds FILE.ini: the fit of the first scenario, its fragment
+// to FILE.ini and the calibration run (with the attributes calibration.*) to
+// the output file.
+int writeCalibration(const std::string& ini, const std::string& output, lwr::Scenario sc, const std::string& cmd) {
+  if (sc.monitor.calibration == "off") sc.monitor.calibration = "dynamic";
+  const lwr::Calibration cal = lwr::calibrateThresholds(sc, lwr::loadScenarioModel(sc), lwr::loadControllerModel(sc));
+  std::fprintf(stderr, "lwr-sim: calibration run of %s ...\n", sc.name.c_str());
+  lwr::RunResult run = lwr::runScenario(lwr::calibrationScenario(sc));  // the same record, with its metrics
+  lwr::addCalibrationAttributes(cal.fit, run);
+  lwr::writeRunsToHdf5(output, {run}, {cmd, ""}, {});
+  const std::string fragment = lwr::calibrationFragment(cal);
+  lwr::writeTextDurably(ini, fragment);
+  std::printf("%s\nwrote %s and %s\n", fragment.c_str(), ini.c_str(), output.c_str());
+  return run.status.ok() ? kOk : kRunFailed;
+}
+
 int simMain(int argc, char** argv) {
   const po::options_description all = programOptions();
   const po::variables_map vm = lwr::parseCommandLine(argc, argv, all);
@@ -263,7 +286,14 @@ int simMain(int argc, char** argv) {
   if (stored)
     for (const std::string& note : stored->notes) std::fprintf(stderr, "lwr-sim: note: %s\n", note.c_str());
   const std::vector<lwr::Scenario> scenarios = scenariosOf(plan, merged, stored ? &*stored : nullptr);
-  lwr::app::checkOutputFile(plan.output, inputFiles(plan, merged, scenarios));
+  auto inputs = inputFiles(plan, merged, scenarios);
+  lwr::app::checkOutputFile(plan.output, inputs);
+  if (merged.count("calibrate-thresholds")) {
+    const std::string ini = merged["calibrate-thresholds"].as<std::string>();
+    inputs.emplace_back("--output", plan.output);
+    lwr::app::checkOutputFile(ini, inputs, "--calibrate-thresholds");
+    return writeCalibration(ini, plan.output, scenarios.front(), commandLine(argc, argv));
+  }
 
   std::vector<lwr::RunResult> runs;
   for (const lwr::Scenario& s : scenarios) {

@@ -16,9 +16,10 @@
 // r(k − (m − 1)/2). Rejected: consecutive, any excursion above the threshold
 // shorter than m ticks; the median, any excursion of at most (m − 1)/2 ticks
 // in a window that is otherwise below it. At equal rejected length L the two
-// cost the same L ticks on a clean step (m = L + 1 against m = 2L + 1); the
-// median in addition ignores up to (m − 1)/2 noisy dips inside a step that
-// restart the consecutive count.
+// cost the same L ticks on a clean step (m = L + 1 against m = 2L + 1); a
+// dip of d ticks below the threshold just after the step delays the median by
+// d more ticks (d <= (m − 1)/2) but restarts the consecutive count (d + 1
+// more).
 //
 // It lives in model/ because the monitor (strategies/) and the metrics
 // (analysis/) must apply the same rule, and model/ is the layer both include.

@@ -19,6 +19,7 @@ endfunction()
 lwr_gtest(test_model SOURCES model/test_lwr_parameters.cpp model/test_model_file_checks.cpp model/test_dynamics_identities.cpp model/test_all_terms.cpp
           LIBS lwr_model yaml-cpp)
 lwr_gtest(test_sha256 SOURCES model/test_sha256.cpp LIBS lwr_model)
+lwr_gtest(test_spike_filter SOURCES model/test_spike_filter.cpp LIBS lwr_model)
 lwr_gtest(test_simbody_agreement SOURCES model/test_simbody_agreement.cpp model/test_joint_stops.cpp LIBS lwr_plant)
 
 # contact/, strategies/, analysis/
