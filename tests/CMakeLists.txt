@@ -24,7 +24,8 @@ lwr_gtest(test_simbody_agreement SOURCES model/test_simbody_agreement.cpp model/
 
 # contact/, strategies/, analysis/
 lwr_gtest(test_contact SOURCES contact/test_sphere_capsule.cpp LIBS lwr_contact)
-lwr_gtest(test_collision_monitor SOURCES strategies/test_collision_monitor.cpp LIBS lwr_strategies)
+lwr_gtest(test_collision_monitor SOURCES strategies/test_collision_monitor.cpp strategies/test_threshold_calibration.cpp
+          LIBS lwr_strategies)
 lwr_gtest(test_strategies_simbody SOURCES strategies/test_strategies_simbody.cpp LIBS lwr_strategies lwr_plant)
 lwr_gtest(test_tick_allocations SOURCES strategies/test_tick_allocations.cpp LIBS lwr_strategies)
 lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_contact_episodes.cpp analysis/test_geodesic_angle.cpp
@@ -45,7 +46,7 @@ lwr_gtest(test_plant_events SOURCES experiments/sim/test_impact_closed_form.cpp 
           contact/test_contact_rates.cpp
           LIBS lwr_simulator)
 lwr_gtest(test_runner SOURCES experiments/sim/test_paper_tests.cpp experiments/sim/test_model_error.cpp
-          experiments/sim/test_dynamic_thresholds.cpp
+          experiments/sim/test_dynamic_thresholds.cpp experiments/sim/test_threshold_calibration_run.cpp
           experiments/sim/test_sensors.cpp experiments/sim/test_saturation.cpp experiments/sim/test_start_checks.cpp
           LIBS lwr_runner)
 lwr_gtest(test_scenes SOURCES experiments/sim/test_scene_placement.cpp experiments/sim/test_scene_generator.cpp

@@ -279,6 +279,35 @@ TEST(CollisionMonitorThresholds, RelaxAndAbortAreNotDelayed) {
   EXPECT_EQ(m.update(4e-3, on(1, 4.5)), Mode::Aborted);
 }
 
+// The median filter of length m on r (monitor.spike_filter median): a single
+// tick spike (up to (m − 1)/2 ticks) is no detection, a step is detected
+// (m − 1)/2 ticks after it began, CD stays unfiltered and relax is undelayed.
+TEST(CollisionMonitorThresholds, MedianRejectsASpikeAndDelaysAStepByHalfTheWindow) {
+  for (int m_ticks : {1, 3, 5, 7}) {
+    MonitorConfig c = paperThresholds(3, 0);
+    c.spike_filter = "median";
+    c.spike_ticks = m_ticks;
+    CollisionMonitor spike(c);
+    for (int k = 0; k < 10; ++k) {
+      const bool in_spike = k >= 4 && k < 4 + std::max(1, (m_ticks - 1) / 2);  // one tick for m = 1
+      spike.update(1e-3 * k, on(3, in_spike ? 2.5 : 0.2));  // 2.5: above r_low,4 = 1, below r_relax
+      if (in_spike) EXPECT_GT(spike.CD(), 1.0);
+    }
+    EXPECT_EQ(spike.detected(), m_ticks == 1) << "m = " << m_ticks;
+    CollisionMonitor step(c);
+    int first = -1;
+    for (int k = 0; k < 12 && first < 0; ++k)
+      if (step.update(1e-3 * k, on(3, k >= 2 ? 2.5 : 0.2)) == Mode::Reacting) first = k;
+    EXPECT_EQ(first, 2 + (m_ticks - 1) / 2) << "m = " << m_ticks;
+    CollisionMonitor relax(c);
+    EXPECT_EQ(relax.update(0, on(1, 3.5)), Mode::Relaxed);  // r_CD > r_relax acts at once
+  }
+  MonitorConfig even = paperThresholds(0, 0);
+  even.spike_filter = "median";
+  even.spike_ticks = 4;
+  EXPECT_THROW(CollisionMonitor{even}, std::invalid_argument);
+}
+
 TEST(CollisionMonitorThresholds, BadCoefficientsNameTheOption) {
   const auto message = [](MonitorConfig c) {
     try {
