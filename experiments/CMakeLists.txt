@@ -53,7 +53,7 @@ target_link_libraries(lwr_scenes PUBLIC lwr_runner Threads::Threads PRIVATE lwr_
 # Parameter grids and the batch runner behind lwr-batch (docs/design.md sec. 8).
 # The built-in studies are the grid files of studies/, embedded byte for byte
 # (cmake/embed_studies.cmake). Add a study: its file here and its name below.
-set(LWR_STUDIES thresholds rotor detection integrators)
+set(LWR_STUDIES thresholds rotor detection detection_noise integrators)
 set(LWR_STUDY_FILES "")
 string(REPLACE ";" "," LWR_STUDY_LIST "${LWR_STUDIES}")
 foreach(name IN LISTS LWR_STUDIES)

@@ -162,6 +162,41 @@ with temp_dir() as tmp:
         check(f["runs/reflex"].attrs["strategy"] == "reflex", "with strategy reflex")
     check("reflex " in r.stdout and "paper" not in r.stdout, "its table, without the paper comparison")
 
+    # --calibrate-thresholds FILE.ini: the fragment reads back (--config) to the thresholds of the fit,
+    # the same a run with monitor.calibration dynamic uses; the calibration run is stored with the fit.
+    err = ["--strategy", "none", "--model.controller_mass_scale", "1.1"]
+    ini, outk = os.path.join(tmp, "thr.ini"), os.path.join(tmp, "calib.h5")
+    r = run("--calibrate-thresholds", ini, *err, "-o", outk, cwd=tmp)
+    check(r.returncode == 0, f"--calibrate-thresholds exits 0 ({r.returncode}: {r.stderr})")
+    text = open(ini).read() if os.path.exists(ini) else ""
+    check("[monitor]" in text and "r_low_tau = " in text and "calibration = off" in text, f"the fragment: {text}")
+    with h5py.File(outk, "r") as f:
+        check(list(f["runs"].keys()) == ["none_calibration"], f"the calibration run: {list(f['runs'].keys())}")
+        a = f["runs/none_calibration"].attrs
+        check(a["obstacle.enabled"] == 0.0 and a["strategy"] == "none", "without the obstacle, strategy none")
+        fit_r_low = a["calibration.safety"] * a["calibration.r0"]
+        fit_c = a["calibration.safety"] * a["calibration.c"]
+        check(a["calibration.ticks"] == 1101.0, "the fit over every tick")
+    outg, outd = os.path.join(tmp, "given.h5"), os.path.join(tmp, "dyn.h5")
+    r1 = run(*err, "--config", ini, "-o", outg, cwd=tmp)
+    r2 = run(*err, "--monitor.calibration", "dynamic", "-o", outd, cwd=tmp)
+    check(r1.returncode == 0 and r2.returncode == 0, f"both runs exit 0 ({r1.stderr} {r2.stderr})")
+    with h5py.File(outg, "r") as g, h5py.File(outd, "r") as d:
+        ga, da = g["runs/none"].attrs, d["runs/none"].attrs
+        check(np.array_equal(ga["monitor.r_low"], fit_r_low) and np.array_equal(ga["monitor.r_low_tau"], fit_c),
+              "the fragment holds safety x fit, bit for bit")
+        check(np.array_equal(g["runs/none/r_low"][:], d["runs/none/r_low"][:]) and
+              np.array_equal(g["runs/none/tau"][:], d["runs/none/tau"][:]),
+              "the fragment's run is the calibrated run, bit for bit")
+        check("calibration.r0" in da and "calibration.r0" not in ga, "only the calibrated run stores a fit")
+    r = run("--calibrate-thresholds", tmp, *err, "-o", os.path.join(tmp, "x.h5"), cwd=tmp)
+    check(r.returncode == 2 and "--calibrate-thresholds" in r.stderr and not os.path.exists(os.path.join(tmp, "x.h5")),
+          f"a directory as the fragment is exit 2, no file ({r.returncode}: {r.stderr})")
+    r = run("--strategy", "none", "--monitor.spike_filter", "median", "--monitor.spike_ticks", "4", "-o",
+            os.path.join(tmp, "y.h5"), cwd=tmp)
+    check(r.returncode == 2 and "monitor.spike_ticks" in r.stderr and "odd" in r.stderr,
+          f"an even median is exit 2 naming monitor.spike_ticks ({r.returncode}: {r.stderr})")
+
     r = run("--help", cwd=tmp)
     check(r.returncode == 0 and "obstacle.stiffness" in r.stdout and "N/m^n" in r.stdout, "--help lists options with units")
 

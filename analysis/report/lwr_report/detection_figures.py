@@ -3,13 +3,16 @@ monitor.r_low_scale): the delay of detecting the collision against false
 alarms, one curve per setting of the other varied parameters (repetitions:
 sensors.seed and [sample] draws are averaged), each point a threshold scale;
 and the same data against the scale. Written with its points as
-detection_roc.csv."""
+detection_roc.csv. A study of detection methods (detection_methods.py) gets
+one curve per method, coloured by its thresholds and drawn by its spike
+rejection, and the table of delays at false-alarm budgets."""
 import csv
 import math
 import os
 
 import numpy as np
 
+from . import detection_methods
 from .io import fmt_value
 from .style import cases, metric_display, plt, save
 
@@ -44,6 +47,10 @@ def _mean(v):
 
 
 def curve_labels(data, family):
+    if detection_methods.is_method_study(family):
+        rest = [p for p in family if p.name not in detection_methods.METHOD_PARAMS]
+        return [", ".join([detection_methods.method_label(data, i)] +
+                          [f"{p.name} = {fmt_value(p.values[i])}" for p in rest]) for i in range(data.n)]
     return [", ".join(f"{p.name} = {fmt_value(p.values[i])}" + (f" {p.unit}" if p.unit not in ("", "-") else "")
                       for p in family) or "all cases" for i in range(data.n)]
 
@@ -59,6 +66,7 @@ def roc_points(data):
     family = [p for p in data.varied.values()
               if p.name != SCALE and p.name not in REPEAT_PARAMETERS and p.name not in data.sampled]
     labels = curve_labels(data, family)
+    styles = detection_methods.method_styles(data, labels) if detection_methods.is_method_study(family) else None
 
     def key(i):  # curves in the order of the family's values (numeric ascending)
         return tuple((p.values[i] if p.numeric else 0, str(p.values[i])) for p in family)
@@ -73,14 +81,14 @@ def roc_points(data):
             d = delay[sel]
             curves[lab].append((sc, len(sel), _mean(fa[sel]), _mean(frac[sel]), _mean(d),
                                 np.isfinite(d).sum() / len(sel)))
-    return curves, delay_metric
+    return curves, delay_metric, styles
 
 
 class RocAxes:
     """The main panel (delay vs false alarms) and the panels against the scale."""
 
-    def __init__(self, has_fraction):
-        self.fig = plt.figure(figsize=(13, 6.2))
+    def __init__(self, has_fraction, wide=False):
+        self.fig = plt.figure(figsize=(16, 9) if wide else (13, 6.2))
         gs = self.fig.add_gridspec(3 if has_fraction else 2, 2, width_ratios=[1.3, 1])
         self.main = self.fig.add_subplot(gs[:, 0])
         self.delay = self.fig.add_subplot(gs[0, 1])
@@ -88,7 +96,7 @@ class RocAxes:
         self.fraction = self.fig.add_subplot(gs[2, 1], sharex=self.delay) if has_fraction else None
 
 
-def draw_curves(axs, curves, xi, xfactor):
+def draw_curves(axs, curves, xi, xfactor, styles=None):
     """Every curve on every panel, undetected points at missed_y: (missed_y, any missed, xs, finite delays)."""
     finite_delays = [p[P_DELAY] for pts in curves.values() for p in pts if np.isfinite(p[P_DELAY])]
     top = max(finite_delays) if finite_delays else 1.0
@@ -98,20 +106,24 @@ def draw_curves(axs, curves, xi, xfactor):
     placed, any_missed = [], False
     colors = plt.cm.viridis(np.linspace(0, 0.9, max(1, len(curves))))
     for c, (lab, pts) in zip(colors, curves.items()):
+        ls, mk = "-", "o"
+        if styles:
+            c, ls, mk = styles[lab]
         sc = np.array([p[P_SCALE] for p in pts])
         x = xfactor * np.array([p[xi] for p in pts])
         d = np.array([p[P_DELAY] for p in pts])
         det = np.isfinite(d)
-        axs.main.plot(x[det], d[det], "o-", color=c, label=lab, ms=5)
-        axs.delay.plot(sc[det], d[det], "o-", color=c, ms=4, label=lab)
+        axs.main.plot(x[det], d[det], marker=mk, ls=ls, color=c, label=lab, ms=5)
+        axs.delay.plot(sc[det], d[det], marker=mk, ls=ls, color=c, ms=4, label=lab)
         if (~det).any():
             any_missed = True
             axs.main.plot(x[~det], np.full((~det).sum(), missed_y), "v", color=c, ms=7)
             axs.delay.plot(sc[~det], np.full((~det).sum(), missed_y), "v", color=c, ms=6)
-        label_scales(axs.main, sc, x, np.where(det, d, missed_y), c, span, placed)
-        axs.count.plot(sc, [p[P_COUNT] for p in pts], "o-", color=c, ms=4)
+        if not styles:  # a methods study has too many points to label
+            label_scales(axs.main, sc, x, np.where(det, d, missed_y), c, span, placed)
+        axs.count.plot(sc, [p[P_COUNT] for p in pts], marker=mk, ls=ls, color=c, ms=4)
         if axs.fraction is not None:
-            axs.fraction.plot(sc, [100.0 * p[P_FRACTION] for p in pts], "o-", color=c, ms=4)
+            axs.fraction.plot(sc, [100.0 * p[P_FRACTION] for p in pts], marker=mk, ls=ls, color=c, ms=4)
     return missed_y, any_missed, xs, finite_delays
 
 
@@ -145,7 +157,7 @@ def finish_axes(axs, xlabel, dlabel, repeats, drawn):
         axs.main.set_xscale("symlog", linthresh=1.0, linscale=0.5)
         axs.main.set_xlabel(axs.main.get_xlabel() + ", symlog")
     axs.main.grid(alpha=0.3)
-    axs.main.legend(fontsize=7)
+    axs.main.legend(fontsize=7 if len(axs.main.get_lines()) < 20 else 5.5, ncol=1)
     axs.delay.set(ylabel=f"{dlabel} (ms)", title="against the threshold scale")
     axs.count.set(ylabel="false alarms per run")
     last = axs.fraction if axs.fraction is not None else axs.count
@@ -172,13 +184,13 @@ def write_roc_csv(curves, delay_metric, out):
 def roc_figure(data, out, formats, x_choice="auto"):
     if data.summary is None or SCALE not in data.param_columns:
         return []
-    curves, delay_metric = roc_points(data)
+    curves, delay_metric, styles = roc_points(data)
     x_metric = roc_x_metric(data, x_choice)
     xi, xfactor = (P_COUNT, 1.0) if x_metric == FA_COUNT else (P_FRACTION, 100.0)
     xlabel = ("false alarms per run (false_alarm_count)" if x_metric == FA_COUNT
               else "free-motion ticks in false alarm (%, false_alarm_tick_fraction)")
-    axs = RocAxes(FA_FRACTION in data.metric_columns)
-    drawn = draw_curves(axs, curves, xi, xfactor)
+    axs = RocAxes(FA_FRACTION in data.metric_columns, wide=bool(styles))
+    drawn = draw_curves(axs, curves, xi, xfactor, styles)
     dlabel = metric_display(delay_metric)[0] if delay_metric else "detection delay"
     repeats = max((p[P_CASES] for pts in curves.values() for p in pts), default=1)
     finish_axes(axs, xlabel, dlabel, repeats, drawn)
@@ -187,4 +199,6 @@ def roc_figure(data, out, formats, x_choice="auto"):
         axs.fig.suptitle(f"{cases(n_failed)} failed, excluded", fontsize=9)
     written = [save(axs.fig, out, "detection_roc", formats)]
     write_roc_csv(curves, delay_metric, out)
+    if styles:
+        detection_methods.write_method_table(curves, out, P_FRACTION, P_DELAY, P_SCALE)
     return written

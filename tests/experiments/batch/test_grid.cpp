@@ -146,10 +146,20 @@ TEST(Grid, PaperTestAndStudies) {
       EXPECT_GT(c.scenario.monitor.r_abort, c.scenario.monitor.r_relax);
     }
   }
+  const Grid noise = parseGridText(builtinStudyText("detection_noise"), "study detection_noise");
+  ASSERT_EQ(noise.cases.size(), 45u);
+  EXPECT_EQ(noise.cases[0].scenario.strategy.kind, "none");
+  EXPECT_EQ(summaryParameters(noise), (std::vector<std::string>{"monitor.r_low_scale", "sensors.tau_noise"}));
+  // The methods: 3 calibrations x 2 c x 2 spike filters x 3 lengths x 8 scales, the scale fastest.
   const Grid detection = parseGridText(builtinStudyText("detection"), "study detection");
-  ASSERT_EQ(detection.cases.size(), 45u);
-  EXPECT_EQ(detection.cases[0].scenario.strategy.kind, "none");
-  EXPECT_EQ(summaryParameters(detection), (std::vector<std::string>{"monitor.r_low_scale", "sensors.tau_noise"}));
+  ASSERT_EQ(detection.cases.size(), 288u);
+  EXPECT_EQ(detection.cases[0].scenario.monitor.calibration, "off");
+  EXPECT_EQ(detection.cases[0].scenario.model.controller_mass_scale, 1.1);
+  EXPECT_EQ(detection.cases[7].scenario.monitor.r_low_scale, 4.0);
+  EXPECT_EQ(detection.cases[8].scenario.monitor.spike_ticks, 3);
+  EXPECT_EQ(detection.cases.back().scenario.monitor.calibration, "dynamic");
+  EXPECT_EQ(detection.cases.back().scenario.monitor.spike_filter, "median");
+  EXPECT_EQ(summaryParameters(detection), (std::vector<std::string>{"monitor.spike_ticks", "monitor.r_low_scale"}));
   const Grid integrators = parseGridText(builtinStudyText("integrators"), "study integrators");
   ASSERT_EQ(integrators.cases.size(), 6u * 4u * 7u);
   EXPECT_EQ(integrators.cases[0].scenario.integrator.kind, "rk-merson");
@@ -314,7 +324,7 @@ TEST(Grid, StudiesAreTheShippedGridFiles) {
     buf << in.rdbuf();
     EXPECT_EQ(buf.str(), builtinStudyText(name)) << name;
   }
-  EXPECT_EQ(builtinStudies(), (std::vector<std::string>{"thresholds", "rotor", "detection", "integrators"}));
+  EXPECT_EQ(builtinStudies(), (std::vector<std::string>{"thresholds", "rotor", "detection", "detection_noise", "integrators"}));
 }
 
 }  // namespace
