@@ -178,6 +178,47 @@ with temp_dir() as tmp:
     r = run_report(roc_h5, "--out", os.path.join(tmp, "roc_count"), "--roc-x", "count", "--formats", "png")
     check(r.returncode == 0 and os.path.isfile(os.path.join(tmp, "roc_count", "detection_roc.png")), f"--roc-x count ({r.stderr})")
 
+    # ------------------------------ synthetic detection-methods study: one curve per method, the delay table
+    mrows = []
+    for cal in ("off", "dynamic"):
+        for m in (1, 3):
+            for scale in (0.5, 1.0, 2.0):
+                i = len(mrows)
+                fa = {0.5: 0.2, 1.0: 0.0005 if cal == "off" else 0.0, 2.0: 0.0}[scale]
+                mrows.append({"name": f"case-{i:04d}", "monitor.spike_ticks": float(m), "monitor.r_low_scale": scale,
+                              "status": "ok", "false_alarm_count": 100 * fa, "false_alarm_tick_fraction": fa,
+                              "contact_detection_delay_s": 0.001 * (5 + 3 * scale + (m - 1) + (cal == "off")),
+                              "first_contact_s": 0.3, "peak_contact_force_N": 50.0, "max_position_error_m": 0.01,
+                              "task_completed": 1.0, "_cal": cal})
+    mgrid = ("strategy = none\n[monitor]\ncalibration = off, dynamic\nspike_ticks = 1, 3\n"
+             "r_low_scale = 0.5, 1, 2\n")
+    meth_h5 = os.path.join(tmp, "methods.h5")
+    for r_ in mrows:
+        r_["calibration_kind"] = r_.pop("_cal")
+    write_batch(meth_h5, ["monitor.spike_ticks", "monitor.r_low_scale"],
+                [{k: v for k, v in r_.items() if k != "calibration_kind"} for r_ in mrows], mgrid,
+                run_attrs=lambda r_: {"strategy": "none", "monitor.spike_filter": "median",
+                                      "monitor.calibration": mrows[int(r_["name"][5:])]["calibration_kind"]},
+                varied=["monitor.calibration", "monitor.spike_ticks", "monitor.r_low_scale"])
+    out_m = os.path.join(tmp, "methods")
+    r = run_report(meth_h5, "--out", out_m, "--formats", "png")
+    check(r.returncode == 0, f"lwr-report on the methods study exits 0 ({r.stderr})")
+    table = read_csv(os.path.join(out_m, "detection_methods.csv"), "methods table")
+    labels = {t["method"] for t in table}
+    check(labels == {"static, no spike rejection", "static, median 3", "calibrated dynamic, no spike rejection",
+                     "calibrated dynamic, median 3"}, f"one curve per method: {sorted(labels)}")
+    for t in table:
+        cal = "dynamic" if t["method"].startswith("calibrated") else "off"
+        m = 3 if "median" in t["method"] else 1
+        for budget in (0.0, 0.001, 0.01):
+            sel = [x for x in mrows if x["calibration_kind"] == cal and x["monitor.spike_ticks"] == m
+                   and x["false_alarm_tick_fraction"] <= budget]
+            best = min(1e3 * x["contact_detection_delay_s"] for x in sel)
+            got = float(t[f"delay_ms_at_fa_{budget:g}"])
+            check(math.isclose(got, best), f"{t['method']} at <= {budget}: {got} ms, expected {best}")
+    check("best at ≤ 0 %: calibrated dynamic, no spike rejection, 8.0 ms" in
+          open(os.path.join(out_m, "detection_methods.md")).read(), "the winner at no false alarm")
+
     # ------------------------------ a real small detection batch (threshold scale x torque noise)
     det_grid = write(os.path.join(tmp, "detection.ini"),
                      "strategy = none\n" + SHORT + "[monitor]\nr_low_scale = 0.5, 1, 2\n[sensors]\ntau_noise = 0, 1\n")
