@@ -105,6 +105,26 @@ with temp_dir() as tmp:
     r = run("--dry-run", "--grid", bad, cwd=tmp)
     check(r.returncode == 0 and r.stdout.startswith("1 cases"), f"invalid = skip drops it: {r.stdout} {r.stderr}")
 
+    # --calibrate-thresholds KIND: every case fits its thresholds first; stored in the grid text and the runs.
+    cal_grid = os.path.join(tmp, "cal.ini")
+    write(cal_grid, "strategy = none\n" + SHORT + "[sensors]\ntau_noise = 0.2, 0.4\n")
+    cf = os.path.join(tmp, "cal.h5")
+    r = run("--grid", cal_grid, "-o", cf, "--calibrate-thresholds", "static", "--jobs", "2", cwd=tmp)
+    check(r.returncode == 0, f"--calibrate-thresholds static exits 0: {r.returncode} {r.stderr}")
+    with h5py.File(cf, "r") as f:
+        check("calibration = static" in f.attrs["grid_file"], "the flag is a line of the stored grid")
+        lows = []
+        for case in ("case-0000", "case-0001"):
+            a = f["runs"][case].attrs
+            check(a["monitor.calibration"] == "static" and "calibration.r0" in a, f"{case}: calibrated, fit stored")
+            check(np.array_equal(a["monitor.r_low"], a["calibration.safety"] * a["calibration.r0"]),
+                  f"{case}: r_low = safety x fitted r0")
+            lows.append(a["monitor.r_low"])
+        check(np.all(lows[1] > lows[0]), f"more noise, higher calibrated thresholds: {lows}")
+    r = run("--grid", cal_grid, "-o", os.path.join(tmp, "bad_cal.h5"), "--calibrate-thresholds", "yes", cwd=tmp)
+    check(r.returncode == 2 and "--calibrate-thresholds" in r.stderr and "static, dynamic" in r.stderr,
+          f"--calibrate-thresholds yes: exit 2 naming the choices ({r.returncode}: {r.stderr})")
+
     # Warnings: counted in the end summary; --strict fails the warned cases (exit 1) and is stored.
     warned = os.path.join(tmp, "warned.ini")
     write(warned, "strategy = nullspace\n" + SHORT + "[monitor]\nr_relax = 0, 3\n")
