@@ -20,15 +20,20 @@ TEST(ControllerTick, MakesNoHeapAllocation) {
   struct Case {
     const char* strategy;
     double r_relax, r_abort;
+    const char* spike_filter = "consecutive";
+    int spike_ticks = 1;
   };
   for (const Case& c : {Case{"none", 0, 0}, Case{"nullspace", 0, 0}, Case{"relax", 3.0, 0}, Case{"relax", 3.0, 4.0},
-                        Case{"reflex", 0, 0}, Case{"stop", 0, 0}}) {
+                        Case{"reflex", 0, 0}, Case{"stop", 0, 0}, Case{"nullspace", 0, 0, "median", 5},
+                        Case{"nullspace", 0, 0, "consecutive", 3}}) {
     CartesianInverseDynamics task(model, Mat3::Identity(), 170.0, 20.0);
     MomentumObserver observer(Vec7::Constant(100.0), 1e-3);
     MonitorConfig th;
     th.r_low << 2, 2, 1, 1, 1, 0.4, 0.4;
     th.r_relax = c.r_relax;
     th.r_abort = c.r_abort;
+    th.spike_filter = c.spike_filter;  // the median's window is taken at construction
+    th.spike_ticks = c.spike_ticks;
     CollisionMonitor monitor(th);
     StrategyConfig config;
     config.kind = c.strategy;
@@ -47,7 +52,8 @@ TEST(ControllerTick, MakesNoHeapAllocation) {
       monitor.update(0.0, r);
       tau = strategy->torque({0.0, s.q, s.qd, r, monitor, d});
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << c.strategy << " " << c.r_relax << " " << c.r_abort;
+    EXPECT_EQ(g_allocations.load() - before, 0) << c.strategy << " " << c.r_relax << " " << c.r_abort << " "
+                                                << c.spike_filter << " " << c.spike_ticks;
     EXPECT_TRUE(tau.allFinite());
   }
 }
