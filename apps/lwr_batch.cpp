@@ -91,8 +91,8 @@ po::options_description batchOptions() {
       "INI grid file: options with lists, start:step:stop ranges, linspace(a, b, n), [sample] uniform() draws")(
       "study", po::value<std::string>()->value_name("NAME"),
       "a built-in grid instead of --grid (the files of experiments/studies/): thresholds (r_relax x r_abort x "
-      "K_R0), rotor (rotor inertia x the paper's tests), detection (threshold scale x torque noise, strategy none) "
-      "integrators (6 integrators x contact stiffness x accuracy; run with --jobs 1) or claims (the paper's three "
+      "K_R0), rotor (rotor inertia x the paper's tests), detection (threshold methods x spike filters under noise and model error, strategy none), "
+      "detection_noise (threshold scale x torque noise), integrators (6 integrators x contact stiffness x accuracy; run with --jobs 1) or claims (the paper's three "
       "tests on 200 seeded random feasible scenes, obstacle stiffness log-uniform in 1e3..1e5 N/m; the scenes are "
       "generated first, the analysis is written to /study/claims and printed); docs/batch.md, docs/studies.md")(
       "quick", "with --study claims: 6 scenes instead of 200 (18 cases, about half a minute)")(
@@ -114,6 +114,10 @@ po::options_description batchOptions() {
       "allow-start-in-contact",
       "allow cases that start with a link in the obstacle (checks.allow_start_in_contact = true in every case; "
       "added to the stored grid text)")(
+      "calibrate-thresholds", po::value<std::string>()->value_name("KIND"),
+      "static or dynamic: each case fits its detection thresholds to a collision-free run of its own scenario "
+      "before it runs (monitor.calibration = KIND in every case; added to the stored grid text; "
+      "docs/design.md sec. 5)")(
       "dry-run", "print the number of cases and the first ones, run nothing");
   return desc;
 }
@@ -124,7 +128,14 @@ std::string flagLines(const po::variables_map& vm) {
   std::string lines;
   if (vm.count("strict")) lines += "strict = true\n";
   if (vm.count("allow-start-in-contact")) lines += "allow_start_in_contact = true\n";
-  return lines.empty() ? "" : "\n# added by lwr-batch --strict / --allow-start-in-contact\n[checks]\n" + lines;
+  std::string text = lines.empty() ? "" : "\n# added by lwr-batch --strict / --allow-start-in-contact\n[checks]\n" + lines;
+  if (vm.count("calibrate-thresholds")) {
+    const std::string kind = vm["calibrate-thresholds"].as<std::string>();
+    if (kind != "static" && kind != "dynamic")
+      throw lwr::OptionError("--calibrate-thresholds: '" + kind + "' is not allowed; allowed: static, dynamic");
+    text += "\n# added by lwr-batch --calibrate-thresholds\n[monitor]\ncalibration = " + kind + "\n";
+  }
+  return text;
 }
 
 // --grid FILE or --study NAME (exactly one is given).

@@ -40,7 +40,7 @@ target_include_directories(lwr_simulator PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_simulator PUBLIC lwr_cvode lwr_contact lwr_strategies lwr_trajectory PRIVATE lwr_warnings)
 
 # A scenario end to end (simulate + attributes + metrics) and the paper's tests.
-add_library(lwr_runner sim/runner.cpp sim/start_checks.cpp)
+add_library(lwr_runner sim/runner.cpp sim/start_checks.cpp sim/threshold_calibration_run.cpp)
 target_include_directories(lwr_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_runner PUBLIC lwr_simulator lwr_options lwr_metrics PRIVATE lwr_warnings)
 
@@ -53,7 +53,7 @@ target_link_libraries(lwr_scenes PUBLIC lwr_runner Threads::Threads PRIVATE lwr_
 # Parameter grids and the batch runner behind lwr-batch (docs/design.md sec. 8).
 # The built-in studies are the grid files of studies/, embedded byte for byte
 # (cmake/embed_studies.cmake). Add a study: its file here and its name below.
-set(LWR_STUDIES thresholds rotor detection integrators)
+set(LWR_STUDIES thresholds rotor detection detection_noise integrators)
 set(LWR_STUDY_FILES "")
 string(REPLACE ";" "," LWR_STUDY_LIST "${LWR_STUDIES}")
 foreach(name IN LISTS LWR_STUDIES)
