@@ -31,22 +31,30 @@ using lwr::app::commandLine;
 using lwr::app::kOk;
 using lwr::app::kRunFailed;
 
+// The count (computed, not enumerated) and the first cases of the selection,
+// each validated and start-checked; the other cases are checked when a run
+// starts (docs/batch.md, "Large grids"). Time and memory do not depend on the
+// grid's size.
 void printDryRun(const lwr::Grid& grid, lwr::SaveMode save, const std::optional<lwr::Shard>& shard) {
-  const std::vector<std::size_t> cases = lwr::selectedCases(grid, shard);
+  const std::size_t first = shard ? shard->index : 0, stride = shard ? shard->count : 1;
+  const std::size_t selected = grid.size() > first ? (grid.size() - first + stride - 1) / stride : 0;
+  const std::size_t shown = std::min<std::size_t>(selected, 10);
+  grid.checkCases(first, stride, shown);
   if (shard)
-    std::printf("shard %s: %zu of %zu cases (%s), save: %s\n", shard->text().c_str(), cases.size(),
-                grid.cases.size(), grid.source.c_str(), lwr::savesSeries(grid, save) ? "series" : "summary");
+    std::printf("shard %s: %zu of %zu cases (%s), save: %s\n", shard->text().c_str(), selected, grid.size(),
+                grid.source.c_str(), lwr::savesSeries(grid, save) ? "series" : "summary");
   else
-    std::printf("%zu cases (%s), save: %s\n", grid.cases.size(), grid.source.c_str(),
+    std::printf("%zu cases (%s), save: %s\n", grid.size(), grid.source.c_str(),
                 lwr::savesSeries(grid, save) ? "series" : "summary");
-  const std::size_t shown = std::min<std::size_t>(cases.size(), 10);
   for (std::size_t k = 0; k < shown; ++k) {
-    const lwr::GridCase& c = grid.cases[cases[k]];
+    const lwr::GridCase c = grid.at(first + k * stride);
     std::printf("%s", c.name.c_str());
     for (const auto& [name, v] : c.varied) std::printf("  %s=%s", name.c_str(), v.c_str());
     std::printf("\n");
   }
-  if (shown < cases.size()) std::printf("... (%zu more)\n", cases.size() - shown);
+  if (shown < selected)
+    std::printf("... (%zu more; the listed cases are validated, the others when the batch starts)\n",
+                selected - shown);
 }
 
 constexpr const char* kMergeUsage =
@@ -173,11 +181,8 @@ void printReport(const lwr::BatchReport& r, const lwr::BatchOptions& options) {
 std::vector<std::pair<std::string, std::string>> inputFiles(const po::variables_map& vm, const lwr::Grid& grid) {
   std::set<std::pair<std::string, std::string>> files;
   if (vm.count("grid")) files.emplace("--grid", vm["grid"].as<std::string>());
-  for (const lwr::GridCase& c : grid.cases) {
-    const lwr::ModelConfig& m = c.scenario.model;
-    files.emplace("model.file", m.file.empty() ? lwr::defaultModelFile() : m.file);
-    files.emplace("model.controller_file", m.controller_file);
-  }
+  for (const auto& [option, path] : grid.pathValues())
+    files.emplace(option, option == "model.file" && path.empty() ? lwr::defaultModelFile() : path);
   return {files.begin(), files.end()};
 }
 

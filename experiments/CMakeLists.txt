@@ -68,7 +68,7 @@ add_custom_command(
   DEPENDS ${LWR_STUDY_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_studies.cmake
   COMMENT "Embedding the study grid files of experiments/studies"
   VERBATIM)
-add_library(lwr_batch batch/grid.cpp batch/grid_values.cpp batch/studies.cpp batch/batch_runner.cpp
+add_library(lwr_batch batch/grid.cpp batch/grid_cases.cpp batch/grid_values.cpp batch/studies.cpp batch/batch_runner.cpp
             batch/batch_parts.cpp batch/batch_merge.cpp ${LWR_STUDIES_INC})
 target_include_directories(lwr_batch PUBLIC ${PROJECT_SOURCE_DIR}
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

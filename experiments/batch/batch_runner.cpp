@@ -66,13 +66,26 @@ class Workers {
   }
 
  private:
+  // Case i, built here (grid.h: on demand); the pre-pass has validated it, so
+  // a failure to build is the machine's (a failed case, as in batch::runCase).
+  RunResult runCase(std::size_t i) const {
+    try {
+      return batch::runCase(grid_.at(i), series_);
+    } catch (const std::exception& e) {
+      RunResult run;
+      run.name = caseName(i, grid_.size());
+      run.status = RunStatus::failure(e.what());
+      return run;
+    }
+  }
+
   void work(unsigned worker) {
     while (!stop_) {
       const std::size_t k = next_++;
       if (k >= todo_.size()) break;
       const auto start = Clock::now();
       const double cpu_start = batch::threadCpuSeconds();
-      Finished f{todo_[k], batch::runCase(grid_.cases[todo_[k]], series_), 0.0, 0.0, worker};
+      Finished f{todo_[k], runCase(todo_[k]), 0.0, 0.0, worker};
       f.wall_s = secondsSince(start);
       f.cpu_s = batch::threadCpuSeconds() - cpu_start;
       {
@@ -100,8 +113,8 @@ class BatchRun {
   BatchRun(const Grid& grid, const BatchOptions& options)
       : grid_(grid), options_(options), series_(savesSeries(grid, options.save)),
         dir_(partsDirectory(options.output)), host_(batch::hostName()),
-        selected_(selectedCases(grid, options.shard)), part_paths_(grid.cases.size()), done_(grid.cases.size(), 0) {
-    report_.cases = grid.cases.size();
+        selected_(selectedCases(grid, options.shard)), part_paths_(grid.size()), done_(grid.size(), 0) {
+    report_.cases = grid.size();
     report_.selected = selected_.size();
     report_.parts_dir = dir_;
     report_.jobs = options.jobs ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
@@ -111,6 +124,9 @@ class BatchRun {
     const fs::path out_dir = fs::absolute(options_.output).parent_path();
     if (!fs::is_directory(out_dir))
       throw OptionError("--output: directory '" + out_dir.string() + "' does not exist");
+    // Every case of this call is validated before anything runs (grid.h).
+    if (options_.shard) grid_.checkCases(options_.shard->index, options_.shard->count);
+    else grid_.checkCases();
     batch::prepareParts(dir_, batch::manifestText(grid_, series_, options_.shard), options_.resume);
     const std::vector<std::size_t> todo = casesToRun();
     const unsigned threads =
@@ -145,8 +161,9 @@ class BatchRun {
   std::vector<std::size_t> casesToRun() {
     std::vector<std::size_t> todo;
     for (const std::size_t i : selected_) {
-      part_paths_[i] = (fs::path(dir_) / (grid_.cases[i].name + ".h5")).string();
-      if (options_.resume && batch::partIsOk(part_paths_[i], grid_.cases[i].name)) {
+      const std::string name = caseName(i, grid_.size());
+      part_paths_[i] = (fs::path(dir_) / (name + ".h5")).string();
+      if (options_.resume && batch::partIsOk(part_paths_[i], name)) {
         done_[i] = 1;
         ++report_.reused;
       } else {
@@ -185,7 +202,7 @@ class BatchRun {
       if (done_[i]) parts.push_back(part_paths_[i]);
     WriteOptions o;
     o.root_attributes = {{"grid_file", grid_.text},
-                         {"batch_cases", std::to_string(grid_.cases.size())},
+                         {"batch_cases", std::to_string(grid_.size())},
                          {"batch_assembled", std::to_string(parts.size())}};
     if (options_.shard) {  // what lwr-batch merge checks (batch_merge.h)
       o.root_attributes.emplace_back(kShardAttribute, options_.shard->text());
@@ -240,13 +257,13 @@ Shard parseShard(const std::string& text) {
 
 std::vector<std::size_t> selectedCases(const Grid& grid, const std::optional<Shard>& shard) {
   std::vector<std::size_t> cases;
-  for (std::size_t i = 0; i < grid.cases.size(); ++i)
+  for (std::size_t i = 0; i < grid.size(); ++i)
     if (!shard || shard->holds(i)) cases.push_back(i);
   return cases;
 }
 
 bool savesSeries(const Grid& grid, SaveMode mode) {
-  if (mode == SaveMode::Auto) return grid.cases.size() <= kSeriesCaseLimit;
+  if (mode == SaveMode::Auto) return grid.size() <= kSeriesCaseLimit;
   return mode == SaveMode::Series;
 }
 

@@ -1,51 +1,35 @@
-// Grid expansion (grid.h): the lines of the file (read by the one INI reader,
-// experiments/scenario/ini.h) become axes, the axes' product becomes cases.
+// Grid parsing (grid.h): the lines of the file (read by the one INI reader,
+// experiments/scenario/ini.h) become axes (grid_plan.h); grid_cases.cpp builds
+// the cases of their product on demand.
 #include "experiments/batch/grid.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
-#include <random>
 #include <set>
 #include <sstream>
 
+#include "experiments/batch/grid_plan.h"
 #include "experiments/batch/grid_values.h"
 #include "experiments/scenario/ini.h"
 #include "experiments/scenario/options.h"
 #include "experiments/sim/runner.h"
-#include "experiments/sim/start_checks.h"
 #include "model/lwr_parameters.h"
 
 namespace lwr {
 namespace {
 
-// Beyond this a grid is almost certainly a typo (and would not fit in memory).
-constexpr std::size_t kMaxCases = 10'000'000;
-constexpr const char* kPaperTest = "paper_test";
+using grid::Axis;
+using grid::kMaxCases;
+using grid::kPaperTest;
+using grid::SampleAxis;
 
 // One `key = value` line with its grid meaning.
 struct Line {
   int number = 0;
   std::string key, value;  // key with its section prefix ([grid], [sample]: none)
   std::string section;
-};
-
-// One varied or fixed option: its values as text, each already checked
-// against the option table.
-struct Axis {
-  std::string option;
-  int line = 0;
-  std::vector<std::string> values;
-};
-
-// A [sample] option: lower and upper bound per component (one for scalars,
-// or a broadcast vector given one).
-struct SampleAxis {
-  std::string option;
-  int line = 0;
-  const OptionSpec* spec = nullptr;
-  std::vector<double> lo, hi;
 };
 
 // The grid's lines, read from the INI entries: [grid] and [sample] hold
@@ -103,13 +87,21 @@ class Parser {
     if (l.value.empty()) fail(l, l.key + ": empty value");
     if (l.key == kPaperTest) return paperTestLine(l);
     const OptionSpec* spec = optionSpec(l);
-    Axis axis{l.key, l.number, {}};
-    for (std::string v : valuesOf(*spec, l)) {
-      if (isPathOption(l.key) && !path_.empty()) v = resolveIniPath(v, path_);
-      parseOptionValue(*spec, v, where(l) + ": " + l.key);
-      axis.values.push_back(v);
+    Axis axis{l.key, l.number, {}, false, {}};
+    if (generatedValues(*spec, l, axis)) {
+      // The values run monotonically from the first to the last, and every
+      // range of docs/options.md is an interval: checking the ends checks them
+      // all; an int option's first two values being integers makes the step one.
+      for (const std::size_t k : {std::size_t{0}, std::size_t{1}, axis.size() - 1})
+        if (k < axis.size()) parseOptionValue(*spec, axis.value(k), where(l) + ": " + l.key);
+    } else {
+      for (std::string v : grid::listValues(valueLine(l), spec->type == OptionType::DoubleVector)) {
+        if (isPathOption(l.key) && !path_.empty()) v = resolveIniPath(v, path_);
+        parseOptionValue(*spec, v, where(l) + ": " + l.key);
+        axis.values.push_back(std::move(v));
+      }
     }
-    if (axis.values.empty()) fail(l, l.key + ": empty list");
+    if (axis.size() == 0) fail(l, l.key + ": empty list");
     axes_.push_back(std::move(axis));
   }
 
@@ -152,7 +144,7 @@ class Parser {
   }
 
   void paperTestLine(const Line& l) {
-    Axis axis{kPaperTest, l.number, {}};
+    Axis axis{kPaperTest, l.number, {}, false, {}};
     for (const std::string& v : grid::listValues(valueLine(l), false)) {
       if (v != "1" && v != "2" && v != "3") fail(l, "paper_test: '" + v + "' is not allowed; allowed: 1, 2, 3");
       axis.values.push_back(v);
@@ -185,153 +177,21 @@ class Parser {
         grid::uniformBounds(valueLine(l), spec->type == OptionType::DoubleVector, [&](const std::string& bound) {
           parseOptionValue(*spec, bound, where(l) + ": " + l.key);
         });
-    samples_.push_back(SampleAxis{l.key, l.number, spec, b.lo, b.hi});
+    samples_.push_back(SampleAxis{l.key, l.number, b.lo, b.hi});
   }
 
-  std::vector<std::string> valuesOf(const OptionSpec& spec, const Line& l) const {
+  // A range or linspace(): its values generated on demand (false: a list).
+  bool generatedValues(const OptionSpec& spec, const Line& l, Axis& axis) const {
     const bool numeric = spec.type == OptionType::Double || spec.type == OptionType::Int;
     const bool is_linspace = l.value.rfind("linspace(", 0) == 0;
     const bool is_range = numeric && l.value.find(':') != std::string::npos;
     if (is_linspace && !numeric)
       fail(l, l.key + ": ranges and linspace() apply to double and int options; list vector values with ';'");
-    if (is_linspace) return grid::linspaceValues(valueLine(l), kMaxCases);
-    if (is_range) return grid::rangeValues(valueLine(l), kMaxCases);
-    return grid::listValues(valueLine(l), spec.type == OptionType::DoubleVector);
+    if (!is_linspace && !is_range) return false;
+    axis.generated = true;
+    axis.sequence = is_linspace ? grid::linspaceValues(valueLine(l), kMaxCases) : grid::rangeValues(valueLine(l), kMaxCases);
+    return true;
   }
-};
-
-// The cases of a parsed grid, in the order of grid.h.
-class Expander {
- public:
-  explicit Expander(const Parser& p) : p_(p) {
-    for (const Axis& a : p_.axes_)
-      if (a.values.size() > 1) varied_.push_back(&a);
-  }
-
-  Grid expand(const std::string& text) const {
-    Grid grid;
-    grid.source = p_.source_;
-    grid.text = text;
-    for (const Axis* a : varied_) grid.varied_options.push_back(a->option);
-    for (const SampleAxis& s : p_.samples_) {
-      grid.varied_options.push_back(s.option);
-      grid.sampled_options.push_back(s.option);
-    }
-    grid.cases = cases();
-    for (std::size_t i = 0; i < grid.cases.size(); ++i) {
-      grid.cases[i].index = i;
-      grid.cases[i].name = caseName(i, grid.cases.size());
-      grid.cases[i].scenario.name = grid.cases[i].name;
-    }
-    if (grid.cases.empty()) throw OptionError(p_.source_ + ": every case of the grid is invalid (invalid = skip)");
-    return grid;
-  }
-
- private:
-  [[noreturn]] void tooMany(int line) const {
-    throw OptionError(p_.source_ + ":" + std::to_string(line) + ": the grid has more than 10000000 cases");
-  }
-
-  std::vector<GridCase> cases() const {
-    const std::size_t per_cell = p_.samples_.empty() ? 1 : p_.sample_n_;
-    std::size_t cells = 1;
-    for (const Axis* a : varied_) {
-      if (cells > kMaxCases / a->values.size()) tooMany(a->line);
-      cells *= a->values.size();
-    }
-    if (cells > kMaxCases / per_cell) tooMany(p_.samples_.front().line);
-    const std::size_t total = cells * per_cell;
-    std::vector<GridCase> out;
-    out.reserve(total);
-    std::vector<std::size_t> digit(varied_.size(), 0);
-    for (std::size_t cell = 0; cell < cells; ++cell) {
-      // Mixed-radix digits, the last varied option fastest.
-      std::size_t rest = cell;
-      for (std::size_t k = varied_.size(); k-- > 0;) {
-        digit[k] = rest % varied_[k]->values.size();
-        rest /= varied_[k]->values.size();
-      }
-      for (std::size_t j = 0; j < per_cell; ++j) {
-        GridCase c = makeCase(digit, cell * per_cell + j);
-        if (validate(c, total)) out.push_back(std::move(c));
-      }
-    }
-    return out;
-  }
-
-  // The value of axis `a` in the product cell with these digits.
-  const std::string& valueOf(const Axis& a, const std::vector<std::size_t>& digit) const {
-    const std::size_t k = indexOf(&a);
-    return k < varied_.size() ? a.values[digit[k]] : a.values.front();
-  }
-
-  GridCase makeCase(const std::vector<std::size_t>& digit, std::size_t i) const {
-    GridCase c;
-    c.index = i;
-    Scenario s;
-    // paper_test first, so that the options below can still override it.
-    for (const Axis& a : p_.axes_) {
-      if (a.option != kPaperTest) continue;
-      const std::string& v = valueOf(a, digit);
-      const int test = std::stoi(v);
-      require(test >= 1 && test <= 3, "grid: paper_test '" + v + "' passed paperTestLine");
-      s = paperTests(s)[static_cast<std::size_t>(test - 1)];
-      c.extra_parameters.emplace_back(kPaperTest, static_cast<double>(test));
-    }
-    for (const Axis& a : p_.axes_) {
-      const std::string& v = valueOf(a, digit);
-      if (indexOf(&a) < varied_.size()) c.varied.emplace_back(a.option, v);
-      if (a.option != kPaperTest) setOption(s, a.option, v);
-    }
-    if (!p_.samples_.empty()) draw(i, c, s);
-    c.scenario = s;
-    return c;
-  }
-
-  // Case i's draws: its own stream, one draw per sampled option and component.
-  void draw(std::size_t i, GridCase& c, Scenario& s) const {
-    std::seed_seq seq{static_cast<std::uint32_t>(p_.seed_), static_cast<std::uint32_t>(i)};
-    std::mt19937_64 gen(seq);
-    for (const SampleAxis& a : p_.samples_) {
-      std::string text;
-      for (std::size_t comp = 0; comp < a.lo.size(); ++comp) {
-        // Our own uniform map: std::uniform_real_distribution differs between libraries.
-        const double u = static_cast<double>(gen() >> 11) * 0x1.0p-53;
-        const double x = a.lo[comp] + (a.hi[comp] - a.lo[comp]) * u;
-        text += (comp ? "," : "") + grid::exactText(x);
-      }
-      c.varied.emplace_back(a.option, text);
-      setOption(s, a.option, text);
-    }
-  }
-
-  std::size_t indexOf(const Axis* a) const {
-    for (std::size_t k = 0; k < varied_.size(); ++k)
-      if (varied_[k] == a) return k;
-    return varied_.size();
-  }
-
-  // Every case is checked before anything runs, its options and its start
-  // (experiments/sim/start_checks.h): a grid fails at once, not after hours,
-  // and names the case and its values.
-  bool validate(GridCase& c, std::size_t total) const {
-    try {
-      validateScenario(c.scenario);
-      start_checker_.check(c.scenario);
-      return true;
-    } catch (const OptionError& e) {
-      if (p_.skip_invalid_) return false;
-      std::string values;
-      for (const auto& [k, v] : c.varied) values += (values.empty() ? "" : ", ") + k + " = " + v;
-      // Named as it would be without skipping: the case count is the full product.
-      throw OptionError(p_.source_ + ": " + caseName(c.index, total) + (values.empty() ? "" : " (" + values + ")") +
-                        ": " + e.what() + " (or set invalid = skip under [grid] to drop such cases)");
-    }
-  }
-
-  const Parser& p_;
-  std::vector<const Axis*> varied_;
-  mutable StartChecker start_checker_;  // models and verdicts shared by the cases
 };
 
 }  // namespace
@@ -344,8 +204,27 @@ std::string caseName(std::size_t index, std::size_t count) {
 }
 
 Grid parseGridText(const std::string& text, const std::string& source, const std::string& path) {
-  const Parser parser(text, source, path);
-  return Expander(parser).expand(text);
+  Parser parser(text, source, path);
+  auto plan = std::make_shared<grid::Plan>();
+  plan->source = source;
+  plan->axes = std::move(parser.axes_);
+  plan->samples = std::move(parser.samples_);
+  plan->sample_n = parser.sample_n_;
+  plan->seed = parser.seed_;
+  plan->skip_invalid = parser.skip_invalid_;
+  for (std::size_t k = 0; k < plan->axes.size(); ++k)
+    if (plan->axes[k].size() > 1) plan->varied.push_back(k);
+  grid::countCases(*plan);
+  if (plan->skip_invalid) grid::keepValidCases(*plan);
+  Grid g(plan);
+  g.source = source;
+  g.text = text;
+  for (const std::size_t k : plan->varied) g.varied_options.push_back(plan->axes[k].option);
+  for (const SampleAxis& a : plan->samples) {
+    g.varied_options.push_back(a.option);
+    g.sampled_options.push_back(a.option);
+  }
+  return g;
 }
 
 std::string readGridFile(const std::string& path) {

@@ -28,6 +28,8 @@
 // x = a + (b − a)·u, u = (g() >> 11)·2⁻⁵³, one draw per sampled option in file
 // order and per component — all portable, never a shared stream.
 #include <cstddef>
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -48,23 +50,51 @@ struct GridCase {
   Scenario scenario;      // validated, scenario.name == name
 };
 
-struct Grid {
+namespace grid {
+struct Plan;  // the parsed axes (grid_plan.h)
+}
+
+// A parsed grid: its count is computed from the axes and case i is built on
+// demand (a mixed-radix index over the varied options), so memory does not
+// grow with the number of cases (docs/batch.md, "Large grids"). With
+// `invalid = skip` the parser validates every case once and keeps one bit per
+// case of the full product (1.25 MB at the cap of 10^7 cases).
+class Grid {
+ public:
   std::string source;  // file name, or "study <name>"
   std::string text;    // the grid file's text, stored in the HDF5 file
   // Options with more than one value, file order (paper_test included), then
   // the [sample] options.
   std::vector<std::string> varied_options;
   std::vector<std::string> sampled_options;  // the [sample] options, file order
-  std::vector<GridCase> cases;
+
+  std::size_t size() const;  // the number of cases
+  // Case i (0 <= i < size()), with validateScenario applied (its start checks
+  // are run by runScenario, and for every case by checkCases). Thread-safe.
+  GridCase at(std::size_t i) const;
+  // The pre-pass of a batch: cases first, first + stride, ... each built,
+  // validated and start-checked, one at a time (nothing kept per case), in
+  // index order; the first invalid one throws OptionError "source: case-0003
+  // (values): reason". Nothing to do with `invalid = skip` (the parser did it).
+  // `limit`: at most that many cases (lwr-batch --dry-run checks those it lists).
+  void checkCases(std::size_t first = 0, std::size_t stride = 1, std::size_t limit = SIZE_MAX) const;
+  // Every value of the grid's path options (model.file, model.controller_file), with the option.
+  std::vector<std::pair<std::string, std::string>> pathValues() const;
+
+  explicit Grid(std::shared_ptr<const grid::Plan> plan) : plan_(std::move(plan)) {}
+
+ private:
+  std::shared_ptr<const grid::Plan> plan_;
 };
 
-// Parses and expands a grid. Bad input throws OptionError naming
-// "source:line" and the allowed range, or "source: case-0003 (...)" for a
-// case that fails validateScenario or its start checks
-// (experiments/sim/start_checks.h) when `invalid = error` (the default).
-// `path`: the grid file's path, against whose folder the relative paths of
-// path options resolve (isPathOption; "" for built-in studies: the working
-// directory). Every listed model file must load (named by its line).
+// Parses a grid and computes its count. Bad input throws OptionError naming
+// "source:line" and the allowed range; a grid of more than 10^7 cases is
+// refused naming the line that crosses the cap. With `invalid = skip` every
+// case is validated here (dropped cases renumber the others); otherwise
+// validation is Grid::checkCases. `path`: the grid file's path, against whose
+// folder the relative paths of path options resolve (isPathOption; "" for
+// built-in studies: the working directory). Every listed model file must load
+// (named by its line).
 Grid parseGridText(const std::string& text, const std::string& source, const std::string& path = "");
 Grid loadGridFile(const std::string& path);
 // The text of a grid file (OptionError naming --grid if it cannot be read).

@@ -71,7 +71,17 @@ std::vector<std::string> listValues(const ValueLine& l, bool vector) {
   return out;
 }
 
-std::vector<std::string> linspaceValues(const ValueLine& l, std::size_t max_values) {
+std::string Sequence::at(std::size_t k) const {
+  if (k == 0) return first;
+  if (linspace) {
+    if (k + 1 == n) return last;
+    // Interior points from a + (b − a) k / (n − 1).
+    return rangeText(a + (b - a) * static_cast<double>(k) / static_cast<double>(n - 1), scale);
+  }
+  return rangeText(a + static_cast<double>(k) * step, scale);
+}
+
+Sequence linspaceValues(const ValueLine& l, std::size_t max_values) {
   const std::string& v = l.value;
   const std::string usage = "; allowed: linspace(a, b, n), n an integer >= 1";
   if (v.back() != ')') fail(l, "malformed '" + v + "'" + usage);
@@ -79,19 +89,21 @@ std::vector<std::string> linspaceValues(const ValueLine& l, std::size_t max_valu
   double a = 0, b = 0, n = 0;
   if (args.size() != 3 || !parseFinite(args[0], a) || !parseFinite(args[1], b) || !parseFinite(args[2], n))
     fail(l, "malformed '" + v + "'" + usage);
-  if (n < 1 || n != std::trunc(n) || n > static_cast<double>(max_values)) fail(l, "linspace n = " + args[2] + usage);
-  const auto count = static_cast<std::size_t>(n);
-  const double scale = std::max(std::fabs(a), std::fabs(b));
-  std::vector<std::string> out;
-  for (std::size_t k = 0; k < count; ++k) {
-    // The end points exactly as written; interior points from a + (b − a) k / (n − 1).
-    const double x = a + (b - a) * static_cast<double>(k) / static_cast<double>(count > 1 ? count - 1 : 1);
-    out.push_back(k == 0 ? args[0] : k + 1 == count ? args[1] : rangeText(x, scale));
-  }
-  return out;
+  if (n < 1 || n != std::trunc(n)) fail(l, "linspace n = " + args[2] + usage);
+  if (n > static_cast<double>(max_values))
+    fail(l, "linspace n = " + args[2] + " is above the cap of " + std::to_string(max_values) + " values");
+  Sequence s;
+  s.linspace = true;
+  s.a = a;
+  s.b = b;
+  s.n = static_cast<std::size_t>(n);
+  s.scale = std::max(std::fabs(a), std::fabs(b));
+  s.first = args[0];
+  s.last = args[1];
+  return s;
 }
 
-std::vector<std::string> rangeValues(const ValueLine& l, std::size_t max_values) {
+Sequence rangeValues(const ValueLine& l, std::size_t max_values) {
   const std::string& v = l.value;
   const std::string usage = "; allowed: start:step:stop with step != 0 towards stop";
   const std::vector<std::string> parts = splitOn(v, ':');
@@ -102,12 +114,16 @@ std::vector<std::string> rangeValues(const ValueLine& l, std::size_t max_values)
   // Stop inclusive within half a step: 0:0.1:0.3 has 4 values despite rounding.
   const double steps = std::floor((b - a) / step + 0.5);
   if (steps < 0) fail(l, "range '" + v + "' is empty (step points away from stop)" + usage);
-  if (steps + 1 > static_cast<double>(max_values)) fail(l, "range '" + v + "' has too many values");
-  const double scale = std::max({std::fabs(a), std::fabs(b), std::fabs(step)});
-  std::vector<std::string> out;
-  for (std::size_t k = 0; k <= static_cast<std::size_t>(steps); ++k)
-    out.push_back(k == 0 ? parts[0] : rangeText(a + static_cast<double>(k) * step, scale));
-  return out;
+  if (!(steps + 1 <= static_cast<double>(max_values)))
+    fail(l, "range '" + v + "' has more than " + std::to_string(max_values) + " values (the cap)");
+  Sequence s;
+  s.a = a;
+  s.step = step;
+  s.b = b;
+  s.n = static_cast<std::size_t>(steps) + 1;
+  s.scale = std::max({std::fabs(a), std::fabs(b), std::fabs(step)});
+  s.first = parts[0];
+  return s;
 }
 
 UniformBounds uniformBounds(const ValueLine& l, bool vector,

@@ -28,11 +28,23 @@ std::string exactText(double v);
 // scalars and strings take ',' or ';'. No element may be empty.
 std::vector<std::string> listValues(const ValueLine& l, bool vector);
 
+// The values of a range or linspace(), generated on demand (a grid of 10^7
+// values along one axis keeps three numbers, not 10^7 texts).
+struct Sequence {
+  bool linspace = false;
+  double a = 0.0, step = 0.0, b = 0.0;  // range: a + k step; linspace: a + (b − a) k / (n − 1)
+  double scale = 1.0;                   // of the shortest-decimal rounding
+  std::size_t n = 0;
+  std::string first, last;  // as written: range start, linspace end points
+  std::size_t size() const { return n; }
+  std::string at(std::size_t k) const;
+};
+
 // linspace(a, b, n): n >= 1 values, the end points exactly as written.
-std::vector<std::string> linspaceValues(const ValueLine& l, std::size_t max_values);
+Sequence linspaceValues(const ValueLine& l, std::size_t max_values);
 
 // start:step:stop, stop inclusive within half a step.
-std::vector<std::string> rangeValues(const ValueLine& l, std::size_t max_values);
+Sequence rangeValues(const ValueLine& l, std::size_t max_values);
 
 // uniform(a, b), or uniform(a1,a2,...; b1,b2,...) for vectors: the bounds
 // per component (lo <= hi). `check_bound` is called with the text of each

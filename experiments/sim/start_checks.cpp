@@ -333,6 +333,10 @@ void StartChecker::check(const Scenario& sc) {
   const std::string key = pathKey(sc);
   auto it = verdicts_.find(key);
   if (it == verdicts_.end()) {
+    // Bounded, so that a grid of 10^7 distinct lines does not keep 10^7
+    // verdicts: the cases of one line are neighbours or recur periodically
+    // in the product order, and a verdict computed again is the same.
+    if (verdicts_.size() >= kMaxVerdicts) verdicts_.clear();
     std::string verdict;
     try {
       checkPath(sc, m[0], m[1]);

@@ -82,7 +82,8 @@ class StartChecker {
 
  private:
   const std::vector<LwrParameters>& models(const Scenario& sc);  // {plant, controller}
-  std::map<std::string, std::string> verdicts_;  // line -> "" (ok) or the path check's message
+  static constexpr std::size_t kMaxVerdicts = 4096;
+  std::map<std::string, std::string> verdicts_;  // line -> "" (ok) or the path check's message (at most kMaxVerdicts)
   std::map<std::string, std::vector<LwrParameters>> models_;  // key -> {plant, controller}
 };
 

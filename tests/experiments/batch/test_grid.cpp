@@ -29,7 +29,7 @@ std::string value(const GridCase& c, const std::string& option) {
 // The OptionError message of parsing `text` as grid file "g.ini".
 std::string errorOf(const std::string& text) {
   try {
-    parseGridText(text, "g.ini");
+    parseGridText(text, "g.ini").checkCases();
   } catch (const OptionError& e) {
     return e.what();
   }
@@ -38,12 +38,12 @@ std::string errorOf(const std::string& text) {
 
 TEST(Grid, FixedValuesOnlyIsOneCase) {
   const Grid g = parseGridText("strategy = stop\n[obstacle]\nstiffness = 2e4\n", "g.ini");
-  ASSERT_EQ(g.cases.size(), 1u);
-  EXPECT_EQ(g.cases[0].name, "case-0000");
-  EXPECT_EQ(g.cases[0].scenario.name, "case-0000");
-  EXPECT_EQ(g.cases[0].scenario.strategy.kind, "stop");
-  EXPECT_EQ(g.cases[0].scenario.obstacle.stiffness, 2e4);
-  EXPECT_TRUE(g.cases[0].varied.empty());
+  ASSERT_EQ(g.size(), 1u);
+  EXPECT_EQ(g.at(0).name, "case-0000");
+  EXPECT_EQ(g.at(0).scenario.name, "case-0000");
+  EXPECT_EQ(g.at(0).scenario.strategy.kind, "stop");
+  EXPECT_EQ(g.at(0).scenario.obstacle.stiffness, 2e4);
+  EXPECT_TRUE(g.at(0).varied.empty());
   EXPECT_TRUE(g.varied_options.empty());
 }
 
@@ -53,38 +53,38 @@ TEST(Grid, ProductOrderFirstSlowestLastFastest) {
       "[obstacle]\nstiffness = 1e4, 2e4, 5e4\n"
       "center = 0.38,-0.05,0.56; 0.40,-0.05,0.56\n",
       "g.ini");
-  ASSERT_EQ(g.cases.size(), 12u);
+  ASSERT_EQ(g.size(), 12u);
   ASSERT_EQ(g.varied_options, (std::vector<std::string>{"strategy", "obstacle.stiffness", "obstacle.center"}));
   for (std::size_t i = 0; i < 12; ++i) {
-    const Scenario& s = g.cases[i].scenario;
-    EXPECT_EQ(g.cases[i].index, i);
+    const Scenario s = g.at(i).scenario;
+    EXPECT_EQ(g.at(i).index, i);
     EXPECT_EQ(s.strategy.kind, i < 6 ? "relax" : "stop");
     EXPECT_EQ(s.obstacle.stiffness, (std::vector<double>{1e4, 2e4, 5e4})[(i / 2) % 3]);
     EXPECT_EQ(s.obstacle.center.x(), i % 2 ? 0.40 : 0.38);
     EXPECT_EQ(s.obstacle.center.y(), -0.05);
   }
-  EXPECT_EQ(value(g.cases[3], "obstacle.center"), "0.40,-0.05,0.56");
+  EXPECT_EQ(value(g.at(3), "obstacle.center"), "0.40,-0.05,0.56");
   // Strings and vectors are not /summary columns; doubles are.
   EXPECT_EQ(summaryParameters(g), (std::vector<std::string>{"obstacle.stiffness"}));
 }
 
 TEST(Grid, RangesInclusiveWithinHalfAStep) {
   const Grid g = parseGridText("[obstacle]\ndamping = 0:0.1:0.3\n", "g.ini");
-  ASSERT_EQ(g.cases.size(), 4u);
-  EXPECT_EQ(value(g.cases[3], "obstacle.damping"), "0.3");  // not 0.30000000000000004
-  EXPECT_EQ(g.cases[3].scenario.obstacle.damping, 0.3);
-  EXPECT_EQ(parseGridText("[obstacle]\ndamping = 0:0.1:0.349\n", "g.ini").cases.size(), 4u);
-  EXPECT_EQ(parseGridText("[obstacle]\ndamping = 0:0.1:0.351\n", "g.ini").cases.size(), 5u);
-  EXPECT_EQ(parseGridText("[obstacle]\ndamping = 1:-0.5:0\n", "g.ini").cases.size(), 3u);
+  ASSERT_EQ(g.size(), 4u);
+  EXPECT_EQ(value(g.at(3), "obstacle.damping"), "0.3");  // not 0.30000000000000004
+  EXPECT_EQ(g.at(3).scenario.obstacle.damping, 0.3);
+  EXPECT_EQ(parseGridText("[obstacle]\ndamping = 0:0.1:0.349\n", "g.ini").size(), 4u);
+  EXPECT_EQ(parseGridText("[obstacle]\ndamping = 0:0.1:0.351\n", "g.ini").size(), 5u);
+  EXPECT_EQ(parseGridText("[obstacle]\ndamping = 1:-0.5:0\n", "g.ini").size(), 3u);
 }
 
 TEST(Grid, Linspace) {
   const Grid g = parseGridText("[obstacle]\nstiffness = linspace(1e4, 2e4, 5)\n", "g.ini");
-  ASSERT_EQ(g.cases.size(), 5u);
-  EXPECT_EQ(g.cases[0].scenario.obstacle.stiffness, 1e4);
-  EXPECT_EQ(g.cases[1].scenario.obstacle.stiffness, 12500);
-  EXPECT_EQ(g.cases[4].scenario.obstacle.stiffness, 2e4);
-  EXPECT_EQ(parseGridText("[obstacle]\nstiffness = linspace(1e4, 2e4, 1)\n", "g.ini").cases.size(), 1u);
+  ASSERT_EQ(g.size(), 5u);
+  EXPECT_EQ(g.at(0).scenario.obstacle.stiffness, 1e4);
+  EXPECT_EQ(g.at(1).scenario.obstacle.stiffness, 12500);
+  EXPECT_EQ(g.at(4).scenario.obstacle.stiffness, 2e4);
+  EXPECT_EQ(parseGridText("[obstacle]\nstiffness = linspace(1e4, 2e4, 1)\n", "g.ini").size(), 1u);
 }
 
 TEST(Grid, CaseNamesPaddedToTheCountWidth) {
@@ -99,12 +99,12 @@ TEST(Grid, SamplesAreSeededPerCase) {
       "obstacle.center = uniform(0.37,-0.06,0.55; 0.39,-0.04,0.57)\n";
   const Grid a = parseGridText(text, "g.ini");
   const Grid b = parseGridText(text, "g.ini");
-  ASSERT_EQ(a.cases.size(), 20u);
+  ASSERT_EQ(a.size(), 20u);
   std::set<double> seen;
   for (std::size_t i = 0; i < 20; ++i) {
-    const Scenario& s = a.cases[i].scenario;
-    EXPECT_EQ(s.obstacle.stiffness, b.cases[i].scenario.obstacle.stiffness);
-    EXPECT_EQ(s.obstacle.center, b.cases[i].scenario.obstacle.center);
+    const Scenario s = a.at(i).scenario;
+    EXPECT_EQ(s.obstacle.stiffness, b.at(i).scenario.obstacle.stiffness);
+    EXPECT_EQ(s.obstacle.center, b.at(i).scenario.obstacle.center);
     EXPECT_GE(s.obstacle.stiffness, 5e3);
     EXPECT_LE(s.obstacle.stiffness, 2e4);
     EXPECT_GE(s.obstacle.center.y(), -0.06);
@@ -115,47 +115,48 @@ TEST(Grid, SamplesAreSeededPerCase) {
   // Case i depends on (seed, i) only: the first cases of a longer sample are the same.
   std::string longer = text;
   longer.replace(longer.find("n = 20"), 6, "n = 30");
-  EXPECT_EQ(parseGridText(longer, "g.ini").cases[5].scenario.obstacle.stiffness,
-            a.cases[5].scenario.obstacle.stiffness);
+  EXPECT_EQ(parseGridText(longer, "g.ini").at(5).scenario.obstacle.stiffness,
+            a.at(5).scenario.obstacle.stiffness);
   std::string other = text;
   other.replace(other.find("seed = 1"), 8, "seed = 2");
-  EXPECT_NE(parseGridText(other, "g.ini").cases[0].scenario.obstacle.stiffness,
-            a.cases[0].scenario.obstacle.stiffness);
+  EXPECT_NE(parseGridText(other, "g.ini").at(0).scenario.obstacle.stiffness,
+            a.at(0).scenario.obstacle.stiffness);
 }
 
 TEST(Grid, SamplesAfterTheProductCells) {
   const Grid g = parseGridText("strategy = relax, stop\n[sample]\nn = 3\nobstacle.radius = uniform(0.03, 0.05)\n",
                                "g.ini");
-  ASSERT_EQ(g.cases.size(), 6u);
-  EXPECT_EQ(g.cases[2].scenario.strategy.kind, "relax");
-  EXPECT_EQ(g.cases[3].scenario.strategy.kind, "stop");
+  ASSERT_EQ(g.size(), 6u);
+  EXPECT_EQ(g.at(2).scenario.strategy.kind, "relax");
+  EXPECT_EQ(g.at(3).scenario.strategy.kind, "stop");
 }
 
 TEST(Grid, PaperTestAndStudies) {
   const Grid rotor = parseGridText(builtinStudyText("rotor"), "study rotor");
-  ASSERT_EQ(rotor.cases.size(), 12u);
-  EXPECT_EQ(rotor.cases[2].scenario.monitor.r_abort, 4.0);  // test 3
-  EXPECT_EQ(rotor.cases[1].scenario.monitor.r_relax, 3.0);  // test 2
-  EXPECT_EQ(rotor.cases[3].scenario.model.rotor_inertia_scale, 1.0);
+  ASSERT_EQ(rotor.size(), 12u);
+  EXPECT_EQ(rotor.at(2).scenario.monitor.r_abort, 4.0);  // test 3
+  EXPECT_EQ(rotor.at(1).scenario.monitor.r_relax, 3.0);  // test 2
+  EXPECT_EQ(rotor.at(3).scenario.model.rotor_inertia_scale, 1.0);
   EXPECT_EQ(summaryParameters(rotor), (std::vector<std::string>{"model.rotor_inertia_scale", "paper_test"}));
   const Grid thresholds = parseGridText(builtinStudyText("thresholds"), "study thresholds");
   // 3 gains x (5 r_relax x 6 r_abort minus r_abort = 4 under r_relax = 4, 4.5)
-  EXPECT_EQ(thresholds.cases.size(), 84u);
-  for (const GridCase& c : thresholds.cases) {
+  EXPECT_EQ(thresholds.size(), 84u);
+  for (std::size_t i = 0; i < thresholds.size(); ++i) {
+    const GridCase c = thresholds.at(i);
     if (c.scenario.monitor.r_abort != 0.0) {
       EXPECT_GT(c.scenario.monitor.r_abort, c.scenario.monitor.r_relax);
     }
   }
   const Grid detection = parseGridText(builtinStudyText("detection"), "study detection");
-  ASSERT_EQ(detection.cases.size(), 45u);
-  EXPECT_EQ(detection.cases[0].scenario.strategy.kind, "none");
+  ASSERT_EQ(detection.size(), 45u);
+  EXPECT_EQ(detection.at(0).scenario.strategy.kind, "none");
   EXPECT_EQ(summaryParameters(detection), (std::vector<std::string>{"monitor.r_low_scale", "sensors.tau_noise"}));
   const Grid integrators = parseGridText(builtinStudyText("integrators"), "study integrators");
-  ASSERT_EQ(integrators.cases.size(), 6u * 4u * 7u);
-  EXPECT_EQ(integrators.cases[0].scenario.integrator.kind, "rk-merson");
-  EXPECT_EQ(integrators.cases.back().scenario.integrator.kind, "cvode-adams");
-  EXPECT_EQ(integrators.cases.back().scenario.obstacle.stiffness, 1e7);
-  EXPECT_EQ(integrators.cases[6].scenario.integrator.accuracy, 1e-10);
+  ASSERT_EQ(integrators.size(), 6u * 4u * 7u);
+  EXPECT_EQ(integrators.at(0).scenario.integrator.kind, "rk-merson");
+  EXPECT_EQ(integrators.at(integrators.size() - 1).scenario.integrator.kind, "cvode-adams");
+  EXPECT_EQ(integrators.at(integrators.size() - 1).scenario.obstacle.stiffness, 1e7);
+  EXPECT_EQ(integrators.at(6).scenario.integrator.accuracy, 1e-10);
   EXPECT_THROW(builtinStudyText("nope"), OptionError);
 }
 
@@ -180,7 +181,7 @@ TEST(Grid, BadFilesNameFileLineAndRange) {
   EXPECT_NE(bad_case.find("case-0001 (monitor.r_relax = 5)"), std::string::npos) << bad_case;
   EXPECT_NE(bad_case.find("monitor.r_abort"), std::string::npos) << bad_case;
   // ... unless such cases are skipped.
-  EXPECT_EQ(parseGridText("[grid]\ninvalid = skip\n[monitor]\nr_relax = 3, 5\nr_abort = 4\n", "g.ini").cases.size(), 1u);
+  EXPECT_EQ(parseGridText("[grid]\ninvalid = skip\n[monitor]\nr_relax = 3, 5\nr_abort = 4\n", "g.ini").size(), 1u);
 }
 
 // Relative model files in a grid file resolve against its folder (as in
@@ -193,9 +194,9 @@ TEST(Grid, ModelFilesRelativeToTheGridFile) {
   const std::string grid = (dir / "g.ini").string();
   std::ofstream(grid) << "model.file = sub/arm.yaml, " << defaultModelFile() << "\n";
   const Grid g = loadGridFile(grid);
-  ASSERT_EQ(g.cases.size(), 2u);
-  EXPECT_EQ(g.cases[0].scenario.model.file, (dir / "sub" / "arm.yaml").string());
-  EXPECT_EQ(g.cases[1].scenario.model.file, defaultModelFile());  // absolute: as given
+  ASSERT_EQ(g.size(), 2u);
+  EXPECT_EQ(g.at(0).scenario.model.file, (dir / "sub" / "arm.yaml").string());
+  EXPECT_EQ(g.at(1).scenario.model.file, defaultModelFile());  // absolute: as given
   std::ofstream(grid) << "[obstacle]\nstiffness = 1e4\n[model]\nfile = sub/arm.yaml, sub/none.yaml\n";
   std::string message;
   try {
@@ -219,17 +220,17 @@ TEST(Grid, StartChecksOfEveryCase) {
   EXPECT_NE(bad.find("trajectory.q_initial: joint 7 at 3.2 rad"), std::string::npos) << bad;
   EXPECT_NE(bad.find("invalid = skip"), std::string::npos) << bad;
   const Grid kept = parseGridText("[grid]\ninvalid = skip\n" + grid, "g.ini");
-  ASSERT_EQ(kept.cases.size(), 1u);
-  EXPECT_EQ(kept.cases[0].scenario.trajectory.q_initial[6], -0.5587);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(kept.at(0).scenario.trajectory.q_initial[6], -0.5587);
 }
 
 // A grid may vary the strategy with fixed thresholds: the cases whose
 // strategy ignores them are warned about when they run, not refused.
 TEST(Grid, TheExampleGridOfStrategiesExpands) {
   const Grid g = loadGridFile(std::string(LWR_SOURCE_DIR) + "/experiments/examples/stiffness_strategies.ini");
-  ASSERT_EQ(g.cases.size(), 9u);
-  EXPECT_EQ(g.cases[0].scenario.strategy.kind, "none");
-  EXPECT_EQ(g.cases[0].scenario.monitor.r_relax, 3.0);
+  ASSERT_EQ(g.size(), 9u);
+  EXPECT_EQ(g.at(0).scenario.strategy.kind, "none");
+  EXPECT_EQ(g.at(0).scenario.monitor.r_relax, 3.0);
 }
 
 // Numbers of ranges, linspace(), uniform() and [sample] settings are decimal
@@ -245,7 +246,7 @@ TEST(Grid, NumbersAreDecimalNeverHex) {
             std::string::npos);
   EXPECT_NE(errorOf("[obstacle]\nradius = 0.03:0.01:inf\n").find("malformed range"), std::string::npos);
   // A leading '+' stays allowed, as for option values.
-  EXPECT_EQ(parseGridText("[obstacle]\nradius = +0.03:0.01:0.05\n", "g.ini").cases.size(), 3u);
+  EXPECT_EQ(parseGridText("[obstacle]\nradius = +0.03:0.01:0.05\n", "g.ini").size(), 3u);
 }
 
 // A C locale with a decimal comma: an installed one, or one compiled with
@@ -279,12 +280,12 @@ TEST(Grid, ValuesDoNotDependOnTheLocale) {
   }
   const Grid other = parseGridText(text, "g.ini");
   std::setlocale(LC_ALL, "C");
-  ASSERT_EQ(other.cases.size(), c_locale.cases.size());
-  for (std::size_t i = 0; i < other.cases.size(); ++i) {
-    EXPECT_EQ(other.cases[i].varied, c_locale.cases[i].varied);
-    EXPECT_EQ(other.cases[i].scenario.obstacle.stiffness, c_locale.cases[i].scenario.obstacle.stiffness);
+  ASSERT_EQ(other.size(), c_locale.size());
+  for (std::size_t i = 0; i < other.size(); ++i) {
+    EXPECT_EQ(other.at(i).varied, c_locale.at(i).varied);
+    EXPECT_EQ(other.at(i).scenario.obstacle.stiffness, c_locale.at(i).scenario.obstacle.stiffness);
   }
-  EXPECT_EQ(value(other.cases[2], "obstacle.radius"), "0.035");
+  EXPECT_EQ(value(other.at(2), "obstacle.radius"), "0.035");
 }
 
 // What lwr-batch writes as root attributes for the report.
