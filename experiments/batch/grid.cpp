@@ -95,10 +95,11 @@ class Parser {
       for (const std::size_t k : {std::size_t{0}, std::size_t{1}, axis.size() - 1})
         if (k < axis.size()) parseOptionValue(*spec, axis.value(k), where(l) + ": " + l.key);
     } else {
-      for (std::string v : grid::listValues(valueLine(l), spec->type == OptionType::DoubleVector)) {
+      axis.values = grid::listValues(valueLine(l), spec->type == OptionType::DoubleVector);
+      const std::string at = where(l) + ": " + l.key;
+      for (std::string& v : axis.values) {
         if (isPathOption(l.key) && !path_.empty()) v = resolveIniPath(v, path_);
-        parseOptionValue(*spec, v, where(l) + ": " + l.key);
-        axis.values.push_back(std::move(v));
+        parseOptionValue(*spec, v, at);
       }
     }
     if (axis.size() == 0) fail(l, l.key + ": empty list");

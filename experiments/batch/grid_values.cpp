@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cctype>
 #include <cmath>
 
 #include "experiments/scenario/ini.h"
@@ -17,8 +18,16 @@ namespace {
 // The pieces between the separators, each trimmed.
 std::vector<std::string> splitOn(const std::string& s, char sep) {
   std::vector<std::string> out = split(s, sep);
-  for (std::string& piece : out) piece = trim(piece);
+  for (std::string& piece : out)
+    if (!piece.empty() && (std::isspace(static_cast<unsigned char>(piece.front())) ||
+                           std::isspace(static_cast<unsigned char>(piece.back()))))
+      piece = trim(piece);
   return out;
+}
+
+// A value as quoted in a message: one line of a grid may hold megabytes.
+std::string shown(const std::string& v) {
+  return v.size() <= 80 ? v : v.substr(0, 60) + "... (" + std::to_string(v.size()) + " characters)";
 }
 
 // %.{p}g in the "C" locale whatever the global one (to_chars is specified so).
@@ -61,13 +70,12 @@ std::string exactText(double v) {
 }
 
 std::vector<std::string> listValues(const ValueLine& l, bool vector) {
-  std::vector<std::string> out;
   std::string normalized = l.value;
   if (!vector) std::replace(normalized.begin(), normalized.end(), ';', ',');
-  for (const std::string& v : splitOn(normalized, vector ? ';' : ',')) {
-    if (v.empty()) fail(l, "empty value in the list '" + l.value + "'");
-    out.push_back(v);
-  }
+  std::vector<std::string> out = splitOn(normalized, vector ? ';' : ',');
+  for (std::size_t k = 0; k < out.size(); ++k)
+    if (out[k].empty())
+      fail(l, "empty value (value " + std::to_string(k + 1) + ") in the list '" + shown(l.value) + "'");
   return out;
 }
 
@@ -84,11 +92,11 @@ std::string Sequence::at(std::size_t k) const {
 Sequence linspaceValues(const ValueLine& l, std::size_t max_values) {
   const std::string& v = l.value;
   const std::string usage = "; allowed: linspace(a, b, n), n an integer >= 1";
-  if (v.back() != ')') fail(l, "malformed '" + v + "'" + usage);
+  if (v.back() != ')') fail(l, "malformed '" + shown(v) + "'" + usage);
   const std::vector<std::string> args = splitOn(v.substr(9, v.size() - 10), ',');
   double a = 0, b = 0, n = 0;
   if (args.size() != 3 || !parseFinite(args[0], a) || !parseFinite(args[1], b) || !parseFinite(args[2], n))
-    fail(l, "malformed '" + v + "'" + usage);
+    fail(l, "malformed '" + shown(v) + "'" + usage);
   if (n < 1 || n != std::trunc(n)) fail(l, "linspace n = " + args[2] + usage);
   if (n > static_cast<double>(max_values))
     fail(l, "linspace n = " + args[2] + " is above the cap of " + std::to_string(max_values) + " values");
@@ -109,13 +117,13 @@ Sequence rangeValues(const ValueLine& l, std::size_t max_values) {
   const std::vector<std::string> parts = splitOn(v, ':');
   double a = 0, step = 0, b = 0;
   if (parts.size() != 3 || !parseFinite(parts[0], a) || !parseFinite(parts[1], step) || !parseFinite(parts[2], b))
-    fail(l, "malformed range '" + v + "'" + usage);
-  if (step == 0.0) fail(l, "range '" + v + "' has a zero step" + usage);
+    fail(l, "malformed range '" + shown(v) + "'" + usage);
+  if (step == 0.0) fail(l, "range '" + shown(v) + "' has a zero step" + usage);
   // Stop inclusive within half a step: 0:0.1:0.3 has 4 values despite rounding.
   const double steps = std::floor((b - a) / step + 0.5);
-  if (steps < 0) fail(l, "range '" + v + "' is empty (step points away from stop)" + usage);
+  if (steps < 0) fail(l, "range '" + shown(v) + "' is empty (step points away from stop)" + usage);
   if (!(steps + 1 <= static_cast<double>(max_values)))
-    fail(l, "range '" + v + "' has more than " + std::to_string(max_values) + " values (the cap)");
+    fail(l, "range '" + shown(v) + "' has more than " + std::to_string(max_values) + " values (the cap)");
   Sequence s;
   s.a = a;
   s.step = step;
@@ -130,10 +138,10 @@ UniformBounds uniformBounds(const ValueLine& l, bool vector,
                             const std::function<void(const std::string&)>& check_bound) {
   const std::string& v = l.value;
   if (v.rfind("uniform(", 0) != 0 || v.back() != ')')
-    fail(l, "expected uniform(a, b) (vectors: uniform(a1,a2,...; b1,b2,...)), got '" + v + "'");
+    fail(l, "expected uniform(a, b) (vectors: uniform(a1,a2,...; b1,b2,...)), got '" + shown(v) + "'");
   const std::string inner = v.substr(8, v.size() - 9);
   const std::vector<std::string> bounds = splitOn(inner, vector ? ';' : ',');
-  if (bounds.size() != 2) fail(l, "uniform() takes two bounds, got '" + inner + "'");
+  if (bounds.size() != 2) fail(l, "uniform() takes two bounds, got '" + shown(inner) + "'");
   UniformBounds out;
   for (int b = 0; b < 2; ++b) {
     std::vector<double>& values = b == 0 ? out.lo : out.hi;

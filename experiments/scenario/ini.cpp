@@ -1,5 +1,6 @@
 #include "experiments/scenario/ini.h"
 
+#include <algorithm>
 #include <charconv>
 #include <fstream>
 #include <sstream>
@@ -17,13 +18,13 @@ std::string trim(const std::string& s) {
 }
 
 std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> parts(1);
-  for (char c : s) {
-    if (c == sep)
-      parts.emplace_back();
-    else
-      parts.back() += c;
-  }
+  // One allocation per piece: grid lines may hold millions of values.
+  std::vector<std::string> parts;
+  parts.reserve(static_cast<std::size_t>(std::count(s.begin(), s.end(), sep)) + 1);
+  std::size_t begin = 0;
+  for (std::size_t end; (end = s.find(sep, begin)) != std::string::npos; begin = end + 1)
+    parts.emplace_back(s, begin, end - begin);
+  parts.emplace_back(s, begin, std::string::npos);
   return parts;
 }
 

@@ -1,6 +1,9 @@
 #include "experiments/scenario/option_fields.h"
 
+#include <cstring>
 #include <stdexcept>
+#include <string_view>
+#include <unordered_map>
 
 namespace lwr {
 namespace {
@@ -62,7 +65,7 @@ void withField(S& s, const OptionSpec& spec, Act&& act) {
   int found = 0;
   s.visit([&](const char* name, auto& field) {
     using T = std::remove_const_t<std::remove_reference_t<decltype(field)>>;
-    if (std::string(name) != spec.name) return;
+    if (std::strcmp(name, spec.name) != 0) return;  // no std::string: validateScenario looks up every row
     if (FieldTraits<T>::type != spec.type || FieldTraits<T>::count != spec.count)
       throw std::logic_error(std::string("option '") + spec.name + "': its field's type differs from the row's");
     act(field);
@@ -82,6 +85,26 @@ AttributeValue getField(const Scenario& s, const OptionSpec& spec) {
     value = FieldTraits<T>::get(field);
   });
   return value;
+}
+
+void forEachField(const Scenario& s, const std::function<void(const OptionSpec&, const AttributeValue&)>& act) {
+  static const std::unordered_map<std::string_view, const OptionSpec*> by_name = [] {
+    std::unordered_map<std::string_view, const OptionSpec*> m;
+    for (const OptionSpec& spec : optionTable()) m.emplace(spec.name, &spec);
+    return m;
+  }();
+  std::size_t visited = 0;
+  s.visit([&](const char* name, const auto& field) {
+    using T = std::remove_const_t<std::remove_reference_t<decltype(field)>>;
+    const auto it = by_name.find(name);
+    if (it == by_name.end()) throw std::logic_error(std::string("Scenario field '") + name + "' has no row");
+    const OptionSpec& spec = *it->second;
+    if (FieldTraits<T>::type != spec.type || FieldTraits<T>::count != spec.count)
+      throw std::logic_error(std::string("option '") + spec.name + "': its field's type differs from the row's");
+    act(spec, FieldTraits<T>::get(field));
+    ++visited;
+  });
+  require(visited == optionTable().size(), "forEachField: the Scenario's fields and the option rows differ");
 }
 
 void setField(Scenario& s, const OptionSpec& spec, const AttributeValue& value) {

@@ -2,6 +2,8 @@
 // Internal to experiments/scenario/: an option's Scenario field, reached
 // through the generated visitors (Scenario::visit and each section's visit),
 // so no table binds names to fields by hand.
+#include <functional>
+
 #include "experiments/scenario/options.h"
 
 namespace lwr {
@@ -10,6 +12,9 @@ namespace lwr {
 // std::vector<double>). Throws std::logic_error if no field, or one of
 // another type, answers to the row's name.
 AttributeValue getField(const Scenario& s, const OptionSpec& spec);
+// act(spec, value) for every field, in one pass over the Scenario
+// (validateScenario on each case of a grid: getField per row is quadratic).
+void forEachField(const Scenario& s, const std::function<void(const OptionSpec&, const AttributeValue&)>& act);
 // Sets the field of `spec` to a value of parseOptionValue(spec, ...).
 void setField(Scenario& s, const OptionSpec& spec, const AttributeValue& value);
 

@@ -122,7 +122,24 @@ std::vector<double> parseVector(const OptionSpec& spec, const std::string& text,
 
 }  // namespace
 
+namespace {
+// A stored number that passes checkNumber (no message text built: grids check every case).
+bool numberOk(const OptionSpec& spec, double v) {
+  return std::isfinite(v) && inRange(spec, v) &&
+         (spec.type != OptionType::Int ||
+          (v == std::trunc(v) && std::abs(v) <= std::numeric_limits<int>::max()));
+}
+}  // namespace
+
 void checkStored(const OptionSpec& spec, const AttributeValue& value) {
+  if (spec.type == OptionType::Double || spec.type == OptionType::Int) {
+    if (numberOk(spec, std::get<double>(value))) return;
+  } else if (spec.type == OptionType::DoubleVector) {
+    const auto& v = std::get<std::vector<double>>(value);
+    if (std::all_of(v.begin(), v.end(), [&](double x) { return numberOk(spec, x); }) &&
+        !(spec.nonzero && std::all_of(v.begin(), v.end(), [](double x) { return x == 0.0; })))
+      return;
+  }
   const std::string where = spec.name;
   if (spec.type == OptionType::String) return checkString(spec, std::get<std::string>(value), where);
   if (spec.type == OptionType::Bool) return;

@@ -99,7 +99,7 @@ void checkName(const std::string& name) {
 
 void validateScenario(Scenario& s) {
   // Fields may have been set in code, not only through the parser.
-  for (const OptionSpec& spec : optionTable()) checkStored(spec, getField(s, spec));
+  forEachField(s, [](const OptionSpec& spec, const AttributeValue& value) { checkStored(spec, value); });
   checkName(s.name);
   s.trajectory.direction.normalize();  // nonzero was checked above
   checkMaxStep(s);
