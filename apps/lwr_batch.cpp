@@ -115,6 +115,10 @@ po::options_description batchOptions() {
       "allow-start-in-contact",
       "allow cases that start with a link in the obstacle (checks.allow_start_in_contact = true in every case; "
       "added to the stored grid text)")(
+      "allow-long",
+      "allow cases above the work limits, more than 1e5 control ticks or 1e6 integrator steps at the step bound "
+      "(checks.allow_long = true in every case; "
+      "added to the stored grid text)")(
       "dry-run", "print the number of cases and the first ones, run nothing");
   return desc;
 }
@@ -125,6 +129,7 @@ std::string flagLines(const po::variables_map& vm) {
   std::string lines;
   if (vm.count("strict")) lines += "strict = true\n";
   if (vm.count("allow-start-in-contact")) lines += "allow_start_in_contact = true\n";
+  if (vm.count("allow-long")) lines += "allow_long = true\n";
   return lines.empty() ? "" : "\n# added by lwr-batch --strict / --allow-start-in-contact\n[checks]\n" + lines;
 }
 

@@ -146,7 +146,9 @@ po::options_description programOptions() {
       "strict", "any warning fails its run (status 'failed: strict: <first warning>', exit 1); the same as "
                 "--checks.strict true")(
       "allow-start-in-contact", "allow a link to overlap the obstacle at t = 0 (a pre-loaded contact); the same as "
-                                "--checks.allow_start_in_contact true");
+                                "--checks.allow_start_in_contact true")(
+      "allow-long", "allow a run above the work limits (more than 1e5 control ticks or 1e6 integrator steps at its "
+                    "step bound); the same as --checks.allow_long true");
   po::options_description all;
   all.add(general).add(lwr::scenarioOptions());
   return all;
@@ -215,6 +217,7 @@ std::vector<lwr::Scenario> scenariosOf(const Plan& p, const po::variables_map& m
     if (p.paperTests()) s.name = name;  // the paper's runs keep their names
     if (merged.count("strict")) s.checks.strict = true;
     if (merged.count("allow-start-in-contact")) s.checks.allow_start_in_contact = true;
+    if (merged.count("allow-long")) s.checks.allow_long = true;
     lwr::validateScenario(s);
   }
   return scenarios;

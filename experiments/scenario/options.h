@@ -96,6 +96,23 @@ AttributeValue parseOptionValue(const OptionSpec& spec, const std::string& text,
 // (max step within one control period, ...), and normalises the direction.
 void validateScenario(Scenario& s);
 
+// The work a run asks for, known before it starts: its control ticks
+// (total time x control.rate) and the fewest integrator steps its step bound
+// allows (total time / the effective integrator.max_step).
+struct WorkEstimate {
+  double ticks = 0.0;
+  double step_bound = 0.0;
+};
+inline constexpr double kMaxTicks = 1e5;        // 100 s at 1 kHz; the paper's scene: 1100
+inline constexpr double kMaxStepBound = 1e6;    // with integrator.max_step 1e-6 s: 1.1e6 on that scene
+inline constexpr double kMinMaxStep_s = 1e-7;   // the floor of integrator.max_step (validateScenario)
+WorkEstimate workEstimate(const Scenario& s);
+// Above kMaxTicks or kMaxStepBound without checks.allow_long: OptionError
+// naming the options, the estimate, the limit and --allow-long. Called with
+// the start checks (before a run, for every case of a grid), not by
+// validateScenario, so that --allow-long given after the options still counts.
+void checkWorkEstimate(const Scenario& s);
+
 // Every option's name and value, in table order, SI as stored: bool as 0/1,
 // vectors as std::vector<double>. These are the HDF5 run attributes.
 std::vector<std::pair<std::string, AttributeValue>> scenarioAttributes(const Scenario& s);

@@ -1,6 +1,7 @@
 // validateScenario: every field against its row of docs/options.md, then the
 // rules between fields, which no single row can state.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "experiments/scenario/option_fields.h"
@@ -10,10 +11,16 @@
 namespace lwr {
 namespace {
 
-// The controller holds its torque over a period; a longer step would skip ticks.
+// The controller holds its torque over a period; a longer step would skip
+// ticks. A step below the floor cannot finish a run in bounded work (at
+// 1e-300 s, t + h == t).
 void checkMaxStep(const Scenario& s) {
   const double period = s.controlPeriod();
   const double max_step = s.integrator.max_step;
+  if (max_step > 0.0 && max_step < kMinMaxStep_s)
+    throw OptionError("integrator.max_step: " + formatNumber(max_step) + " s is below the floor of " +
+                      formatNumber(kMinMaxStep_s) + " s; allowed: 0 (one control period) or in [" +
+                      formatNumber(kMinMaxStep_s) + ", " + formatNumber(period) + "] s");
   if (max_step > 0.0 && max_step > period * (1.0 + 1e-12))
     throw OptionError("integrator.max_step: " + formatNumber(max_step) +
                       " s is longer than one control period (1/control.rate = " + formatNumber(period) +
@@ -96,6 +103,29 @@ void checkName(const std::string& name) {
 }
 
 }  // namespace
+
+WorkEstimate workEstimate(const Scenario& s) {
+  const double period = s.controlPeriod();
+  const double step = s.integrator.max_step > 0.0 ? std::min(s.integrator.max_step, period) : period;
+  return {s.totalDuration() / period, s.totalDuration() / step};
+}
+
+void checkWorkEstimate(const Scenario& s) {
+  if (s.checks.allow_long) return;
+  const WorkEstimate w = workEstimate(s);
+  const std::string time = "(" + formatNumber(s.trajectory.rest_before) + " + " + formatNumber(s.trajectory.duration) +
+                           " + " + formatNumber(s.trajectory.rest_after) + ") s";
+  if (w.ticks > kMaxTicks)
+    throw OptionError("trajectory.duration, trajectory.rest_before, trajectory.rest_after, control.rate: the run asks "
+                      "for " + formatNumber(std::round(w.ticks)) + " control ticks (" + time + " x " +
+                      formatNumber(s.control.rate) + " Hz); allowed: at most " + std::to_string(static_cast<long long>(kMaxTicks)) +
+                      " without --allow-long (checks.allow_long = true)");
+  if (w.step_bound > kMaxStepBound)
+    throw OptionError("integrator.max_step: the run asks for at least " + formatNumber(std::round(w.step_bound)) +
+                      " integrator steps (" + time + " / " + formatNumber(s.totalDuration() / w.step_bound) +
+                      " s); allowed: at most " + std::to_string(static_cast<long long>(kMaxStepBound)) +
+                      " without --allow-long (checks.allow_long = true)");
+}
 
 void validateScenario(Scenario& s) {
   // Fields may have been set in code, not only through the parser.

@@ -15,6 +15,7 @@
 #include "experiments/sim/integrator_choice.h"
 #include "experiments/sim/plant_events.h"
 #include "experiments/sim/run_context.h"
+#include "experiments/sim/run_failure.h"
 
 namespace lwr {
 namespace {
@@ -93,17 +94,28 @@ void integrateTick(CvodeSolver& solver, CvodePlant& plant, RunContext& c, long k
   // would have tried next is a good first step for it (measured on the
   // scene: 10-40 % fewer right-hand sides than CVODE's own estimate).
   solver.reinitialize(static_cast<double>(k) * dt, y.data(), k > 0 ? std::min(dt, 0.5 * solver.nextStep()) : 0.0);
+  // The step budget of the period (integrator.max_steps_per_tick; CVODE's own
+  // limit per call is the same number, so no call can overrun it by much).
+  const long budget = c.sc.integrator.max_steps_per_tick, steps0 = solver.counters().steps;
+  auto overBudget = [&] { return solver.counters().steps - steps0 >= budget; };
   for (;;) {
     // One step at a time only while something is sampled (sample() is a
     // no-op otherwise): CV_ONE_STEP's steps differ in the last bits from
     // CV_NORMAL's (measured), and runs without contact stay as they were.
     CvodeSolver::Result r;
-    if (c.events->sampling()) {
-      r = solver.step(t1, y.data());
-    } else {
-      r = solver.advance(t1, y.data());
-      r.reached_stop = !r.root;
+    try {
+      if (c.events->sampling()) {
+        r = solver.step(t1, y.data());
+      } else {
+        r = solver.advance(t1, y.data());
+        r.reached_stop = !r.root;
+      }
+    } catch (const std::runtime_error&) {
+      if (overBudget()) throw std::runtime_error(stepBudgetReason(budget, static_cast<double>(k) * dt, solver.currentTime()));
+      throw;
     }
+    if (overBudget() && !(r.reached_stop && !r.root))
+      throw std::runtime_error(stepBudgetReason(budget, static_cast<double>(k) * dt, r.t));
     plant.load(r.t, y.data());
     if (!r.root) {
       c.events->sample(plant.state());
@@ -136,6 +148,7 @@ void integrateWithCvode(RunContext& c, SimulationStats* stats) {
   options.rel_tol = sc.integrator.accuracy;
   options.abs_tol = sc.integrator.abs_tolerance > 0.0 ? sc.integrator.abs_tolerance : sc.integrator.accuracy;
   options.max_step = maxStep(sc.integrator, dt);
+  options.max_steps = sc.integrator.max_steps_per_tick;
   CvodeSolver solver(
       plant.size(), plant.numRoots(), options,
       [&](double t, const double* y, double* ydot) { return plant.rhs(t, y, ydot); },

@@ -136,7 +136,7 @@ CvodeSolver::CvodeSolver(int n, int num_roots, const CvodeOptions& options, Rhs 
   d.check(CVodeSetErrHandlerFn(d.mem, &Impl::onError, &d), "CVodeSetErrHandlerFn");
   d.check(CVodeSStolerances(d.mem, options.rel_tol, options.abs_tol), "CVodeSStolerances");
   if (options.max_step > 0.0) d.check(CVodeSetMaxStep(d.mem, options.max_step), "CVodeSetMaxStep");
-  d.check(CVodeSetMaxNumSteps(d.mem, 100000), "CVodeSetMaxNumSteps");
+  d.check(CVodeSetMaxNumSteps(d.mem, options.max_steps), "CVodeSetMaxNumSteps");
   if (options.method == CvodeMethod::Bdf) {
     // Stiff: Newton iteration (CVODE's default nonlinear solver) with a dense
     // direct solve and a difference-quotient Jacobian.
@@ -205,6 +205,12 @@ double CvodeSolver::lastStep() const {
   realtype h = 0.0;
   CVodeGetLastStep(impl_->mem, &h);
   return h;
+}
+
+double CvodeSolver::currentTime() const {
+  realtype t = 0.0;
+  CVodeGetCurrentTime(impl_->mem, &t);
+  return t;
 }
 
 double CvodeSolver::nextStep() const {

@@ -33,6 +33,7 @@ struct CvodeOptions {
   double rel_tol = 1e-5;
   double abs_tol = 1e-5;
   double max_step = 0.0;  // 0: unbounded (the stop time bounds each interval anyway)
+  long max_steps = 100000;  // internal steps per call (CVODE's mxstep): CV_TOO_MUCH_WORK beyond
   // BDF: keep the difference-quotient Jacobian across re-initialisations
   // (CVODE would rebuild it, n right-hand sides, after every restart). It is
   // rebuilt when the caller invalidates it, on any second request within
@@ -88,6 +89,7 @@ class CvodeSolver {
   void invalidateJacobian();
 
   double lastStep() const;  // the last step taken (often cut short by the stop time)
+  double currentTime() const;  // where the integration stands (also after a failed call)
   double nextStep() const;  // the step CVODE would try next
   // Totals over every interval since construction (CVODE's own counters are
   // reset by each re-initialisation; these are not).

@@ -45,4 +45,13 @@ std::string nonFiniteReason(double t_s, const Vec7& q, const Vec7& qd, const Run
          " s): " + contactList(record.penetration.back());
 }
 
+std::string stepBudgetReason(long budget, double tick_t_s, double t_s) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "more than %ld integrator steps (integrator.max_steps_per_tick) in the control period from t = %.4f s, "
+                "stuck at t = %.10g s: a runaway (a huge force or torque?) or a step size that cannot advance",
+                budget, tick_t_s, t_s);
+  return buf;
+}
+
 }  // namespace lwr

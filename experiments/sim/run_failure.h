@@ -19,4 +19,9 @@ std::string runawayReason(double t_s, const Vec7& qd, double limit_rad_per_s, co
 // of `record` (the state itself can no longer be evaluated).
 std::string nonFiniteReason(double t_s, const Vec7& q, const Vec7& qd, const RunResult& record);
 
+// "more than 10000 integrator steps (integrator.max_steps_per_tick) in the
+// control period from t = 0.371 s, at t = 0.3710000012 s: ..." for a run
+// that spent its step budget (docs/options.md) within one period.
+std::string stepBudgetReason(long budget, double tick_t_s, double t_s);
+
 }  // namespace lwr

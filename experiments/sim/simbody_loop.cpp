@@ -10,6 +10,7 @@
 #include "experiments/sim/integrator_choice.h"
 #include "experiments/sim/plant_events.h"
 #include "experiments/sim/run_context.h"
+#include "experiments/sim/run_failure.h"
 
 namespace lwr {
 namespace {
@@ -102,10 +103,22 @@ void integrateWithSimbody(RunContext& c, SimulationStats* stats) {
   ts.setReportAllSignificantStates(true);
   const double t_end = sc.totalDuration() + 0.5 * sc.controlPeriod();
   const double t_last_row = static_cast<double>(std::lround(sc.totalDuration() / sc.controlPeriod())) * sc.controlPeriod();
+  // The step budget of one control period (integrator.max_steps_per_tick):
+  // steps are counted from the last tick, so the run ends in bounded work.
+  const long budget = sc.integrator.max_steps_per_tick;
+  long tick_seen = c.last_tick, steps_at_tick = 0;
   try {
     ts.initialize(s);
     while (!integ->isSimulationOver() && ts.getState().getTime() < t_end) {
       ts.stepTo(t_end);
+      if (c.last_tick != tick_seen) {
+        tick_seen = c.last_tick;
+        steps_at_tick = integ->getNumStepsTaken();
+      } else if (integ->getNumStepsTaken() - steps_at_tick > budget) {
+        c.failure = "integrator: " + stepBudgetReason(budget, static_cast<double>(tick_seen) * sc.controlPeriod(),
+                                                      ts.getState().getTime());
+        break;
+      }
       // The half period after the last tick only lets that tick fire: no row records it.
       if (ts.getState().getTime() <= t_last_row)
         c.events->sample(ts.getState());

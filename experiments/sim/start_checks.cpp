@@ -9,6 +9,7 @@
 
 #include "contact/sphere_capsule.h"
 #include "experiments/scenario/option_error.h"
+#include "experiments/scenario/options.h"
 #include "experiments/sim/runner.h"
 #include "experiments/sim/trajectory.h"
 #include "model/jacobian.h"
@@ -313,6 +314,7 @@ PathReach pathReach(const Scenario& sc, const LwrParameters& plant, const LwrPar
 }
 
 void checkStart(const Scenario& sc, const LwrParameters& plant, const LwrParameters& controller) {
+  checkWorkEstimate(sc);
   checkInitialConfiguration(sc, plant);
   checkStartContact(sc, plant);
   checkPath(sc, plant, controller);
@@ -327,6 +329,7 @@ const std::vector<LwrParameters>& StartChecker::models(const Scenario& sc) {
 }
 
 void StartChecker::check(const Scenario& sc) {
+  checkWorkEstimate(sc);
   const std::vector<LwrParameters>& m = models(sc);
   checkInitialConfiguration(sc, m[0]);  // cheap: every case
   checkStartContact(sc, m[0]);

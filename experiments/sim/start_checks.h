@@ -2,6 +2,8 @@
 // Start checks (docs/design.md sec. 12): what would make a run one that no
 // real arm could make, found before anything is simulated and refused as bad
 // input (OptionError, exit 2), naming the option:
+//  0. the work the run asks for within its limits unless checks.allow_long
+//     (checkWorkEstimate, experiments/scenario/options.h);
 //  1. trajectory.q_initial inside the plant's joint limits (limits included):
 //     the joint 1..7, its value and the limit;
 //  2. no link capsule overlapping the obstacle at q_initial (obstacle.center:
@@ -65,7 +67,7 @@ PathReach pathReach(const Scenario& sc, const LwrParameters& plant, const LwrPar
 void checkInitialConfiguration(const Scenario& sc, const LwrParameters& plant);
 void checkStartContact(const Scenario& sc, const LwrParameters& plant);
 
-// Checks 1-3 in that order; throws OptionError at the first that fails
+// Checks 0-3 in that order; throws OptionError at the first that fails
 // (also for a line whose poses are all reachable inside the limits, but only
 // on another branch than the one the controller follows from q_initial,
 // PathReach::s_branch_m).
