@@ -198,18 +198,24 @@ LwrParameters parseLwrParameters(const std::string& yaml_text, const std::string
   p.source_sha256 = sha256Hex(yaml_text);
   p.dynamics_set = options.dynamics_set;
 
-  const YAML::Node meta = r.child(root, "meta", "");
-  if (meta["robot"] && meta["robot"].IsScalar()) p.robot = meta["robot"].Scalar();
-  p.gravity_m_per_s2 = r.vec3(r.child(meta, "gravity", "meta"), "meta.gravity");
+  try {
+    const YAML::Node meta = r.child(root, "meta", "");
+    p.gravity_m_per_s2 = r.vec3(r.child(meta, "gravity", "meta"), "meta.gravity");  // meta is a mapping now
+    if (meta["robot"] && meta["robot"].IsScalar()) p.robot = meta["robot"].Scalar();
 
-  readKinematics(r, root, p);
-  const UrdfFrames urdf = readUrdfEquivalent(r, r.child(root, "kinematics", ""), p);
-  // The capsules first: after an edit of the DH table they are what moved
-  // out of place, and the message says so.
-  readCollisionGeometry(r, root, urdf, p);
-  checkUrdfKinematics(r, urdf, p);
-  readLinkDynamics(r, root, options, urdf, p);
-  readDrives(r, root, p);
+    readKinematics(r, root, p);
+    const UrdfFrames urdf = readUrdfEquivalent(r, r.child(root, "kinematics", ""), p);
+    // The capsules first: after an edit of the DH table they are what moved
+    // out of place, and the message says so.
+    readCollisionGeometry(r, root, urdf, p);
+    checkUrdfKinematics(r, urdf, p);
+    readLinkDynamics(r, root, options, urdf, p);
+    readDrives(r, root, p);
+  } catch (const YAML::Exception& e) {
+    // A node of another kind than the reader checked for (yaml-cpp throws on
+    // a subscript of a scalar): the file's fault, exit 2, never exit 1.
+    throw ParameterError(source_name + ": unexpected YAML structure: " + e.what());
+  }
   return p;
 }
 

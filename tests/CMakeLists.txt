@@ -52,6 +52,13 @@ lwr_gtest(test_scenes SOURCES experiments/sim/test_scene_placement.cpp experimen
 lwr_gtest(test_app_main SOURCES apps/test_app_main.cpp LIBS lwr_options lwr_model)
 lwr_gtest(test_grid SOURCES experiments/batch/test_grid.cpp LIBS lwr_batch)
 target_compile_definitions(test_grid PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The readers of user input against thousands of seeded mutations of the shipped files
+# (tests/experiments/test_fuzz_readers.cpp); a hang is this timeout.
+add_executable(test_fuzz_readers experiments/test_fuzz_readers.cpp)
+target_link_libraries(test_fuzz_readers PRIVATE lwr_batch GTest::gtest_main lwr_warnings)
+target_include_directories(test_fuzz_readers PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(test_fuzz_readers PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_fuzz_readers DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 120)
 
 # Layering (tests/check_layering.py): strategies/ sees only what a real controller sees, no
 # Simbody and no contact/, not even through a header; and the whole include graph of the layers.

@@ -177,5 +177,15 @@ TEST(ModelFileChecks, LoadRecordsTextAndHash) {
   EXPECT_EQ(loadLwrParameters(defaultModelFile()).source_sha256, p.source_sha256);  // the substitution ended
 }
 
+// A section of another YAML kind than the loader expects is bad input
+// (ParameterError, exit 2), not a yaml-cpp exception (exit 1). Found by
+// tests/experiments/test_fuzz_readers.cpp: `meta:` followed by a bare word.
+TEST(ModelFileChecks, ASectionOfAnotherKindIsAParameterError) {
+  // The shipped file cut after `meta:`'s first word: meta is a scalar.
+  const std::string text = shippedText();
+  const std::string cut = text.substr(0, text.find("meta:\n  robot") + 13) + "\n";
+  EXPECT_CONTAINS(errorOf(cut), "edited.yaml: meta: expected a mapping");
+}
+
 }  // namespace
 }  // namespace lwr
