@@ -50,7 +50,7 @@ lwr_gtest(test_runner SOURCES experiments/sim/test_paper_tests.cpp experiments/s
 lwr_gtest(test_scenes SOURCES experiments/sim/test_scene_placement.cpp experiments/sim/test_scene_generator.cpp
           LIBS lwr_scenes)
 lwr_gtest(test_app_main SOURCES apps/test_app_main.cpp LIBS lwr_options lwr_model)
-lwr_gtest(test_grid SOURCES experiments/batch/test_grid.cpp LIBS lwr_batch)
+lwr_gtest(test_grid SOURCES experiments/batch/test_grid.cpp experiments/batch/test_grid_streaming.cpp LIBS lwr_batch)
 target_compile_definitions(test_grid PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The readers of user input against thousands of seeded mutations of the shipped files
 # (tests/experiments/test_fuzz_readers.cpp); a hang is this timeout.

@@ -107,7 +107,7 @@ void checkName(const std::string& name) {
 WorkEstimate workEstimate(const Scenario& s) {
   const double period = s.controlPeriod();
   const double step = s.integrator.max_step > 0.0 ? std::min(s.integrator.max_step, period) : period;
-  return {s.totalDuration() / period, s.totalDuration() / step};
+  return {s.totalDuration() * s.control.rate, s.totalDuration() / step};
 }
 
 void checkWorkEstimate(const Scenario& s) {
