@@ -46,6 +46,7 @@ lwr_gtest(test_plant_events SOURCES experiments/sim/test_impact_closed_form.cpp 
 lwr_gtest(test_runner SOURCES experiments/sim/test_paper_tests.cpp experiments/sim/test_model_error.cpp
           experiments/sim/test_dynamic_thresholds.cpp
           experiments/sim/test_sensors.cpp experiments/sim/test_saturation.cpp experiments/sim/test_start_checks.cpp
+          experiments/sim/test_bounded_work.cpp
           LIBS lwr_runner)
 lwr_gtest(test_scenes SOURCES experiments/sim/test_scene_placement.cpp experiments/sim/test_scene_generator.cpp
           LIBS lwr_scenes)
