@@ -219,6 +219,7 @@ std::vector<lwr::Scenario> scenariosOf(const Plan& p, const po::variables_map& m
     if (merged.count("allow-start-in-contact")) s.checks.allow_start_in_contact = true;
     if (merged.count("allow-long")) s.checks.allow_long = true;
     lwr::validateScenario(s);
+    lwr::checkWorkEstimate(s);  // before any run (runScenario checks it again)
   }
   return scenarios;
 }

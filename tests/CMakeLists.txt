@@ -96,6 +96,8 @@ lwr_pytest(apps.bad_input apps/test_bad_input.py $<TARGET_FILE:lwr-sim> $<TARGET
            ${PROJECT_SOURCE_DIR}/model/lwr4_params.yaml)
 # The example files of experiments/examples/ run, and the README shows them as they are.
 lwr_pytest(apps.examples apps/test_examples.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch> ${PROJECT_SOURCE_DIR})
+# Runs and grids that ask for unbounded work: refused before they start, or ended by the step budget.
+lwr_pytest(apps.bounded_work apps/test_bounded_work.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>)
 lwr_pytest(apps.lwr_batch_shards apps/test_lwr_batch_shards.py $<TARGET_FILE:lwr-batch>)
 # A real single-node Slurm cluster runs a sharded study (sbatch --array): exit 77,
 # reported as skipped with the reason, without slurm-wlm/munge, root or a daemon.
