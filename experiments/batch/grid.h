@@ -1,7 +1,7 @@
 #pragma once
 // Parameter grids for lwr-batch: an INI file (experiments/scenario/ini.h) that gives
 // scenario options (docs/options.md names) a list, a range or a random draw,
-// expanded into an ordered list of validated cases. Syntax (docs/batch.md):
+// whose product is an ordered set of cases, each built on demand. Syntax (docs/batch.md):
 //
 //   strategy = relax              # a single value: a fixed override
 //   [obstacle]                    # prefixes the names below with "obstacle."
