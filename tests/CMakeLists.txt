@@ -48,13 +48,21 @@ lwr_gtest(test_plant_events SOURCES experiments/sim/test_impact_closed_form.cpp 
 lwr_gtest(test_runner SOURCES experiments/sim/test_paper_tests.cpp experiments/sim/test_model_error.cpp
           experiments/sim/test_dynamic_thresholds.cpp experiments/sim/test_threshold_calibration_run.cpp
           experiments/sim/test_sensors.cpp experiments/sim/test_saturation.cpp experiments/sim/test_start_checks.cpp
+          experiments/sim/test_bounded_work.cpp
           LIBS lwr_runner)
 lwr_gtest(test_scenes SOURCES experiments/sim/test_scene_placement.cpp experiments/sim/test_scene_generator.cpp
           LIBS lwr_scenes)
 lwr_gtest(test_app_main SOURCES apps/test_app_main.cpp LIBS lwr_options lwr_model)
-lwr_gtest(test_grid SOURCES experiments/batch/test_grid.cpp LIBS lwr_batch)
+lwr_gtest(test_grid SOURCES experiments/batch/test_grid.cpp experiments/batch/test_grid_streaming.cpp LIBS lwr_batch)
 lwr_gtest(test_claims_analysis SOURCES analysis/test_claims_analysis.cpp LIBS lwr_claims)
 target_compile_definitions(test_grid PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The readers of user input against thousands of seeded mutations of the shipped files
+# (tests/experiments/test_fuzz_readers.cpp); a hang is this timeout.
+add_executable(test_fuzz_readers experiments/test_fuzz_readers.cpp)
+target_link_libraries(test_fuzz_readers PRIVATE lwr_batch GTest::gtest_main lwr_warnings)
+target_include_directories(test_fuzz_readers PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(test_fuzz_readers PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_fuzz_readers DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 120)
 
 # Layering (tests/check_layering.py): strategies/ sees only what a real controller sees, no
 # Simbody and no contact/, not even through a header; and the whole include graph of the layers.
@@ -91,6 +99,8 @@ lwr_pytest(apps.bad_input apps/test_bad_input.py $<TARGET_FILE:lwr-sim> $<TARGET
            ${PROJECT_SOURCE_DIR}/model/lwr4_params.yaml)
 # The example files of experiments/examples/ run, and the README shows them as they are.
 lwr_pytest(apps.examples apps/test_examples.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch> ${PROJECT_SOURCE_DIR})
+# Runs and grids that ask for unbounded work: refused before they start, or ended by the step budget.
+lwr_pytest(apps.bounded_work apps/test_bounded_work.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>)
 lwr_pytest(apps.lwr_batch_shards apps/test_lwr_batch_shards.py $<TARGET_FILE:lwr-batch>)
 # lwr-batch --study claims --quick: --jobs 1 = 2, /study/claims recomputed from /summary by numpy, the figures.
 lwr_pytest(apps.claims_study apps/test_claims_study.py $<TARGET_FILE:lwr-batch> $<TARGET_FILE:lwr-scene-search>

@@ -127,17 +127,17 @@ ClaimsStudy buildClaimsStudy(const std::string& text, const std::string& source,
     gen.rejected.emplace_back(sceneRejectionName(static_cast<SceneRejection>(r)), set.rejected[r]);
   gen.stiffness_min_N_per_m = settings.stiffness_min;
   gen.stiffness_max_N_per_m = settings.stiffness_max;
-  Grid& grid = study.grid;
-  grid.source = source;
-  grid.text = text;
-  grid.varied_options = {"scene", "paper_test", "obstacle.stiffness", "trajectory.q_initial", "obstacle.center"};
+  std::vector<GridCase> cases;
   const std::size_t total = 3 * gen.scenes_generated;
   for (const GeneratedScene& g : set.scenes) {
     if (!g.ok) continue;
     const double k = claimsStiffness(settings.seed, g.index, settings.stiffness_min, settings.stiffness_max);
-    for (int t = 1; t <= 3; ++t) grid.cases.push_back(sceneCase(g, k, t, grid.cases.size(), total));
+    for (int t = 1; t <= 3; ++t) cases.push_back(sceneCase(g, k, t, cases.size(), total));
   }
-  if (grid.cases.empty()) throw OptionError(source + ": no feasible scene was generated; nothing to run");
+  if (cases.empty()) throw OptionError(source + ": no feasible scene was generated; nothing to run");
+  study.grid = Grid::fromCases(source, text,
+                               {"scene", "paper_test", "obstacle.stiffness", "trajectory.q_initial", "obstacle.center"},
+                               std::move(cases));
   return study;
 }
 

@@ -9,6 +9,7 @@
 
 #include "contact/sphere_capsule.h"
 #include "experiments/scenario/option_error.h"
+#include "experiments/scenario/options.h"
 #include "experiments/sim/runner.h"
 #include "experiments/sim/trajectory.h"
 #include "model/jacobian.h"
@@ -313,6 +314,7 @@ PathReach pathReach(const Scenario& sc, const LwrParameters& plant, const LwrPar
 }
 
 void checkStart(const Scenario& sc, const LwrParameters& plant, const LwrParameters& controller) {
+  checkWorkEstimate(sc);
   checkInitialConfiguration(sc, plant);
   checkStartContact(sc, plant);
   checkPath(sc, plant, controller);
@@ -327,12 +329,17 @@ const std::vector<LwrParameters>& StartChecker::models(const Scenario& sc) {
 }
 
 void StartChecker::check(const Scenario& sc) {
+  checkWorkEstimate(sc);
   const std::vector<LwrParameters>& m = models(sc);
   checkInitialConfiguration(sc, m[0]);  // cheap: every case
   checkStartContact(sc, m[0]);
   const std::string key = pathKey(sc);
   auto it = verdicts_.find(key);
   if (it == verdicts_.end()) {
+    // Bounded, so that a grid of 10^7 distinct lines does not keep 10^7
+    // verdicts: the cases of one line are neighbours or recur periodically
+    // in the product order, and a verdict computed again is the same.
+    if (verdicts_.size() >= kMaxVerdicts) verdicts_.clear();
     std::string verdict;
     try {
       checkPath(sc, m[0], m[1]);
