@@ -1,21 +1,97 @@
 #!/bin/sh
-# lwr-batch throughput: cases/s for a 200-case summary-only grid of the
-# paper's default scene (1.1 s simulated per case) at --jobs 1 and 2 (or the
-# job counts given as arguments). Not a test: timings depend on the machine.
-# Usage: scripts/bench_batch.sh [BUILD_DIR] [JOBS...]
+# lwr-batch throughput and output cost (docs/performance.md, "Batches"). Not a
+# test: timings depend on the machine. Runs each named batch once and prints a
+# table with the wall time, the writer's HDF5 and journal time (what
+# lwr-batch reports as "output"), its cost per case and share of the wall
+# time, the work after the last case finished, and the peak resident memory
+# (/usr/bin/time -v, when installed).
+#
+# Usage: scripts/bench_batch.sh [BUILD_DIR] [BATCH...]
+#   BATCH: short400 short4000 (50 ms motions without obstacle, --save summary),
+#          paper200 (200 cases of the paper's scene, --save summary),
+#          rotor (--study rotor: 12 cases with time series),
+#          series25 (25 cases of the paper's scene with time series);
+#          default: all of them. JOBS (default 2) sets --jobs; JOBS="1 2" runs each twice.
 set -eu
 build=${1:-build}
 shift 2>/dev/null || true
-jobs=${*:-1 2}
+batches=${*:-short400 short4000 paper200 rotor series25}
+jobs_list=${JOBS:-2}
 exe=$build/bin/lwr-batch
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-cat > "$dir/grid.ini" <<'GRID'
-# 40 x 5 = 200 cases around the paper's obstacle
+
+# Short cases: 50 ms of motion over 2 cm, no rest, no obstacle: the run costs
+# a few ms, so the batch measures the writer.
+short_grid() {
+  cat <<GRID
+[trajectory]
+duration = 0.05
+rest_before = 0
+rest_after = 0
+length = 0.02
 [obstacle]
-stiffness = linspace(5e3, 2e4, 40)
-radius = 0.03:0.005:0.05
+enabled = false
+stiffness = linspace(1e3, 2e4, $1)
 GRID
-for j in $jobs; do
-  "$exe" --grid "$dir/grid.ini" --save summary --jobs "$j" --quiet -o "$dir/j$j.h5" | head -1
+}
+
+write_grid() {  # NAME -> $dir/NAME.ini, and the lwr-batch arguments in $args
+  case $1 in
+    short400) short_grid 400 > "$dir/$1.ini"; args="--grid $dir/$1.ini --save summary" ;;
+    short4000) short_grid 4000 > "$dir/$1.ini"; args="--grid $dir/$1.ini --save summary" ;;
+    paper200)
+      printf '%s\n' '# 40 x 5 = 200 cases around the paper'"'"'s obstacle' '[obstacle]' \
+        'stiffness = linspace(5e3, 2e4, 40)' 'radius = 0.03:0.005:0.05' > "$dir/$1.ini"
+      args="--grid $dir/$1.ini --save summary" ;;
+    rotor) args="--study rotor" ;;
+    series25)
+      printf '%s\n' '[obstacle]' 'stiffness = linspace(5e3, 2e4, 5)' 'radius = 0.03:0.005:0.05' > "$dir/$1.ini"
+      args="--grid $dir/$1.ini --save series" ;;
+    *) echo "bench_batch.sh: unknown batch '$1' (short400 short4000 paper200 rotor series25)" >&2; exit 2 ;;
+  esac
+}
+
+# One line of lwr-batch's report -> "cases wall output share after" (after: "-" when not reported).
+parse() {
+  sed -n 's/^\([0-9]*\) cases: .*; \([0-9.]*\) s with [0-9]* jobs.*output \([0-9.]*\) s (\([0-9.]*\) %.*/\1 \2 \3 \4/p;
+          s/^\([0-9]*\) cases: .*; \([0-9.]*\) s with [0-9]* jobs.*HDF5 writing and assembly \([0-9.]*\) s (\([0-9.]*\) %.*/\1 \2 \3 \4/p' "$1" | head -1
+}
+
+printf '| batch | jobs | cases | wall s | output s | output ms/case | output share | after last case s | max RSS MB |\n'
+printf '|---|---|---|---|---|---|---|---|---|\n'
+for b in $batches; do
+  write_grid "$b"
+  for j in $jobs_list; do
+    out="$dir/$b-j$j.h5"
+    rm -rf "$out" "$out.parts"
+    if [ -x /usr/bin/time ]; then
+      # shellcheck disable=SC2086
+      /usr/bin/time -v -o "$dir/time.txt" "$exe" $args --jobs "$j" --quiet --keep-parts -o "$out" > "$dir/report.txt" || true
+      rss=$(sed -n 's/.*Maximum resident set size (kbytes): \([0-9]*\)/\1/p' "$dir/time.txt")
+      rss=$(awk -v k="$rss" 'BEGIN { printf "%.0f", k / 1024 }')
+    else
+      # shellcheck disable=SC2086
+      "$exe" $args --jobs "$j" --quiet --keep-parts -o "$out" > "$dir/report.txt" || true
+      rss=-
+    fi
+    line=$(parse "$dir/report.txt")
+    if [ -z "$line" ]; then
+      echo "bench_batch.sh: $b: no report from lwr-batch:" >&2
+      cat "$dir/report.txt" >&2
+      exit 1
+    fi
+    after=$(sed -n 's/.*after the last case \([0-9.]*\) s.*/\1/p' "$dir/report.txt" | head -1)
+    if [ -z "$after" ] && ls "$out.parts"/case-*.h5 > /dev/null 2>&1; then
+      # A writer that does not report it (one part file per case): from the
+      # newest part's modification time to the output's.
+      last=$(stat -c %.9Y "$out.parts"/case-*.h5 | sort -n | tail -1)
+      after=$(awk -v a="$last" -v b="$(stat -c %.9Y "$out")" 'BEGIN { printf "%.2f", b - a }')
+    fi
+    # shellcheck disable=SC2086
+    set -- $line
+    awk -v b="$b" -v j="$j" -v n="$1" -v w="$2" -v o="$3" -v s="$4" -v a="${after:--}" -v r="$rss" \
+      'BEGIN { printf "| %s | %s | %s | %.2f | %.3f | %.3f | %.1f %% | %s | %s |\n", b, j, n, w, o, 1000 * o / n, s, a, r }'
+    rm -rf "$out" "$out.parts"
+  done
 done
