@@ -95,8 +95,12 @@ po::options_description batchOptions() {
       "save", po::value<std::string>()->value_name("MODE"),
       "summary (run attributes and /summary only) or series (also the time series); "
       "default: series up to 100 cases, summary above")(
-      "checkpoint-every", po::value<int>()->value_name("N"),
-      "assemble FILE.h5 from the parts every N finished cases (default 50; 0: only at the end)")(
+      "commit-every", po::value<int>()->value_name("N"),
+      "commit the finished cases to the journal in FILE.h5.parts/ every N cases (default 100; >= 1): a crash "
+      "loses at most the cases since the last commit and those in flight")(
+      "commit-seconds", po::value<double>()->value_name("T"),
+      "... or once the oldest uncommitted case is T seconds old (default 1; 0: every case at once)")(
+      "checkpoint-every", po::value<int>()->value_name("N"), "older name of --commit-every (0: 100)")(
       "resume", "run only the cases without an ok part in FILE.h5.parts/ (same grid required)")(
       "keep-parts", "keep FILE.h5.parts/ after a complete, successful batch")(
       "shard", po::value<std::string>()->value_name("K/N"),
@@ -145,11 +149,20 @@ lwr::BatchOptions readBatchOptions(const po::variables_map& vm) {
     else if (save == "series") options.save = lwr::SaveMode::Series;
     else throw lwr::OptionError("--save: '" + save + "' is not allowed; allowed: summary, series");
   }
-  if (vm.count("checkpoint-every")) {
-    const int every = vm["checkpoint-every"].as<int>();
-    if (every < 0)
-      throw lwr::OptionError("--checkpoint-every: " + std::to_string(every) + " is out of range; allowed: >= 0");
-    options.checkpoint_every = static_cast<std::size_t>(every);
+  for (const char* name : {"checkpoint-every", "commit-every"}) {
+    if (!vm.count(name)) continue;
+    const int every = vm[name].as<int>();
+    const bool old_name = std::string(name) == "checkpoint-every";  // its 0 was "only at the end"
+    if (every < (old_name ? 0 : 1))
+      throw lwr::OptionError(std::string("--") + name + ": " + std::to_string(every) +
+                             " is out of range; allowed: >= " + (old_name ? "0" : "1"));
+    options.commit_every = every == 0 ? 100 : static_cast<std::size_t>(every);
+  }
+  if (vm.count("commit-seconds")) {
+    const double t = vm["commit-seconds"].as<double>();
+    if (!(t >= 0.0 && t <= 86400.0))
+      throw lwr::OptionError("--commit-seconds: " + std::to_string(t) + " is out of range; allowed: [0, 86400] s");
+    options.commit_seconds = t;
   }
   options.resume = vm.count("resume") > 0;
   options.keep_parts = vm.count("keep-parts") > 0;
@@ -161,12 +174,13 @@ void printReport(const lwr::BatchReport& r, const lwr::BatchOptions& options) {
   if (options.shard) std::printf("shard %s: %zu of the grid's ", options.shard->text().c_str(), r.selected);
   std::printf("%zu cases: %zu run, %zu from parts, %zu failed, %zu with warnings (%zu warnings; attribute "
               "warnings of each run); %.1f s with %u jobs (%.2f cases/s); "
-              "HDF5 writing and assembly %.2f s (%.1f %% of the wall time)\nwrote %s\n",
+              "output %.2f s (%.1f %% of the wall time; %zu journal commits), after the last case %.2f s\nwrote %s\n",
               r.cases, r.ran, r.reused, r.failed, r.warned, r.warnings, r.wall_s, r.jobs,
               r.wall_s > 0 ? static_cast<double>(r.ran) / r.wall_s : 0.0, r.io_s,
-              r.wall_s > 0 ? 100.0 * r.io_s / r.wall_s : 0.0, options.output.c_str());
+              r.wall_s > 0 ? 100.0 * r.io_s / r.wall_s : 0.0, r.commits, r.after_last_s, options.output.c_str());
   if (r.parts_kept)
-    std::printf("parts kept in %s%s\n", r.parts_dir.c_str(), r.failed ? " (--resume reruns the failed cases)" : "");
+    std::printf("parts (journal) kept in %s%s\n", r.parts_dir.c_str(),
+                r.failed ? " (--resume reruns the failed cases)" : "");
 }
 
 // The files the batch reads, each with the option that names it (checkOutputFile), once each.

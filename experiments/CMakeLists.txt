@@ -8,6 +8,7 @@ target_link_libraries(lwr_trajectory PUBLIC Eigen3::Eigen lwr_sections PRIVATE l
 
 # HDF5 output of run results (docs/schema.md).
 add_library(lwr_hdf5 io/hdf5_writer.cpp io/hdf5_assemble.cpp io/hdf5_file_parts.cpp io/hdf5_objects.cpp
+            io/run_file_writer.cpp io/run_journal.cpp io/journal_codec.cpp
             io/atomic_file.cpp ${PROJECT_SOURCE_DIR}/analysis/hdf5_reader.cpp)
 target_include_directories(lwr_hdf5 PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_hdf5 PUBLIC Eigen3::Eigen hdf5::hdf5 hdf5::hdf5_cpp lwr_version PRIVATE lwr_warnings)

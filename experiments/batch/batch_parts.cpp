@@ -1,6 +1,14 @@
 #include "experiments/batch/batch_parts.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdlib>
+#include <system_error>
 
 #include <algorithm>
 #include <cstdio>
@@ -9,7 +17,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "analysis/hdf5_reader.h"
 #include "experiments/io/atomic_file.h"
 #include "experiments/scenario/options.h"
 #include "experiments/sim/runner.h"
@@ -44,38 +51,77 @@ std::string hostName() {
 }
 
 std::string manifestText(const Grid& grid, bool series, const std::optional<Shard>& shard) {
-  return "lwr-batch parts manifest 1\nsoftware_version: " + std::string(LWR_SOFTWARE_VERSION) +
+  return "lwr-batch parts manifest 2\nsoftware_version: " + std::string(LWR_SOFTWARE_VERSION) +
          "\nsave: " + (series ? "series" : "summary") + "\ncases: " + std::to_string(grid.cases.size()) +
          (shard ? "\nshard: " + shard->text() : std::string()) + "\ngrid:\n" + grid.text;
 }
 
-void prepareParts(const std::string& dir, const std::string& manifest, bool resume) {
-  const std::string manifest_path = (fs::path(dir) / "manifest.txt").string();
-  std::error_code ec;
-  if (!fs::exists(dir, ec)) {
-    fs::create_directory(dir);
-    writeTextDurably(manifest_path, manifest);
-    return;
+BatchFolder::BatchFolder(std::string dir, const std::string& manifest, bool resume) : dir_(std::move(dir)) {
+  for (int attempt = 0;; ++attempt) {
+    if (lock(resume)) break;
+    if (attempt == 10) throw std::runtime_error("'" + dir_ + "' keeps vanishing while it is being locked");
   }
-  if (!resume)
-    throw OptionError("'" + dir + "' exists (an interrupted batch?): use --resume to finish it, or remove it");
-  if (readText(manifest_path) != manifest)
-    throw OptionError("--resume: '" + dir +
-                      "' belongs to a different batch (grid text, software version, --save or --shard differ "
-                      "from its manifest.txt); remove it or choose another --output");
-  for (const auto& entry : fs::directory_iterator(dir))  // leftovers of writes cut short
-    if (entry.path().extension() == ".tmp") fs::remove(entry.path(), ec);
+  const std::string manifest_path = (fs::path(dir_) / "manifest.txt").string();
+  std::error_code ec;
+  if (!fs::exists(manifest_path, ec)) {
+    writeTextDurably(manifest_path, manifest);
+  } else {
+    const std::string found = readText(manifest_path);
+    if (found.rfind("lwr-batch parts manifest 1\n", 0) == 0)
+      throw OptionError("--resume: '" + dir_ + "' was written by an older lwr-batch (one part file per case); "
+                        "finish it with that version, or remove it");
+    if (found != manifest)
+      throw OptionError("--resume: '" + dir_ +
+                        "' belongs to a different batch (grid text, software version, --save or --shard differ "
+                        "from its manifest.txt); remove it or choose another --output");
+  }
+  // Who holds the lock, for the message of a second lwr-batch on this folder.
+  std::ofstream((fs::path(dir_) / "lock").string(), std::ios::trunc) << ::getpid() << "\n";
 }
 
-bool partIsOk(const std::string& path, const std::string& name) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return false;
-  try {
-    const H5Summary s = readSummary(path);
-    return s.rows.size() == 1 && s.rows[0].name == name && s.rows[0].status.ok();
-  } catch (const std::exception&) {
+bool BatchFolder::lock(bool resume) {
+  const bool created = ::mkdir(dir_.c_str(), 0755) == 0;
+  if (!created && errno != EEXIST) throw std::system_error(errno, std::generic_category(), "cannot create '" + dir_ + "'");
+  fd_ = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd_ < 0) {
+    if (errno == ENOENT) return false;
+    throw std::system_error(errno, std::generic_category(), "cannot open '" + dir_ + "'");
+  }
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd_);
+    fd_ = -1;
+    if (err != EWOULDBLOCK) throw std::system_error(err, std::generic_category(), "cannot lock '" + dir_ + "'");
+    std::string pid = readText((fs::path(dir_) / "lock").string());
+    while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+    throw OptionError("'" + dir_ + "' is in use by another lwr-batch (pid " + (pid.empty() ? "unknown" : pid) +
+                      ") running or resuming the same batch; wait for it or stop it, then --resume");
+  }
+  // The holder we waited for may have finished and removed the folder: is our fd still the path's?
+  struct stat by_fd {}, by_path {};
+  if (::fstat(fd_, &by_fd) != 0 || ::stat(dir_.c_str(), &by_path) != 0 || by_fd.st_ino != by_path.st_ino ||
+      by_fd.st_dev != by_path.st_dev) {
+    ::close(fd_);
+    fd_ = -1;
     return false;
   }
+  if (!created && !resume) {
+    ::close(fd_);
+    fd_ = -1;
+    throw OptionError("'" + dir_ + "' exists (an interrupted batch?): use --resume to finish it, or remove it");
+  }
+  return true;
+}
+
+BatchFolder::~BatchFolder() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void BatchFolder::remove() { fs::remove_all(dir_); }
+
+void killPoint(const std::string& where) {
+  static const char* const wanted = std::getenv("LWR_BATCH_KILL_AT");
+  if (wanted && where == wanted) std::raise(SIGKILL);
 }
 
 RunResult runCase(const GridCase& c, bool series) {

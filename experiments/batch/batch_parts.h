@@ -18,19 +18,39 @@ double secondsSince(Clock::time_point t0);
 double threadCpuSeconds();  // this thread's CPU time: unlike wall time, not inflated by other processes
 std::string hostName();
 
-// What makes parts interchangeable: the same grid, software, save mode and
-// shard. (No shard line without a shard: parts of unsharded batches written
-// before shards existed still resume.)
+// What makes a journal reusable: the same grid, software, save mode and
+// shard (a line only with a shard). The first line names the folder's
+// layout: 1 was one HDF5 part file per case, 2 the journal (run_journal.h).
 std::string manifestText(const Grid& grid, bool series, const std::optional<Shard>& shard);
 
-// Creates `dir` with its manifest, or (resume) checks that the existing one
-// belongs to this batch and removes leftovers of writes cut short.
-// OptionError when it exists without `resume` or belongs to another batch.
-void prepareParts(const std::string& dir, const std::string& manifest, bool resume);
+// The batch's folder OUT.parts/ (manifest.txt, the journal, `lock`), held
+// with an exclusive flock(2) on the directory for the object's lifetime: the
+// kernel drops the lock when the holder dies, SIGKILL included, so a stale
+// lock never blocks a resume. `lock` holds the holder's pid (informative).
+// Created with its manifest, or (resume) checked against it. OptionError
+// (exit 2) when another process holds it (naming its pid), when it exists
+// without `resume`, or belongs to another batch.
+class BatchFolder {
+ public:
+  BatchFolder(std::string dir, const std::string& manifest, bool resume);
+  ~BatchFolder();
+  BatchFolder(const BatchFolder&) = delete;
+  BatchFolder& operator=(const BatchFolder&) = delete;
+  void remove();  // deletes the folder, still holding the lock
+  const std::string& path() const { return dir_; }
 
-// A part counts as done when it opens and its one run has status "ok"; a
-// failed or unreadable part is run again.
-bool partIsOk(const std::string& path, const std::string& name);
+ private:
+  bool lock(bool resume);  // false: the folder vanished under us (its holder removed it): try again
+  std::string dir_;
+  int fd_ = -1;
+};
+
+// Deterministic kill points for the kill/resume tests (docs/testing.md):
+// LWR_BATCH_KILL_AT=commit:N kills the process with SIGKILL inside its N-th
+// journal commit (synced, not renamed), =rename inside the output's final
+// rename (OUT.tmp complete and synced, not renamed), =renamed after it (before
+// the folder is removed). Unset: nothing.
+void killPoint(const std::string& where);
 
 // Runs one case; any exception becomes a failed case with its reason, so the
 // batch goes on. Without `series`, the time series are dropped at once.

@@ -3,16 +3,19 @@
 #include "experiments/batch/batch_runner.h"
 
 #include <algorithm>
-#include <atomic>
+#include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <deque>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <thread>
 
 #include "analysis/metrics.h"
 #include "experiments/batch/batch_parts.h"
-#include "experiments/io/hdf5_writer.h"
+#include "experiments/io/run_file_writer.h"
+#include "experiments/io/run_journal.h"
 #include "experiments/scenario/options.h"
 
 namespace lwr {
@@ -31,6 +34,10 @@ std::optional<std::size_t> parseCount(const std::string& s) {
   return static_cast<std::size_t>(std::stoul(s));
 }
 
+// The grid as the batch reads it: how many cases, and case i.
+std::size_t caseCount(const Grid& grid) { return grid.cases.size(); }
+const GridCase& caseAt(const Grid& grid, std::size_t i) { return grid.cases[i]; }
+
 struct Finished {
   std::size_t case_index = 0;
   RunResult run;
@@ -40,39 +47,63 @@ struct Finished {
 };
 
 // Worker threads that take the next case of `todo`, run it and queue the
-// result for the writer (the calling thread). Stopped and joined on
-// destruction, whatever happens in the writer.
+// result for the writer (the calling thread). A worker takes case k of `todo`
+// only while k < written + window (written: the cases of `todo` the writer
+// has appended), which bounds the finished cases held for writing in case
+// order. Stopped and joined on destruction, whatever happens in the writer.
 class Workers {
  public:
-  Workers(const Grid& grid, const std::vector<std::size_t>& todo, bool series, unsigned threads)
-      : grid_(grid), todo_(todo), series_(series) {
+  Workers(const Grid& grid, const std::vector<std::size_t>& todo, bool series, unsigned threads, std::size_t window)
+      : grid_(grid), todo_(todo), series_(series), window_(window) {
     for (unsigned w = 0; w < threads && !todo_.empty(); ++w) threads_.emplace_back([this, w] { work(w); });
   }
   ~Workers() {
-    stop_ = true;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    may_take_.notify_all();
     for (std::thread& t : threads_)
       if (t.joinable()) t.join();
   }
   Workers(const Workers&) = delete;
   Workers& operator=(const Workers&) = delete;
 
-  // The next finished case (blocks until one is).
-  Finished next() {
+  // The next finished case, or nothing when `until` passes first.
+  std::optional<Finished> next(std::optional<Clock::time_point> until) {
     std::unique_lock<std::mutex> lock(mutex_);
-    ready_.wait(lock, [&] { return !queue_.empty(); });
+    const auto has = [&] { return !queue_.empty(); };
+    if (until) {
+      if (!ready_.wait_until(lock, *until, has)) return std::nullopt;
+    } else {
+      ready_.wait(lock, has);
+    }
     Finished f = std::move(queue_.front());
     queue_.pop_front();
     return f;
   }
 
+  void written(std::size_t count) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      written_ = count;
+    }
+    may_take_.notify_all();
+  }
+
  private:
   void work(unsigned worker) {
-    while (!stop_) {
-      const std::size_t k = next_++;
-      if (k >= todo_.size()) break;
+    while (true) {
+      std::size_t k = 0;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        may_take_.wait(lock, [&] { return stop_ || next_ < written_ + window_; });
+        if (stop_ || next_ >= todo_.size()) return;
+        k = next_++;
+      }
       const auto start = Clock::now();
       const double cpu_start = batch::threadCpuSeconds();
-      Finished f{todo_[k], batch::runCase(grid_.cases[todo_[k]], series_), 0.0, 0.0, worker};
+      Finished f{todo_[k], batch::runCase(caseAt(grid_, todo_[k]), series_), 0.0, 0.0, worker};
       f.wall_s = secondsSince(start);
       f.cpu_s = batch::threadCpuSeconds() - cpu_start;
       {
@@ -86,22 +117,22 @@ class Workers {
   const Grid& grid_;
   const std::vector<std::size_t>& todo_;
   const bool series_;
+  const std::size_t window_;
   std::mutex mutex_;
-  std::condition_variable ready_;
+  std::condition_variable ready_, may_take_;
   std::deque<Finished> queue_;
-  std::atomic<std::size_t> next_{0};
-  std::atomic<bool> stop_{false};
+  std::size_t next_ = 0, written_ = 0;
+  bool stop_ = false;
   std::vector<std::thread> threads_;
 };
 
-// One call of runBatch: its parts, what is done, the report.
+// One call of runBatch: its folder, journal, output file and report.
 class BatchRun {
  public:
   BatchRun(const Grid& grid, const BatchOptions& options)
       : grid_(grid), options_(options), series_(savesSeries(grid, options.save)),
-        dir_(partsDirectory(options.output)), host_(batch::hostName()),
-        selected_(selectedCases(grid, options.shard)), part_paths_(grid.cases.size()), done_(grid.cases.size(), 0) {
-    report_.cases = grid.cases.size();
+        dir_(partsDirectory(options.output)), host_(batch::hostName()), selected_(selectedCases(grid, options.shard)) {
+    report_.cases = caseCount(grid);
     report_.selected = selected_.size();
     report_.parts_dir = dir_;
     report_.jobs = options.jobs ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
@@ -111,105 +142,163 @@ class BatchRun {
     const fs::path out_dir = fs::absolute(options_.output).parent_path();
     if (!fs::is_directory(out_dir))
       throw OptionError("--output: directory '" + out_dir.string() + "' does not exist");
-    batch::prepareParts(dir_, batch::manifestText(grid_, series_, options_.shard), options_.resume);
+    batch::BatchFolder folder(dir_, batch::manifestText(grid_, series_, options_.shard), options_.resume);
+    journal_ = scanJournal(dir_);
+    for (const std::string& f : journal_.damaged)
+      std::fprintf(stderr, "lwr-batch: the journal file '%s' is damaged; its unreadable cases run again\n", f.c_str());
     const std::vector<std::size_t> todo = casesToRun();
     const unsigned threads =
         static_cast<unsigned>(std::min<std::size_t>(report_.jobs, std::max<std::size_t>(1, todo.size())));
+    RunFileWriter out(options_.output, FileInfo{options_.command_line, ""}, fileOptions(), summaryParameters(grid_));
+    JournalWriter journal(dir_, journal_.next_sequence);
     batch::Progress progress(options_.progress, selected_.size(), report_.reused);
     {
-      Workers workers(grid_, todo, series_, threads);
+      // Held for writing in case order: a few cases per worker with time series (megabytes each).
+      const std::size_t window = series_ ? 4 * std::size_t{threads} : std::max<std::size_t>(256, 16 * threads);
+      Workers workers(grid_, todo, series_, threads, window);
       progress.update(0, true);
-      std::size_t since_checkpoint = 0;
-      for (std::size_t received = 0; received < todo.size(); ++received) {
-        writePart(workers.next());
-        progress.caseDone();
-        progress.update(report_.failed);
-        if (options_.checkpoint_every > 0 && ++since_checkpoint >= options_.checkpoint_every &&
-            received + 1 < todo.size()) {
-          assemble();
-          since_checkpoint = 0;
-        }
+      try {
+        writeCases(workers, journal, out, progress);
+      } catch (...) {
+        keepWhatFinished(journal);
+        throw;
       }
     }
     progress.finish(report_.failed);
-    assemble();
+    timed([&] {
+      commit(journal);
+      out.finish({{"wall_time_s", secondsSince(t0_)},
+                  {"description_cases", std::string("/timing/<case>: that case's part timing")}},
+                 [] { batch::killPoint("rename"); });
+    });
+    batch::killPoint("renamed");
     report_.wall_s = secondsSince(t0_);
-    // Failed cases keep their parts, so that --resume can run them again.
+    report_.after_last_s = secondsSince(last_case_);
+    // Failed cases keep their journal, so that --resume can run them again.
     report_.parts_kept = options_.keep_parts || report_.failed > 0;
-    if (!report_.parts_kept) fs::remove_all(dir_);
+    if (!report_.parts_kept) folder.remove();
     return report_;
   }
 
  private:
-  // The selected cases without an ok part (resume) or all of them.
+  // The selected cases without an ok journal record (all of them in a new folder).
   std::vector<std::size_t> casesToRun() {
     std::vector<std::size_t> todo;
     for (const std::size_t i : selected_) {
-      part_paths_[i] = (fs::path(dir_) / (grid_.cases[i].name + ".h5")).string();
-      if (options_.resume && batch::partIsOk(part_paths_[i], grid_.cases[i].name)) {
-        done_[i] = 1;
-        ++report_.reused;
-      } else {
-        todo.push_back(i);
-      }
+      const auto it = journal_.records.find(i);
+      if (it != journal_.records.end() && it->second.ok) ++report_.reused;
+      else todo.push_back(i);
     }
     return todo;
   }
 
-  void writePart(const Finished& f) {
-    WriteOptions part_options;
-    part_options.time_series = series_;
-    part_options.timing_attributes = {{"wall_time_s", f.wall_s},
-                                      {"cpu_time_s", f.cpu_s},
-                                      {"worker", static_cast<double>(f.worker)},
-                                      {"host", host_},
-                                      {"jobs", static_cast<double>(report_.jobs)}};
-    if (!f.run.status.ok()) ++report_.failed;
-    const double warnings = metricValue(f.run.metrics, "num_warnings");
-    if (warnings > 0.0) {
-      ++report_.warned;
-      report_.warnings += static_cast<std::size_t>(warnings);
-    }
-    const auto io_start = Clock::now();
-    writeRunsToHdf5(part_paths_[f.case_index], {f.run}, FileInfo{options_.command_line, ""},
-                    summaryParameters(grid_), part_options);
-    report_.io_s += secondsSince(io_start);
-    done_[f.case_index] = 1;
-    ++report_.ran;
+  bool reused(std::size_t i) const {
+    const auto it = journal_.records.find(i);
+    return it != journal_.records.end() && it->second.ok;
   }
 
-  // OUT from the parts done so far (docs/batch.md lists the root attributes).
-  void assemble() {
-    std::vector<std::string> parts;
-    for (const std::size_t i : selected_)
-      if (done_[i]) parts.push_back(part_paths_[i]);
+  // The root attributes of docs/batch.md; /timing's host and jobs (its
+  // wall_time_s and description_cases follow at the end, in this order).
+  WriteOptions fileOptions() const {
     WriteOptions o;
+    o.time_series = series_;
     o.root_attributes = {{"grid_file", grid_.text},
-                         {"batch_cases", std::to_string(grid_.cases.size())},
-                         {"batch_assembled", std::to_string(parts.size())}};
+                         {"batch_cases", std::to_string(caseCount(grid_))},
+                         {"batch_assembled", std::to_string(selected_.size())}};
     if (options_.shard) {  // what lwr-batch merge checks (batch_merge.h)
       o.root_attributes.emplace_back(kShardAttribute, options_.shard->text());
       o.root_attributes.emplace_back(kShardCasesAttribute, std::to_string(selected_.size()));
       o.root_attributes.emplace_back(kSaveAttribute, series_ ? "series" : "summary");
     }
     o.root_string_lists = gridRootLists(grid_);
-    o.timing_attributes = {{"host", host_},
-                           {"jobs", static_cast<double>(report_.jobs)},
-                           {"wall_time_s", secondsSince(t0_)},
-                           {"description_cases", std::string("/timing/<case>: that case's part timing")}};
-    const auto io_start = Clock::now();
-    assembleRunFiles(options_.output, parts, FileInfo{options_.command_line, ""}, o);
-    report_.io_s += secondsSince(io_start);
+    o.timing_attributes = {{"host", host_}, {"jobs", static_cast<double>(report_.jobs)}};
+    return o;
+  }
+
+  template <class F>
+  void timed(F&& f) {
+    const auto start = Clock::now();
+    f();
+    report_.io_s += secondsSince(start);
+  }
+
+  void commit(JournalWriter& journal) {
+    journal.commit([](std::size_t n) { batch::killPoint("commit:" + std::to_string(n)); });
+    report_.commits = journal.commits();
+  }
+
+  // A failure of the output file (a full disk) need not lose the finished
+  // cases the journal still holds: commit them if the disk lets us.
+  void keepWhatFinished(JournalWriter& journal) {
+    try {
+      journal.commit();
+    } catch (const std::exception&) {  // the disk is full for the journal too: those cases run again
+    }
+  }
+
+  // Every selected case into `out` in case order: from the journal (resume)
+  // or from the workers, each finished case into the journal first.
+  void writeCases(Workers& workers, JournalWriter& journal, RunFileWriter& out, batch::Progress& progress) {
+    std::map<std::size_t, Finished> held;  // finished, waiting for their turn
+    std::size_t written_todo = 0;
+    Clock::time_point oldest_pending{};
+    const auto max_age = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.commit_seconds));
+    for (const std::size_t i : selected_) {
+      if (reused(i)) {
+        timed([&] {
+          const JournalEntry e = readJournalEntry(journal_, i);
+          out.append(e.run, e.timing);
+        });
+        continue;
+      }
+      while (!held.count(i)) {
+        const bool pending = journal.pending() > 0;
+        std::optional<Finished> f = workers.next(pending ? std::optional(oldest_pending + max_age) : std::nullopt);
+        if (f) {
+          last_case_ = Clock::now();
+          count(*f);
+          if (!pending) oldest_pending = last_case_;
+          timed([&] { journal.add(f->case_index, f->run, timing(*f)); });
+          progress.caseDone();
+          progress.update(report_.failed);
+          held.emplace(f->case_index, std::move(*f));
+        }
+        if (journal.pending() >= options_.commit_every ||
+            (journal.pending() > 0 && Clock::now() >= oldest_pending + max_age))
+          timed([&] { commit(journal); });
+      }
+      timed([&] { out.append(held.at(i).run, timing(held.at(i))); });
+      held.erase(i);
+      workers.written(++written_todo);
+    }
+  }
+
+  AttributeList timing(const Finished& f) const {
+    return {{"wall_time_s", f.wall_s},
+            {"cpu_time_s", f.cpu_s},
+            {"worker", static_cast<double>(f.worker)},
+            {"host", host_},
+            {"jobs", static_cast<double>(report_.jobs)}};
+  }
+
+  void count(const Finished& f) {
+    ++report_.ran;
+    if (!f.run.status.ok()) ++report_.failed;
+    const double warnings = metricValue(f.run.metrics, "num_warnings");
+    if (warnings > 0.0) {
+      ++report_.warned;
+      report_.warnings += static_cast<std::size_t>(warnings);
+    }
   }
 
   const Clock::time_point t0_ = Clock::now();
+  Clock::time_point last_case_ = Clock::now();
   const Grid& grid_;
   const BatchOptions& options_;
   const bool series_;
   const std::string dir_, host_;
   const std::vector<std::size_t> selected_;
-  std::vector<std::string> part_paths_;
-  std::vector<char> done_;
+  JournalIndex journal_;
   BatchReport report_;
 };
 
@@ -240,13 +329,13 @@ Shard parseShard(const std::string& text) {
 
 std::vector<std::size_t> selectedCases(const Grid& grid, const std::optional<Shard>& shard) {
   std::vector<std::size_t> cases;
-  for (std::size_t i = 0; i < grid.cases.size(); ++i)
+  for (std::size_t i = 0; i < caseCount(grid); ++i)
     if (!shard || shard->holds(i)) cases.push_back(i);
   return cases;
 }
 
 bool savesSeries(const Grid& grid, SaveMode mode) {
-  if (mode == SaveMode::Auto) return grid.cases.size() <= kSeriesCaseLimit;
+  if (mode == SaveMode::Auto) return caseCount(grid) <= kSeriesCaseLimit;
   return mode == SaveMode::Series;
 }
 

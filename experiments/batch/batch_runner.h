@@ -5,19 +5,22 @@
 //  - workers run runScenario() on their own cases (each run builds its own
 //    Simbody System: docs/design.md sec. 9.4); they never touch HDF5, which is not
 //    built thread-safe. The calling thread is the only writer.
-//  - each finished case is written at once to OUT.parts/<case>.h5 (temporary
-//    name, fsync, rename), with its wall time, worker id and host in /timing;
-//  - OUT is assembled from the parts (H5Ocopy of the run groups, /summary
-//    rebuilt in case order) into OUT.tmp and renamed, every
-//    `checkpoint_every` finished cases and at the end. A SIGKILL at any point
-//    leaves the last assembled OUT plus the parts;
-//  - `resume` skips the cases whose part exists with status ok and runs the
-//    rest; OUT.parts/manifest.txt (grid text, software version, save mode)
-//    must match, or the parts belong to another batch and resume is refused.
+//  - each finished case goes at once into the journal in OUT.parts/
+//    (experiments/io/run_journal.h), committed (synced, renamed) every
+//    `commit_every` cases or `commit_seconds` seconds, whichever comes first;
+//  - the cases are appended in case order to OUT.tmp as they finish
+//    (experiments/io/run_file_writer.h: /summary row i = case i, nothing ever
+//    re-read), which is closed, synced and renamed to OUT at the end. A
+//    SIGKILL loses the cases since the last commit and those in flight;
+//  - `resume` takes the cases whose latest journal record is ok from the
+//    journal and runs the rest, into a file equal to an uninterrupted run's;
+//    OUT.parts/manifest.txt (grid text, software version, save mode, shard)
+//    must match, or the journal belongs to another batch and resume is refused.
+//    OUT.parts/ is locked (flock) while a batch uses it.
 //
 // Results do not depend on scheduling: cases are independent and
-// deterministic, parts are assembled in case order, and everything that
-// depends on the machine (times, host, workers) goes to /timing only.
+// deterministic, written in case order, and everything that depends on the
+// machine (times, host, workers) goes to /timing only.
 //
 // A shard (`shard`, lwr-batch --shard K/N) runs only the cases i with
 // i mod N = K (case names and numbers stay those of the whole grid) into a
@@ -58,7 +61,8 @@ struct BatchOptions {
   std::string output = "results.h5";
   unsigned jobs = 0;                 // 0: std::thread::hardware_concurrency()
   SaveMode save = SaveMode::Auto;    // Auto: series up to 100 cases, summary above
-  std::size_t checkpoint_every = 50; // assemble OUT every N finished cases; 0: only at the end
+  std::size_t commit_every = 100;    // commit the journal every N finished cases (>= 1) ...
+  double commit_seconds = 1.0;       // ... or when its oldest uncommitted case is this old (s, >= 0)
   bool resume = false;
   bool keep_parts = false;           // keep OUT.parts after a complete, successful batch
   bool progress = false;             // progress line on stderr
@@ -76,7 +80,9 @@ struct BatchReport {
   std::size_t warnings = 0;  // their warnings in all
   unsigned jobs = 0;
   double wall_s = 0.0;
-  double io_s = 0.0;       // HDF5: part files and assemblies (the writer thread)
+  double io_s = 0.0;       // output: the HDF5 file and the journal (the writer thread)
+  double after_last_s = 0.0;  // from the last case's end to the file's rename
+  std::size_t commits = 0;    // journal commits
   bool parts_kept = false;
   std::string parts_dir;
 };
@@ -91,9 +97,11 @@ std::vector<std::size_t> selectedCases(const Grid& grid, const std::optional<Sha
 std::string partsDirectory(const std::string& output);
 
 // Runs the batch. Bad input (a parts directory from another grid, an
-// existing parts directory without `resume`, a missing output directory)
-// throws OptionError before anything runs; I/O failures throw
-// std::runtime_error after the workers have stopped.
+// existing parts directory without `resume`, one in use by another process,
+// a missing output directory) throws OptionError before anything runs; I/O
+// failures (a full disk) throw std::runtime_error naming the file and the
+// reason after the workers have stopped, with OUT untouched and the journal's
+// committed cases kept for --resume.
 BatchReport runBatch(const Grid& grid, const BatchOptions& options);
 
 }  // namespace lwr

@@ -31,31 +31,6 @@ double summaryParameter(const RunResult& run, const std::string& name) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-double metric(const RunResult& run, const std::string& name) {
-  for (const auto& [key, value] : run.metrics) {
-    if (key == name) return value;
-  }
-  return std::numeric_limits<double>::quiet_NaN();
-}
-
-// Text metrics (e.g. links_hit) as string columns, "" where a run lacks one.
-void addTextMetrics(Table& table, const std::vector<RunResult>& runs) {
-  std::vector<std::string> text_names;
-  for (const RunResult& run : runs)
-    for (const auto& [key, value] : run.text_metrics)
-      if (std::find(text_names.begin(), text_names.end(), key) == text_names.end()) text_names.push_back(key);
-  for (const std::string& m : text_names) {
-    std::vector<std::string> values;
-    for (const RunResult& run : runs) {
-      std::string v;
-      for (const auto& [key, value] : run.text_metrics)
-        if (key == m) v = value;
-      values.push_back(v);
-    }
-    table.addString(m, std::move(values), kMinNameWidth);
-  }
-}
-
 }  // namespace
 
 void writeRootAttributes(hid_t file, const FileInfo& info, const WriteOptions& options) {
@@ -80,28 +55,50 @@ std::vector<std::string> metricUnion(const std::vector<RunResult>& runs) {
   return names;
 }
 
-void writeSummary(hid_t file, const std::vector<RunResult>& runs, const std::vector<std::string>& summary_parameters) {
-  std::vector<std::string> names, statuses;
-  for (const RunResult& run : runs) {
-    names.push_back(run.name);
-    statuses.push_back(run.status.text());
+void SummaryRows::add(const RunResult& run) {
+  const std::size_t row = names_.size();
+  names_.push_back(run.name);
+  statuses_.push_back(run.status.text());
+  for (std::size_t p = 0; p < parameters_.size(); ++p)
+    parameter_columns_[p].push_back(summaryParameter(run, parameters_[p]));
+  // A column first seen at this row is NaN ("" for text) in the rows before;
+  // a run lacking a known column leaves it so. Attribute names are unique
+  // within a run (the writer's validation), so each is set once.
+  for (auto& column : metric_columns_) column.push_back(std::numeric_limits<double>::quiet_NaN());
+  for (const auto& [key, value] : run.metrics) {
+    auto [it, fresh] = metric_index_.emplace(key, metric_names_.size());
+    if (fresh) {
+      metric_names_.push_back(key);
+      metric_columns_.emplace_back(row + 1, std::numeric_limits<double>::quiet_NaN());
+    }
+    metric_columns_[it->second][row] = value;
   }
-  auto column = [&](auto value_of) {
-    std::vector<double> values;
-    for (const RunResult& run : runs) values.push_back(value_of(run));
-    return values;
-  };
-  Table table(runs.size());
-  table.addString("name", std::move(names), kMinNameWidth);
-  for (const std::string& p : summary_parameters) {
-    table.addDouble(p, column([&](const RunResult& run) { return summaryParameter(run, p); }));
+  for (auto& column : text_columns_) column.emplace_back();
+  for (const auto& [key, value] : run.text_metrics) {
+    auto [it, fresh] = text_index_.emplace(key, text_names_.size());
+    if (fresh) {
+      text_names_.push_back(key);
+      text_columns_.emplace_back(row + 1);
+    }
+    text_columns_[it->second][row] = value;
   }
-  table.addString("status", std::move(statuses), kMinNameWidth);
-  for (const std::string& m : metricUnion(runs)) {
-    table.addDouble(m, column([&](const RunResult& run) { return metric(run, m); }));
-  }
-  addTextMetrics(table, runs);
+}
+
+void SummaryRows::write(hid_t file) {
+  Table table(names_.size());
+  table.addString("name", std::move(names_), kMinNameWidth);
+  for (std::size_t p = 0; p < parameters_.size(); ++p) table.addDouble(parameters_[p], std::move(parameter_columns_[p]));
+  table.addString("status", std::move(statuses_), kMinNameWidth);
+  for (std::size_t m = 0; m < metric_names_.size(); ++m) table.addDouble(metric_names_[m], std::move(metric_columns_[m]));
+  for (std::size_t m = 0; m < text_names_.size(); ++m)
+    table.addString(text_names_[m], std::move(text_columns_[m]), kMinNameWidth);
   table.write(file, "summary", "one row per run: name, summary parameters, status, metrics (NaN where missing)");
+}
+
+void writeSummary(hid_t file, const std::vector<RunResult>& runs, const std::vector<std::string>& summary_parameters) {
+  SummaryRows rows(summary_parameters);
+  for (const RunResult& run : runs) rows.add(run);
+  rows.write(file);
 }
 
 Handle createTimingGroup(hid_t file, const WriteOptions& options) {

@@ -8,6 +8,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "analysis/hdf5_handle.h"
@@ -32,6 +33,29 @@ std::vector<std::string> metricUnion(const std::vector<RunResult>& runs);
 // the text metrics (union, "" where missing).
 void writeSummary(hid_t file, const std::vector<RunResult>& runs, const std::vector<std::string>& summary_parameters);
 
+// /summary built one run at a time, by the rules of writeSummary (which uses
+// it): files that grow a run at a time (experiments/io/run_file_writer.h) keep
+// these columns, not the runs. Columns: vectors of values, so 10^4 rows of
+// ~100 fields take a few MB.
+class SummaryRows {
+ public:
+  explicit SummaryRows(std::vector<std::string> parameters) : parameters_(std::move(parameters)),
+                                                              parameter_columns_(parameters_.size()) {}
+  void add(const RunResult& run);
+  std::size_t size() const { return names_.size(); }
+  // /summary of the rows so far (the columns are moved into the table).
+  void write(hid_t file);
+
+ private:
+  std::vector<std::string> parameters_;
+  std::vector<std::string> names_, statuses_;
+  std::vector<std::vector<double>> parameter_columns_;
+  std::vector<std::string> metric_names_, text_names_;  // first-seen order
+  std::unordered_map<std::string, std::size_t> metric_index_, text_index_;
+  std::vector<std::vector<double>> metric_columns_;
+  std::vector<std::vector<std::string>> text_columns_;
+};
+
 // /timing with its description and options.timing_attributes.
 Handle createTimingGroup(hid_t file, const WriteOptions& options);
 
@@ -40,6 +64,12 @@ Handle createTimingGroup(hid_t file, const WriteOptions& options);
 // that used it gave it) and `content` (its text). Always present, possibly empty.
 void writeModelFiles(hid_t file, const std::vector<RunResult>& runs);
 bool isSha256Hex(const std::string& text);
+
+// What writeRunsToHdf5 checks of one run (its name, attribute names, tick
+// counts; std::invalid_argument), and its /runs/<name> group as it writes it
+// (experiments/io/hdf5_writer.cpp).
+void validateRun(const RunResult& run);
+void writeRunGroup(hid_t runs_group, const RunResult& run, bool time_series);
 
 // Removes a temporary file left by a failed write (only a regular file: if
 // something else holds the name, it is not ours).

@@ -235,4 +235,16 @@ void writeRunsToHdf5(const std::string& path, const std::vector<RunResult>& runs
                    [&](const std::string& tmp) { writeFile(tmp, runs, info, summary_parameters, options); });
 }
 
+// For files that grow one run at a time (experiments/io/run_file_writer.h):
+// the same checks and the same run group as writeRunsToHdf5.
+void h5::validateRun(const RunResult& run) {
+  validateRunName(run.name);
+  validateAttributeNames(run);
+  validateTickCounts(run);
+}
+
+void h5::writeRunGroup(hid_t runs_group, const RunResult& run, bool time_series) {
+  writeRun(runs_group, run, time_series);
+}
+
 }  // namespace lwr

@@ -1,0 +1,69 @@
+#pragma once
+// One result file that grows a run at a time (lwr-batch, docs/design.md
+// sec. 4): the layout of docs/schema.md, equal dataset by dataset and
+// attribute by attribute to writeRunsToHdf5 / assembleRunFiles of the same
+// runs in the same order, at a cost per run that does not depend on how many
+// runs the file already holds (nothing written is read back or copied).
+//
+// The data go to PATH.tmp: the root attributes at once, each run's group,
+// its /timing/<run> group and its new /model_files entries when appended,
+// /summary (kept as columns in memory, SummaryRows) at finish(), which closes,
+// syncs and renames PATH.tmp onto PATH. PATH.tmp is never durable: a batch
+// makes its results durable in its journal (run_journal.h) and rebuilds the
+// file from it after a crash. An unfinished writer (an exception, a full disk)
+// closes every HDF5 object and removes PATH.tmp on destruction; PATH is then
+// as it was.
+#include <functional>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "analysis/run_result.h"
+#include "experiments/io/hdf5_writer.h"
+
+namespace lwr {
+
+using AttributeList = std::vector<std::pair<std::string, AttributeValue>>;
+
+class RunFileWriter {
+ public:
+  // Creates PATH.tmp with the root attributes of `options` (as writeRunsToHdf5)
+  // and /timing with options.timing_attributes. `summary_parameters`: the
+  // /summary parameter columns (writeRunsToHdf5).
+  RunFileWriter(const std::string& path, const FileInfo& info, const WriteOptions& options,
+                std::vector<std::string> summary_parameters);
+  ~RunFileWriter();
+  RunFileWriter(const RunFileWriter&) = delete;
+  RunFileWriter& operator=(const RunFileWriter&) = delete;
+
+  // /runs/<run.name> (time series as options.time_series says), /timing/<run.name>
+  // with `timing` (after its description), the run's model files not yet
+  // stored, and its /summary row. Bad input as writeRunsToHdf5
+  // (std::invalid_argument: a duplicate name, a /summary field clash, ...);
+  // HDF5 failures throw std::runtime_error naming PATH.tmp and HDF5's reason.
+  void append(const RunResult& run, const AttributeList& timing);
+
+  // Appends `timing_attributes` to /timing, writes /summary, closes and syncs
+  // PATH.tmp, calls `before_rename` (a test's kill point) and renames it onto
+  // PATH (then syncs the directory).
+  void finish(const AttributeList& timing_attributes, const std::function<void()>& before_rename = {});
+
+  std::size_t runs() const;
+  const std::string& path() const { return path_; }
+
+ private:
+  struct Objects;  // the open HDF5 objects
+  [[noreturn]] void fail(const std::exception& e, const std::string& first_hdf5_error) const;
+
+  std::string path_, tmp_;
+  bool time_series_ = true;
+  std::set<std::string> summary_fields_;  // name, status, the parameters: metrics must not clash
+  std::set<std::string> names_;
+  std::map<std::string, std::string> model_files_;  // sha256 -> content, stored
+  std::unique_ptr<Objects> objects_;
+};
+
+}  // namespace lwr
