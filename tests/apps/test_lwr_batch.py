@@ -1,8 +1,12 @@
 #!/usr/bin/python3
 """lwr-batch end to end, read with h5py (not the project's reader):
 --jobs 1 and 2 give identical files outside /timing; a batch killed with
-SIGKILL and resumed gives the file of an uninterrupted run; exit codes, bad
-grids, --dry-run, summary mode, refusing parts of another grid."""
+SIGKILL (at deterministic points inside a journal commit and the final
+rename, and at a moment the test picks) and resumed runs exactly the lost
+cases and gives the file of an uninterrupted run; a second lwr-batch on a
+folder in use is refused naming the holder's pid, and the lock dies with
+the holder; exit codes, bad grids, --dry-run, summary mode, refusing parts of
+another grid."""
 import os
 import signal
 import subprocess
@@ -143,36 +147,75 @@ with temp_dir() as tmp:
     ref = os.path.join(tmp, "ref.h5")
     r = run("--grid", long_grid, "-o", ref, cwd=tmp)
     check(r.returncode == 0, f"reference batch: {r.stderr}")
-    for kill_after in (1, 9):  # parts present when killed
-        out = os.path.join(tmp, f"killed{kill_after}.h5")
-        parts = out + ".parts"
-        p = subprocess.Popen([exe, "--grid", long_grid, "-o", out, "--jobs", "1", "--checkpoint-every", "4"],
-                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=tmp)
-        deadline = time.time() + 30
-        while time.time() < deadline and p.poll() is None:
-            if os.path.isdir(parts) and sum(n.endswith(".h5") for n in os.listdir(parts)) >= kill_after:
-                break
-            time.sleep(0.002)
-        killed = p.poll() is None
-        if killed:
-            os.kill(p.pid, signal.SIGKILL)
-        p.wait()
-        check(killed, f"batch still running after {kill_after} parts (test too slow to interrupt it)")
-        # The writer assembles OUT right after every 4th part, before writing the
-        # next: with 9 parts on disk OUT exists and holds 8 whole cases (or 4
-        # if the kill came while the 8th assembly ran); with 1 part, none yet.
-        check(kill_after < 5 or os.path.exists(out), f"checkpoint file exists after {kill_after} parts")
-        if os.path.exists(out):
-            with h5py.File(out, "r") as f:
-                n = len(f["runs"])
-                check(f["summary"].shape == (n,) and int(f.attrs["batch_assembled"]) == n and n % 4 == 0,
-                      f"checkpoint file after kill: {n} runs")
+    # Commits by count only (every 4 cases, none by time) at one job: which
+    # cases are durable at each kill point is known exactly.
+    by_count = ["--jobs", "1", "--commit-every", "4", "--commit-seconds", "3600"]
+
+    def resumed_equals_ref(out, reused, what):
         r = run("--grid", long_grid, "-o", out, "--resume", "--jobs", "2", cwd=tmp)
-        check(r.returncode == 0, f"--resume exits 0: {r.stderr}")
-        check("from parts" in r.stdout and not r.stdout.startswith("24 cases: 24 run"), f"resume reused parts: {r.stdout}")
+        check(r.returncode == 0, f"{what}: --resume exits 0: {r.stderr}")
+        check(f"24 cases: {24 - reused} run, {reused} from parts" in r.stdout,
+              f"{what}: --resume runs exactly the {24 - reused} lost cases: {r.stdout}")
         d = differences(ref, out)
-        check(not d, f"resumed file differs from an uninterrupted run: {d}")
-        check(not os.path.exists(parts), "parts removed after the resumed batch completed")
+        check(not d, f"{what}: resumed file differs from an uninterrupted run: {d}")
+        check(not os.path.exists(out + ".parts") and not os.path.exists(out + ".tmp"),
+              f"{what}: parts and temporary removed after the resumed batch completed")
+
+    # Deterministic kill points (LWR_BATCH_KILL_AT): inside the 2nd commit
+    # (cases 0-3 committed, 4-7 synced but not renamed, case 8 in flight): 4
+    # reused; inside the final rename and after it: all 24 in the journal.
+    for point, reused in (("commit:2", 4), ("rename", 24), ("renamed", 24)):
+        out = os.path.join(tmp, f"killed-{point.replace(':', '')}.h5")
+        env = dict(os.environ, LWR_BATCH_KILL_AT=point)
+        p = subprocess.run([exe, "--grid", long_grid, "-o", out, *by_count], env=env, cwd=tmp,
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=300)
+        check(p.returncode == -signal.SIGKILL, f"kill point {point}: killed by SIGKILL ({p.returncode})")
+        check(os.path.exists(out) == (point == "renamed"), f"kill point {point}: OUT only after its rename")
+        jrn = sorted(n for n in os.listdir(out + ".parts") if n.startswith("journal-"))
+        if point == "commit:2":
+            check(jrn == ["journal-000001.jrn", "journal-000002.tmp"], f"commit:2 leaves one commit and a .tmp: {jrn}")
+        resumed_equals_ref(out, reused, f"kill point {point}")
+
+    # SIGKILL at a moment the test picks (after 2 commits seen): at most the
+    # cases since the last commit and the one in flight run again.
+    out = os.path.join(tmp, "killed.h5")
+    parts = out + ".parts"
+    p = subprocess.Popen([exe, "--grid", long_grid, "-o", out, *by_count], stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL, cwd=tmp)
+    deadline = time.time() + 60
+    while time.time() < deadline and p.poll() is None:
+        if os.path.isdir(parts) and sum(n.endswith(".jrn") for n in os.listdir(parts)) >= 2:
+            break
+        time.sleep(0.002)
+    killed = p.poll() is None
+    if killed:
+        os.kill(p.pid, signal.SIGKILL)
+    p.wait()
+    check(killed, "batch still running after 2 commits (test too slow to interrupt it)")
+    committed = 4 * sum(n.endswith(".jrn") for n in os.listdir(parts))
+    check(not os.path.exists(out), "no OUT before the end")
+    resumed_equals_ref(out, committed, "SIGKILL after 2 commits")
+
+    # A second lwr-batch on a folder in use: exit 2 naming the holder's pid,
+    # nothing removed; the lock dies with its holder (SIGKILL), then --resume finishes.
+    out = os.path.join(tmp, "locked.h5")
+    lock = out + ".parts/lock"
+    p = subprocess.Popen([exe, "--grid", long_grid, "-o", out, "--jobs", "1"], stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL, cwd=tmp)
+    deadline = time.time() + 60
+    while time.time() < deadline and not (os.path.exists(lock) and open(lock).read().strip()):
+        time.sleep(0.002)
+    for extra in (["--resume"], []):
+        r = run("--grid", long_grid, "-o", out, *extra, cwd=tmp)
+        check(r.returncode == 2 and f"pid {p.pid}" in r.stderr and "in use" in r.stderr,
+              f"second lwr-batch {extra} on a folder in use: {r.returncode} {r.stderr}")
+    check(p.poll() is None and os.path.isdir(out + ".parts"), "the holder runs on, its folder intact")
+    os.kill(p.pid, signal.SIGKILL)
+    p.wait()
+    r = run("--grid", long_grid, "-o", out, "--resume", cwd=tmp)
+    check(r.returncode == 0, f"--resume after the holder was killed: {r.returncode} {r.stderr}")
+    d = differences(ref, out)
+    check(not d, f"resumed after the lock holder died: {d}")
 
     # A parts directory is refused without --resume, and for another grid.
     out = os.path.join(tmp, "other.h5")
