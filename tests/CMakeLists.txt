@@ -89,6 +89,10 @@ lwr_pytest(apps.bad_input apps/test_bad_input.py $<TARGET_FILE:lwr-sim> $<TARGET
 # The example files of experiments/examples/ run, and the README shows them as they are.
 lwr_pytest(apps.examples apps/test_examples.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch> ${PROJECT_SOURCE_DIR})
 lwr_pytest(apps.lwr_batch_shards apps/test_lwr_batch_shards.py $<TARGET_FILE:lwr-batch>)
+# lwr-batch on a full disk (a small tmpfs): exit 1 with the file and the reason, no output, --resume
+# finishes once there is space. Exit 77, reported as skipped with the reason, without root.
+lwr_pytest(apps.lwr_batch_full_disk apps/test_lwr_batch_full_disk.py $<TARGET_FILE:lwr-batch>)
+set_tests_properties(apps.lwr_batch_full_disk PROPERTIES SKIP_RETURN_CODE 77)
 # A real single-node Slurm cluster runs a sharded study (sbatch --array): exit 77,
 # reported as skipped with the reason, without slurm-wlm/munge, root or a daemon.
 lwr_pytest(apps.slurm apps/test_slurm.py $<TARGET_FILE:lwr-batch> ${PROJECT_SOURCE_DIR}/scripts/slurm_array.sh)

@@ -1,6 +1,8 @@
 #include "experiments/io/run_file_writer.h"
 
 #include <hdf5.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <optional>
@@ -53,6 +55,25 @@ RunFileWriter::RunFileWriter(const std::string& path, const FileInfo& info, cons
 
 RunFileWriter::~RunFileWriter() {
   if (!objects_) return;
+  const ErrorCapture quiet;  // a failure is being reported already: no HDF5 error stack on stderr
+  abandon();
+}
+
+// Closing flushes HDF5's metadata and chunk caches, which fails on a full disk
+// and then leaves the file open inside the library, whose clean-up at exit
+// crashes on it (HDF5 1.10). The file is to be removed anyway: its descriptor
+// is pointed at an empty file in memory first (memfd: takes the writes and
+// the final truncation, needs no disk), so that the close really closes it
+// and the disk space is freed with the name.
+void RunFileWriter::abandon() {
+  void* handle = nullptr;
+  if (H5Fget_vfd_handle(objects_->file.id(), H5P_DEFAULT, &handle) >= 0 && handle) {
+    const int memory = ::memfd_create("lwr-abandoned-output", MFD_CLOEXEC);
+    if (memory >= 0) {
+      ::dup2(memory, *static_cast<int*>(handle));
+      ::close(memory);
+    }
+  }
   objects_.reset();  // closes every object, the file last
   h5::removeTemporary(tmp_);
 }
@@ -114,13 +135,16 @@ void RunFileWriter::finish(const AttributeList& timing_attributes, const std::fu
     objects_->runs.close();
     objects_->timing.close();
     objects_->model_files.close();
+    // Flushed while still open, so that a full disk leaves a file that abandon() can close.
+    check(H5Fflush(objects_->file.id(), H5F_SCOPE_LOCAL), "cannot flush the file");
     check(objects_->file.close(), "cannot close (flush) the file");
     objects_.reset();
     syncPath(tmp_);
   } catch (const std::exception& e) {
-    objects_.reset();
-    h5::removeTemporary(tmp_);
-    fail(e, capture.firstError());
+    const std::string first = capture.firstError();
+    if (objects_) abandon();
+    else h5::removeTemporary(tmp_);
+    fail(e, first);
   }
   if (before_rename) before_rename();
   try {

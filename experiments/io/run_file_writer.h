@@ -56,6 +56,7 @@ class RunFileWriter {
 
  private:
   struct Objects;  // the open HDF5 objects
+  void abandon();  // closes everything (also on a full disk) and removes PATH.tmp
   [[noreturn]] void fail(const std::exception& e, const std::string& first_hdf5_error) const;
 
   std::string path_, tmp_;

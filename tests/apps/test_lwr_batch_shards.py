@@ -8,6 +8,8 @@ duplicated, missing, incomplete or foreign file) exits 2, names the file and
 writes nothing."""
 import os
 import shutil
+import signal
+import subprocess
 import sys
 
 import h5py
@@ -93,11 +95,15 @@ with temp_dir() as tmp:
     d = differences(p("fail_ref.h5"), p("fail_merged.h5"))
     check(not d, f"merged failing shards differ: {d}")
 
-    # --- --shard with --resume: parts are reused; another shard is another batch.
-    batch("k.h5", "--shard", "1/2", "--keep-parts")
+    # --- --shard with --resume: the journal is reused; another shard is another batch.
+    # Killed inside its 2nd commit (one case a commit): case-0001 is committed, case-0003 is not.
+    k = subprocess.run([exe, "--grid", grid, "-o", p("k.h5"), "--shard", "1/2", "--jobs", "1", "--quiet",
+                        "--commit-every", "1"], env=dict(os.environ, LWR_BATCH_KILL_AT="commit:2"), cwd=tmp,
+                       capture_output=True, timeout=300)
+    check(k.returncode == -signal.SIGKILL, f"shard killed inside its 2nd commit: {k.returncode} {k.stderr}")
     parts = p("k.h5.parts")
-    check(sorted(os.listdir(parts)) == ["case-0001.h5", "case-0003.h5", "manifest.txt"], f"shard parts {os.listdir(parts)}")
-    os.remove(os.path.join(parts, "case-0003.h5"))
+    check(sorted(os.listdir(parts)) == ["journal-000001.jrn", "journal-000002.tmp", "lock", "manifest.txt"],
+          f"shard folder {os.listdir(parts)}")
     r = batch("k.h5", "--shard", "1/2", "--resume", "--jobs", "2", "--keep-parts")
     check("2 of the grid's 5 cases: 1 run, 1 from parts" in r.stdout, f"shard resume: {r.stdout}")
     check(not differences(p("s1.h5"), p("k.h5")), "resumed shard equals the uninterrupted shard")
