@@ -174,10 +174,12 @@ void printReport(const lwr::BatchReport& r, const lwr::BatchOptions& options) {
   if (options.shard) std::printf("shard %s: %zu of the grid's ", options.shard->text().c_str(), r.selected);
   std::printf("%zu cases: %zu run, %zu from parts, %zu failed, %zu with warnings (%zu warnings; attribute "
               "warnings of each run); %.1f s with %u jobs (%.2f cases/s); "
-              "output %.2f s (%.1f %% of the wall time; %zu journal commits), after the last case %.2f s\nwrote %s\n",
+              "output %.2f s (%.1f %% of the wall time; CPU %.2f s; %zu journal commits), after the last case %.2f s\n"
+              "wrote %s\n",
               r.cases, r.ran, r.reused, r.failed, r.warned, r.warnings, r.wall_s, r.jobs,
               r.wall_s > 0 ? static_cast<double>(r.ran) / r.wall_s : 0.0, r.io_s,
-              r.wall_s > 0 ? 100.0 * r.io_s / r.wall_s : 0.0, r.commits, r.after_last_s, options.output.c_str());
+              r.wall_s > 0 ? 100.0 * r.io_s / r.wall_s : 0.0, r.io_cpu_s, r.commits, r.after_last_s,
+              options.output.c_str());
   if (r.parts_kept)
     std::printf("parts (journal) kept in %s%s\n", r.parts_dir.c_str(),
                 r.failed ? " (--resume reruns the failed cases)" : "");

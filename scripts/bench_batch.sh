@@ -58,8 +58,8 @@ parse() {
           s/^\([0-9]*\) cases: .*; \([0-9.]*\) s with [0-9]* jobs.*HDF5 writing and assembly \([0-9.]*\) s (\([0-9.]*\) %.*/\1 \2 \3 \4/p' "$1" | head -1
 }
 
-printf '| batch | jobs | cases | wall s | output s | output ms/case | output share | after last case s | max RSS MB |\n'
-printf '|---|---|---|---|---|---|---|---|---|\n'
+printf '| batch | jobs | cases | wall s | output s | output ms/case | output share | output CPU ms/case | after last case s | max RSS MB |\n'
+printf '|---|---|---|---|---|---|---|---|---|---|\n'
 for b in $batches; do
   write_grid "$b"
   for j in $jobs_list; do
@@ -81,6 +81,7 @@ for b in $batches; do
       cat "$dir/report.txt" >&2
       exit 1
     fi
+    cpu=$(sed -n 's/.*; CPU \([0-9.]*\) s;.*/\1/p' "$dir/report.txt" | head -1)
     after=$(sed -n 's/.*after the last case \([0-9.]*\) s.*/\1/p' "$dir/report.txt" | head -1)
     if [ -z "$after" ] && ls "$out.parts"/case-*.h5 > /dev/null 2>&1; then
       # A writer that does not report it (one part file per case): from the
@@ -90,8 +91,9 @@ for b in $batches; do
     fi
     # shellcheck disable=SC2086
     set -- $line
-    awk -v b="$b" -v j="$j" -v n="$1" -v w="$2" -v o="$3" -v s="$4" -v a="${after:--}" -v r="$rss" \
-      'BEGIN { printf "| %s | %s | %s | %.2f | %.3f | %.3f | %.1f %% | %s | %s |\n", b, j, n, w, o, 1000 * o / n, s, a, r }'
+    awk -v b="$b" -v j="$j" -v n="$1" -v w="$2" -v o="$3" -v s="$4" -v c="${cpu:-}" -v a="${after:--}" -v r="$rss" \
+      'BEGIN { cm = c == "" ? "-" : sprintf("%.3f", 1000 * c / n)
+               printf "| %s | %s | %s | %.2f | %.3f | %.3f | %.1f %% | %s | %s | %s |\n", b, j, n, w, o, 1000 * o / n, s, cm, a, r }'
     rm -rf "$out" "$out.parts"
   done
 done

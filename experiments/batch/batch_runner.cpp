@@ -150,7 +150,8 @@ class BatchRun {
     const unsigned threads =
         static_cast<unsigned>(std::min<std::size_t>(report_.jobs, std::max<std::size_t>(1, todo.size())));
     RunFileWriter out(options_.output, FileInfo{options_.command_line, ""}, fileOptions(), summaryParameters(grid_));
-    JournalWriter journal(dir_, journal_.next_sequence);
+    JournalWriter journal(dir_, journal_.next_sequence,
+                          [](std::size_t n) { batch::killPoint("commit:" + std::to_string(n)); });
     batch::Progress progress(options_.progress, selected_.size(), report_.reused);
     {
       // Held for writing in case order: a few cases per worker with time series (megabytes each).
@@ -167,6 +168,7 @@ class BatchRun {
     progress.finish(report_.failed);
     timed([&] {
       commit(journal);
+      journal.sync();  // every case durable before OUT appears
       out.finish({{"wall_time_s", secondsSince(t0_)},
                   {"description_cases", std::string("/timing/<case>: that case's part timing")}},
                  [] { batch::killPoint("rename"); });
@@ -215,15 +217,19 @@ class BatchRun {
     return o;
   }
 
+  // Output time, wall and this thread's CPU (the machine may be shared: CPU
+  // time is what the writer itself costs).
   template <class F>
   void timed(F&& f) {
     const auto start = Clock::now();
+    const double cpu_start = batch::threadCpuSeconds();
     f();
     report_.io_s += secondsSince(start);
+    report_.io_cpu_s += batch::threadCpuSeconds() - cpu_start;
   }
 
   void commit(JournalWriter& journal) {
-    journal.commit([](std::size_t n) { batch::killPoint("commit:" + std::to_string(n)); });
+    journal.commit();
     report_.commits = journal.commits();
   }
 
@@ -232,6 +238,7 @@ class BatchRun {
   void keepWhatFinished(JournalWriter& journal) {
     try {
       journal.commit();
+      journal.sync();
     } catch (const std::exception&) {  // the disk is full for the journal too: those cases run again
     }
   }

@@ -81,6 +81,7 @@ struct BatchReport {
   unsigned jobs = 0;
   double wall_s = 0.0;
   double io_s = 0.0;       // output: the HDF5 file and the journal (the writer thread)
+  double io_cpu_s = 0.0;   // the writer thread's CPU time in io_s
   double after_last_s = 0.0;  // from the last case's end to the file's rename
   std::size_t commits = 0;    // journal commits
   bool parts_kept = false;

@@ -137,11 +137,67 @@ JournalEntry readJournalEntry(const JournalIndex& index, std::size_t case_index)
   return e;
 }
 
+JournalWriter::JournalWriter(std::string dir, std::size_t first_sequence, Hook before_rename)
+    : dir_(std::move(dir)), sequence_(first_sequence), before_rename_(std::move(before_rename)),
+      syncer_([this] { syncLoop(); }) {}
+
 JournalWriter::~JournalWriter() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  changed_.notify_all();
+  syncer_.join();
   if (fd_ < 0) return;
   ::close(fd_);
   std::error_code ec;
   fs::remove(tmpPath(), ec);
+}
+
+// fsync, close, rename, fsync(dir) of each closed group, in order. After a
+// failure the later groups are dropped (their .tmp stays for resume to remove).
+void JournalWriter::syncLoop() {
+  while (true) {
+    Closed c;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait(lock, [&] { return stop_ || !closed_.empty(); });
+      if (closed_.empty()) return;
+      c = std::move(closed_.front());
+      closed_.pop_front();
+      busy_ = true;
+    }
+    std::exception_ptr error;
+    try {
+      const int rc = ::fsync(c.fd);
+      const int err = errno;
+      ::close(c.fd);
+      if (rc != 0) throw std::system_error(err, std::generic_category(), "cannot sync the journal '" + c.tmp + "'");
+      if (before_rename_) before_rename_(c.number);
+      fs::rename(c.tmp, c.final);
+      syncPath(dir_, true);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    busy_ = false;
+    if (error && !error_) error_ = error;
+    if (error_)
+      for (const Closed& rest : closed_) ::close(rest.fd);
+    if (error_) closed_.clear();
+    changed_.notify_all();
+  }
+}
+
+void JournalWriter::rethrow() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (error_) std::rethrow_exception(error_);
+}
+
+void JournalWriter::sync() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [&] { return (closed_.empty() && !busy_) || error_; });
+  if (error_) std::rethrow_exception(error_);
 }
 
 std::string JournalWriter::tmpPath() const { return (fs::path(dir_) / sequenceName(sequence_, ".tmp")).string(); }
@@ -165,6 +221,7 @@ void JournalWriter::open() {
 }
 
 void JournalWriter::add(std::size_t case_index, const RunResult& run, const AttributeList& timing) {
+  rethrow();
   if (fd_ < 0) open();
   std::string bytes;
   for (const ModelFileUse& m : run.model_files) {
@@ -182,17 +239,16 @@ void JournalWriter::add(std::size_t case_index, const RunResult& run, const Attr
   ++pending_;
 }
 
-void JournalWriter::commit(const std::function<void(std::size_t)>& before_rename) {
+void JournalWriter::commit() {
+  rethrow();
   if (pending_ == 0) return;
   writeAll(frame(kEndRecord, pending_, true, std::string()));
-  if (::fsync(fd_) != 0) throw std::system_error(errno, std::generic_category(), "cannot sync the journal '" + tmpPath() + "'");
-  const int rc = ::close(fd_);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closed_.push_back(Closed{fd_, tmpPath(), finalPath(), ++commits_});
+  }
+  changed_.notify_all();
   fd_ = -1;
-  if (rc != 0) throw std::system_error(errno, std::generic_category(), "cannot close the journal '" + tmpPath() + "'");
-  ++commits_;
-  if (before_rename) before_rename(commits_);
-  fs::rename(tmpPath(), finalPath());
-  syncPath(dir_, true);
   ++sequence_;
   pending_ = 0;
 }

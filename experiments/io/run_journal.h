@@ -15,12 +15,17 @@
 // strings with their length), so the file rebuilt from the journal holds the
 // same bits as the one written when the cases finished. A model file's text is
 // stored once per journal file, its later uses name its SHA-256.
+#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
+#include <deque>
+#include <exception>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "analysis/run_result.h"
@@ -58,10 +63,17 @@ JournalIndex scanJournal(const std::string& dir);
 // naming the file when it cannot be read back.
 JournalEntry readJournalEntry(const JournalIndex& index, std::size_t case_index);
 
+// Commits are synced on a thread of their own, in order, so that the writer
+// (the batch's HDF5 thread) never waits for the disk: commit() returns at
+// once, a failed sync is thrown by the next call, and sync() waits for every
+// commit handed over.
 class JournalWriter {
  public:
-  JournalWriter(std::string dir, std::size_t first_sequence) : dir_(std::move(dir)), sequence_(first_sequence) {}
-  ~JournalWriter();  // an uncommitted group's .tmp file is removed
+  using Hook = std::function<void(std::size_t)>;
+  // `before_rename(n)` is called with the commit's number n (1, 2, ... in this
+  // process) after the group is synced, before its rename: a test's kill point.
+  JournalWriter(std::string dir, std::size_t first_sequence, Hook before_rename = {});
+  ~JournalWriter();  // waits for the commits handed over; an uncommitted group's .tmp file is removed
   JournalWriter(const JournalWriter&) = delete;
   JournalWriter& operator=(const JournalWriter&) = delete;
 
@@ -69,23 +81,38 @@ class JournalWriter {
   void add(std::size_t case_index, const RunResult& run, const AttributeList& timing);
   std::size_t pending() const { return pending_; }
 
-  // Commits the group (nothing when it is empty). `before_rename(n)` is
-  // called with the commit's number n (1, 2, ... in this process) after the
-  // group is synced, before its rename: a test's kill point.
-  void commit(const std::function<void(std::size_t)>& before_rename = {});
+  // Closes the group (nothing when it is empty) and hands it to the sync thread.
+  void commit();
+  // Waits until every commit handed over is durable; throws the first failure.
+  void sync();
   std::size_t commits() const { return commits_; }
 
  private:
+  struct Closed {
+    int fd;
+    std::string tmp, final;
+    std::size_t number;
+  };
   void open();
   void writeAll(const std::string& bytes);
+  void syncLoop();
+  void rethrow();
   std::string tmpPath() const;
   std::string finalPath() const;
 
   std::string dir_;
   std::size_t sequence_;
+  Hook before_rename_;
   int fd_ = -1;
   std::size_t pending_ = 0, commits_ = 0;
   std::set<std::string> model_files_;  // sha256 stored in the open file
+  // The sync thread and what it shares with the writer.
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Closed> closed_;
+  bool busy_ = false, stop_ = false;
+  std::exception_ptr error_;
+  std::thread syncer_;
 };
 
 }  // namespace lwr

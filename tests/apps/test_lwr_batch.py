@@ -173,7 +173,9 @@ with temp_dir() as tmp:
         check(os.path.exists(out) == (point == "renamed"), f"kill point {point}: OUT only after its rename")
         jrn = sorted(n for n in os.listdir(out + ".parts") if n.startswith("journal-"))
         if point == "commit:2":
-            check(jrn == ["journal-000001.jrn", "journal-000002.tmp"], f"commit:2 leaves one commit and a .tmp: {jrn}")
+            # (the writer may have begun the next group: commits are synced on a thread of their own)
+            check(jrn[:2] == ["journal-000001.jrn", "journal-000002.tmp"] and all(n.endswith(".tmp") for n in jrn[1:]),
+                  f"commit:2 leaves one commit and .tmp files: {jrn}")
         resumed_equals_ref(out, reused, f"kill point {point}")
 
     # SIGKILL at a moment the test picks (after 2 commits seen): at most the
