@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <optional>
 
 namespace lwr::h5 {
 namespace {
@@ -55,13 +56,23 @@ Handle createFile(const std::string& file_path) {
                 "cannot create '" + file_path + "'");
 }
 
+// The variable-length string type and the scalar space of every attribute,
+// made once: a run group has ~200 attributes, and each H5Tcopy/H5Screate
+// costs about as much as writing one.
+hid_t variableStringType() {
+  static const Handle type = stringType(H5T_VARIABLE);
+  return type.id();
+}
+hid_t scalarSpaceId() {
+  static const Handle space = scalarSpace();
+  return space.id();
+}
+
 void writeStringAttribute(hid_t loc, const std::string& name, const std::string& value) {
-  const Handle type = stringType(H5T_VARIABLE);
-  const Handle space = scalarSpace();
-  const Handle attr(H5Acreate2(loc, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-                    "cannot create attribute '" + name + "'");
+  const Handle attr(H5Acreate2(loc, name.c_str(), variableStringType(), scalarSpaceId(), H5P_DEFAULT, H5P_DEFAULT),
+                    H5Aclose, "cannot create attribute '" + name + "'");
   const char* data = value.c_str();
-  check(H5Awrite(attr.id(), type.id(), &data), "cannot write attribute '" + name + "'");
+  check(H5Awrite(attr.id(), variableStringType(), &data), "cannot write attribute '" + name + "'");
 }
 
 void writeStringListAttribute(hid_t loc, const std::string& name, const std::vector<std::string>& values) {
@@ -76,9 +87,10 @@ void writeStringListAttribute(hid_t loc, const std::string& name, const std::vec
 
 void writeDoubleAttribute(hid_t loc, const std::string& name, const std::vector<hsize_t>& shape,
                           const double* values) {
-  const Handle space = shape.empty() ? scalarSpace() : simpleSpace(shape);
-  const Handle attr(H5Acreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-                    "cannot create attribute '" + name + "'");
+  const std::optional<Handle> space = shape.empty() ? std::nullopt : std::optional<Handle>(simpleSpace(shape));
+  const Handle attr(H5Acreate2(loc, name.c_str(), H5T_IEEE_F64LE, space ? space->id() : scalarSpaceId(), H5P_DEFAULT,
+                               H5P_DEFAULT),
+                    H5Aclose, "cannot create attribute '" + name + "'");
   if (shape.empty() || shape[0] > 0) {
     check(H5Awrite(attr.id(), H5T_NATIVE_DOUBLE, values), "cannot write attribute '" + name + "'");
   }
