@@ -7,8 +7,13 @@
 namespace lwr::h5 {
 namespace {
 
-constexpr hsize_t kChunkRows = 1024;  // 1024 × 7 × 3 float64 = 168 KiB, under the 1 MiB chunk cache
-constexpr unsigned kDeflateLevel = 4;
+// Chosen by measurement (docs/performance.md, "Batches"): the rotor study's
+// 12 runs of 1101 ticks cost the writer 0.41 s of CPU at deflate 4, 0.36 s at
+// 1 and 0.33 s at 1 with 4096-row chunks (one chunk per dataset of such a
+// run), for 5.47, 5.59 and 5.50 MB (without shuffle 6.10 MB, without deflate
+// 29.5 MB). 4096 × 7 × 3 float64 = 672 KiB, under the 1 MiB chunk cache.
+constexpr hsize_t kChunkRows = 4096;
+constexpr unsigned kDeflateLevel = 1;
 
 Handle simpleSpace(const std::vector<hsize_t>& shape) {
   return Handle(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,

@@ -20,7 +20,7 @@
 //                       contact_force_total [N×3]; contact_link, mode [N] int32;
 //                       q_meas, qd_meas [N×7] only when sensors are simulated.
 //                     docs/schema.md is the full reference (units, rows).
-//                     Chunked (up to 1024 rows) with shuffle + deflate 4 when
+//                     Chunked (up to 4096 rows) with shuffle + deflate 1 when
 //                     N ≥ 1; an empty run (N = 0) has contiguous empty datasets.
 //                     `events`: compound table (t float64 [s], kind fixed-length
 //                     string, index int32 [link or joint 1..7, 0 none], value

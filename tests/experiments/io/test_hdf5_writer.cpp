@@ -205,9 +205,9 @@ TEST_F(Hdf5Writer, DatasetsChunkedAndCompressed) {
   const std::string p = writeStandard("chunks.h5");
   const Layout q = datasetLayout(p, "/runs/test2/q");
   EXPECT_EQ(q.layout, H5D_CHUNKED);
-  EXPECT_EQ(q.chunk, (std::vector<hsize_t>{5, 7}));  // min(N, 1024) rows
+  EXPECT_EQ(q.chunk, (std::vector<hsize_t>{5, 7}));  // min(N, 4096) rows
   EXPECT_EQ(q.filters, (std::vector<H5Z_filter_t>{H5Z_FILTER_SHUFFLE, H5Z_FILTER_DEFLATE}));
-  EXPECT_EQ(q.deflate_level, 4u);
+  EXPECT_EQ(q.deflate_level, 1u);
   EXPECT_EQ(datasetLayout(p, "/runs/test2/contact_force").chunk, (std::vector<hsize_t>{5, 7, 3}));
   // N = 0 cannot be chunked with fixed dimensions: contiguous and empty.
   EXPECT_EQ(datasetLayout(p, "/runs/test10/q").layout, H5D_CONTIGUOUS);
