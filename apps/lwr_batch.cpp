@@ -101,7 +101,7 @@ po::options_description batchOptions() {
       "commit-seconds", po::value<double>()->value_name("T"),
       "... or once the oldest uncommitted case is T seconds old (default 1; 0: every case at once)")(
       "checkpoint-every", po::value<int>()->value_name("N"), "older name of --commit-every (0: 100)")(
-      "resume", "run only the cases without an ok part in FILE.h5.parts/ (same grid required)")(
+      "resume", "run only the cases without an ok record in the journal of FILE.h5.parts/ (same grid required)")(
       "keep-parts", "keep FILE.h5.parts/ after a complete, successful batch")(
       "shard", po::value<std::string>()->value_name("K/N"),
       "run only the cases i with i mod N = K (0 <= K <= N-1, e.g. ${SLURM_ARRAY_TASK_ID}/N under "
