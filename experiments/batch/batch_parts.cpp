@@ -52,7 +52,7 @@ std::string hostName() {
 
 std::string manifestText(const Grid& grid, bool series, const std::optional<Shard>& shard) {
   return "lwr-batch parts manifest 2\nsoftware_version: " + std::string(LWR_SOFTWARE_VERSION) +
-         "\nsave: " + (series ? "series" : "summary") + "\ncases: " + std::to_string(grid.cases.size()) +
+         "\nsave: " + (series ? "series" : "summary") + "\ncases: " + std::to_string(caseCount(grid)) +
          (shard ? "\nshard: " + shard->text() : std::string()) + "\ngrid:\n" + grid.text;
 }
 

@@ -14,6 +14,10 @@ namespace lwr::batch {
 
 using Clock = std::chrono::steady_clock;
 
+// The grid as the batch reads it, and nothing more: how many cases, and case i.
+inline std::size_t caseCount(const Grid& grid) { return grid.cases.size(); }
+inline const GridCase& caseAt(const Grid& grid, std::size_t i) { return grid.cases[i]; }
+
 double secondsSince(Clock::time_point t0);
 double threadCpuSeconds();  // this thread's CPU time: unlike wall time, not inflated by other processes
 std::string hostName();

@@ -34,10 +34,6 @@ std::optional<std::size_t> parseCount(const std::string& s) {
   return static_cast<std::size_t>(std::stoul(s));
 }
 
-// The grid as the batch reads it: how many cases, and case i.
-std::size_t caseCount(const Grid& grid) { return grid.cases.size(); }
-const GridCase& caseAt(const Grid& grid, std::size_t i) { return grid.cases[i]; }
-
 struct Finished {
   std::size_t case_index = 0;
   RunResult run;
@@ -103,7 +99,7 @@ class Workers {
       }
       const auto start = Clock::now();
       const double cpu_start = batch::threadCpuSeconds();
-      Finished f{todo_[k], batch::runCase(caseAt(grid_, todo_[k]), series_), 0.0, 0.0, worker};
+      Finished f{todo_[k], batch::runCase(batch::caseAt(grid_, todo_[k]), series_), 0.0, 0.0, worker};
       f.wall_s = secondsSince(start);
       f.cpu_s = batch::threadCpuSeconds() - cpu_start;
       {
@@ -132,7 +128,7 @@ class BatchRun {
   BatchRun(const Grid& grid, const BatchOptions& options)
       : grid_(grid), options_(options), series_(savesSeries(grid, options.save)),
         dir_(partsDirectory(options.output)), host_(batch::hostName()), selected_(selectedCases(grid, options.shard)) {
-    report_.cases = caseCount(grid);
+    report_.cases = batch::caseCount(grid);
     report_.selected = selected_.size();
     report_.parts_dir = dir_;
     report_.jobs = options.jobs ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
@@ -205,7 +201,7 @@ class BatchRun {
     WriteOptions o;
     o.time_series = series_;
     o.root_attributes = {{"grid_file", grid_.text},
-                         {"batch_cases", std::to_string(caseCount(grid_))},
+                         {"batch_cases", std::to_string(batch::caseCount(grid_))},
                          {"batch_assembled", std::to_string(selected_.size())}};
     if (options_.shard) {  // what lwr-batch merge checks (batch_merge.h)
       o.root_attributes.emplace_back(kShardAttribute, options_.shard->text());
@@ -336,13 +332,13 @@ Shard parseShard(const std::string& text) {
 
 std::vector<std::size_t> selectedCases(const Grid& grid, const std::optional<Shard>& shard) {
   std::vector<std::size_t> cases;
-  for (std::size_t i = 0; i < caseCount(grid); ++i)
+  for (std::size_t i = 0; i < batch::caseCount(grid); ++i)
     if (!shard || shard->holds(i)) cases.push_back(i);
   return cases;
 }
 
 bool savesSeries(const Grid& grid, SaveMode mode) {
-  if (mode == SaveMode::Auto) return caseCount(grid) <= kSeriesCaseLimit;
+  if (mode == SaveMode::Auto) return batch::caseCount(grid) <= kSeriesCaseLimit;
   return mode == SaveMode::Series;
 }
 
