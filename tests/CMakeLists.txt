@@ -35,7 +35,7 @@ lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_contact_e
 # experiments/
 lwr_gtest(test_trajectory SOURCES experiments/sim/test_trajectory.cpp LIBS lwr_trajectory)
 lwr_gtest(test_hdf5_writer SOURCES experiments/io/test_hdf5_writer.cpp experiments/io/test_hdf5_record.cpp
-          experiments/io/test_model_files_io.cpp LIBS lwr_hdf5 lwr_model)
+          experiments/io/test_model_files_io.cpp experiments/io/test_run_journal.cpp LIBS lwr_hdf5 lwr_model)
 lwr_gtest(test_options SOURCES experiments/scenario/test_options.cpp experiments/scenario/test_option_sections.cpp
           experiments/scenario/test_ini_paths.cpp experiments/scenario/test_scenario_warnings.cpp
           LIBS lwr_options)
@@ -105,6 +105,10 @@ lwr_pytest(apps.lwr_batch_shards apps/test_lwr_batch_shards.py $<TARGET_FILE:lwr
 # lwr-batch --study claims --quick: --jobs 1 = 2, /study/claims recomputed from /summary by numpy, the figures.
 lwr_pytest(apps.claims_study apps/test_claims_study.py $<TARGET_FILE:lwr-batch> $<TARGET_FILE:lwr-scene-search>
            ${CMAKE_BINARY_DIR}/bin/lwr-report ${PROJECT_SOURCE_DIR})
+# lwr-batch on a full disk (a small tmpfs): exit 1 with the file and the reason, no output, --resume
+# finishes once there is space. Exit 77, reported as skipped with the reason, without root.
+lwr_pytest(apps.lwr_batch_full_disk apps/test_lwr_batch_full_disk.py $<TARGET_FILE:lwr-batch>)
+set_tests_properties(apps.lwr_batch_full_disk PROPERTIES SKIP_RETURN_CODE 77)
 # A real single-node Slurm cluster runs a sharded study (sbatch --array): exit 77,
 # reported as skipped with the reason, without slurm-wlm/munge, root or a daemon.
 lwr_pytest(apps.slurm apps/test_slurm.py $<TARGET_FILE:lwr-batch> ${PROJECT_SOURCE_DIR}/scripts/slurm_array.sh)
