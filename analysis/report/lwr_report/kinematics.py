@@ -12,12 +12,19 @@ DEFAULT_MODEL = os.path.normpath(os.path.join(HERE, "..", "..", "..", "model", "
 
 
 class Arm:
-    def __init__(self, path):
-        with open(path) as fh:
-            p = yaml.safe_load(fh)
+    def __init__(self, path=None, parameters=None):
+        if parameters is None:
+            with open(path) as fh:
+                parameters = yaml.safe_load(fh)
+        p = parameters
         self.dh = [(r["a"], r["alpha"], r["d"], r.get("theta_offset", 0.0)) for r in p["kinematics"]["dh"]]
         shapes = [s for s in p["collision_geometry"]["shapes"] if s["link"] >= 1]
         self.capsules = {s["link"]: (np.array(s["p0_dh"]), np.array(s["p1_dh"]), s["radius"]) for s in shapes}
+
+    @classmethod
+    def from_parameters(cls, p):
+        """The arm of an already parsed model file (a dict)."""
+        return cls(parameters=p)
 
     def frames(self, q):
         """World poses (4x4) of the DH frames 1..7 at joint positions q (rad)."""

@@ -94,9 +94,12 @@ def failed_note(n_failed, n_nan):
     return "; ".join(parts)
 
 
-def save(fig, out, name, formats, rect=None):
-    """Writes OUT/NAME.<format> for every format and closes the figure; returns NAME."""
-    if rect is None:
+def save(fig, out, name, formats, rect=None, layout=True):
+    """Writes OUT/NAME.<format> for every format and closes the figure; returns NAME.
+    layout=False: the caller placed the axes (tight_layout ignores 3-D axis labels)."""
+    if not layout:
+        pass
+    elif rect is None:
         fig.tight_layout()
     else:
         fig.tight_layout(rect=rect)
