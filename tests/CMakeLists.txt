@@ -74,6 +74,9 @@ lwr_pytest(apps.lwr_scene_search apps/test_lwr_scene_search.py $<TARGET_FILE:lwr
 lwr_pytest(apps.lwr_sim_from apps/test_lwr_sim_from.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>)
 lwr_pytest(apps.lwr_report apps/test_lwr_report.py $<TARGET_FILE:lwr-sim> ${CMAKE_BINARY_DIR}/bin/lwr-report)
 lwr_pytest(apps.lwr_report_batch apps/test_lwr_report_batch.py $<TARGET_FILE:lwr-batch> ${CMAKE_BINARY_DIR}/bin/lwr-report)
+# The observer-accuracy, joint-limit and torque-limit figures, recomputed independently.
+lwr_pytest(apps.lwr_report_figures apps/test_lwr_report_figures.py $<TARGET_FILE:lwr-sim> ${CMAKE_BINARY_DIR}/bin/lwr-report
+           ${PROJECT_SOURCE_DIR})
 lwr_pytest(apps.lwr_report_integrators apps/test_lwr_report_integrators.py $<TARGET_FILE:lwr-batch> ${CMAKE_BINARY_DIR}/bin/lwr-report)
 # The report's file contract (what a batch varies, mode names) on synthetic files, and old files refused.
 lwr_pytest(apps.lwr_report_io apps/test_lwr_report_io.py ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin/lwr-report)
