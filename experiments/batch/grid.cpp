@@ -373,6 +373,21 @@ std::vector<std::string> summaryParameters(const Grid& grid) {
   return out;
 }
 
+namespace {
+
+// The role column of docs/options.md; paper_test picks the strategy and the monitor's
+// thresholds of the paper's tests (the scene is the same), a controller choice.
+std::vector<std::string> optionRoles(const std::vector<std::string>& names) {
+  std::vector<std::string> roles;
+  for (const std::string& name : names) {
+    const OptionSpec* spec = findOption(name);
+    roles.push_back(spec ? spec->role : "controller");
+  }
+  return roles;
+}
+
+}  // namespace
+
 std::vector<std::pair<std::string, std::vector<std::string>>> gridRootLists(const Grid& grid) {
   std::vector<std::string> listed, units;
   for (const std::string& name : grid.varied_options)
@@ -386,7 +401,9 @@ std::vector<std::pair<std::string, std::vector<std::string>>> gridRootLists(cons
   return {{kGridRootLists[0], listed},
           {kGridRootLists[1], grid.sampled_options},
           {kGridRootLists[2], columns},
-          {kGridRootLists[3], units}};
+          {kGridRootLists[3], units},
+          {kGridRootLists[4], optionRoles(listed)},
+          {kGridRootLists[5], optionRoles(grid.sampled_options)}};
 }
 
 }  // namespace lwr

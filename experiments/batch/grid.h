@@ -87,9 +87,12 @@ std::vector<std::string> summaryParameters(const Grid& grid);
 //   sampled_options    the [sample] options, file order
 //   parameter_columns  the /summary columns that are run parameters (summaryParameters)
 //   parameter_units    the unit of each of those (docs/options.md; "-" dimensionless)
+//   varied_roles       the role of each varied_options entry (docs/options.md: controller,
+//                      environment, numerics, report; paper_test: controller)
+//   sampled_roles      the role of each sampled_options entry
 std::vector<std::pair<std::string, std::vector<std::string>>> gridRootLists(const Grid& grid);
 inline constexpr const char* kGridRootLists[] = {"varied_options", "sampled_options", "parameter_columns",
-                                                 "parameter_units"};
+                                                 "parameter_units", "varied_roles", "sampled_roles"};
 
 // "case-" + index zero-padded to max(4, digits of count).
 std::string caseName(std::size_t index, std::size_t count);

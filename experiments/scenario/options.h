@@ -41,6 +41,7 @@ struct OptionSpec {
   bool nonzero;              // DoubleVector: not all zero; String: non-empty
   const char* choices;       // String: "a|b|c", or "" for any string
   const char* description;
+  const char* role;          // controller | environment | numerics | report (docs/options.md, "Columns")
 };
 
 // Every option, in table order.

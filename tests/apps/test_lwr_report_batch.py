@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """lwr-report on batch files: a real 2x2 lwr-batch grid (obstacle.stiffness x
-strategy) gets every figure, the trade-off with its Pareto front, the heat maps
+strategy) gets every figure, the trade-off with its Pareto front over the
+controller settings (strategy; the stiffness is the environment), the sweep line plot, the heat maps
 asked for and summary.csv, which reads back equal to /summary bit for bit;
 --heatmap rejects unknown metrics and parameters with exit 2; synthetic files
 (synthetic.py: lwr-batch's layout, docs/schema.md, with the root attributes
@@ -24,7 +25,8 @@ from testlib import SHORT, check, figure_written, finish, run, temp_dir, write  
 batch, report = sys.argv[1], sys.argv[2]
 
 GRID = "strategy = relax, reflex\n" + SHORT + "[obstacle]\nstiffness = 1e4, 2e4\n"
-RUN_FIGURES = ("position_error", "orientation_error", "residuals", "torques", "contact_force", "scene")
+RUN_FIGURES = ("position_error", "orientation_error", "residuals", "torques", "contact_force", "scene",
+               "observer_accuracy", "joint_limits")
 
 
 def run_report(*args):
@@ -92,16 +94,31 @@ with temp_dir() as tmp:
     check(not os.path.exists(os.path.join(out, "histograms.png")), "no histograms without a [sample] section")
     check(not os.path.exists(os.path.join(out, "detection_roc.png")), "no ROC without monitor.r_low_scale")
     check_csv_round_trip(h5, os.path.join(out, "summary.csv"), "2x2 batch")
-    # The Pareto front in pareto_front.csv is the brute-force one.
+    # The Pareto front in pareto_front.csv is the brute-force one over the controller settings:
+    # strategy is a controller option, obstacle.stiffness the environment (root attributes
+    # varied_roles), so each strategy is one point, its worst case over the two stiffnesses.
     with h5py.File(h5, "r") as f:
         s = f["summary"][:]
         strategies = [f["runs"][n.decode()].attrs["strategy"] for n in s["name"]]
-    pts = list(zip(s["max_position_error_m"], s["peak_contact_force_N"]))
-    expected = sorted(s["name"][i].decode() for i in pareto(pts))
+        roles = dict(zip(f.attrs["varied_options"], f.attrs["varied_roles"]))
+    check(roles == {"strategy": "controller", "obstacle.stiffness": "environment"}, f"varied_roles: {roles}")
+    settings = sorted(set(strategies))
+    members = {st: [i for i in range(len(s)) if strategies[i] == st] for st in settings}
+    pts = [(max(s["max_position_error_m"][members[st]]), max(s["peak_contact_force_N"][members[st]])) for st in settings]
+    expected = sorted(" ".join(s["name"][i].decode() for i in members[settings[k]]) for k in pareto(pts))
     front = read_csv(os.path.join(out, "pareto_front.csv"), "2x2 batch")
     check(sorted(row["name"] for row in front) == expected, f"Pareto front {[r['name'] for r in front]} vs {expected}")
-    check(all(row["strategy"] == strategies[[n.decode() for n in s["name"]].index(row["name"])] for row in front),
-          "Pareto table names each case's strategy (a run attribute)")
+    for row in front:
+        st = row["strategy"]
+        check(st in members and row["name"] == " ".join(s["name"][i].decode() for i in members[st]),
+              f"Pareto row {row['name']}: the cases of strategy {st}")
+        if st in members:
+            check(float(row["peak_contact_force_N"]) == max(s["peak_contact_force_N"][members[st]]),
+                  f"Pareto row of {st}: the worst peak force over the stiffnesses")
+    # The sweep's line plots (two parameters, one numeric: one figure over the stiffness, a line per strategy).
+    check(figure_written(out, "sweep_obstacle.stiffness__by__strategy"), "sweep figure over obstacle.stiffness")
+    check(not os.path.exists(os.path.join(out, "sweep_strategy__by__obstacle.stiffness.png")),
+          "no sweep figure with a categorical x axis")
     # --run-figures none, --formats png: only the analysis figures, PNG only.
     out2 = os.path.join(tmp, "figs2")
     r = run_report(h5, "--out", out2, "--run-figures", "none", "--formats", "png", "--analysis", "on")

@@ -2,22 +2,21 @@
 few run attributes (strategy, and varied options that are not /summary
 columns, such as vectors and strings):
 
-- trade-off: peak contact force against max position error, one point per
-  case, coloured by strategy, the Pareto front (minimise both) marked and
-  written to pareto_front.csv;
+- trade-off: peak contact force against max position error and its Pareto
+  front over the controller's parameters (tradeoff_figures.py, re-exported
+  here), written to pareto_front.csv;
 - heat maps of a metric over two varied parameters (mean over the others);
 - histograms of metrics of Monte-Carlo samples (grids with a [sample] section).
 
 The detection study's ROC figure is in detection_figures.py.
 """
-import csv
 import math
-import os
 
 import numpy as np
 
 from .io import fmt_value
-from .style import cases, failed_note, metric_display, plt, save
+from .style import cases, metric_display, plt, save
+from .tradeoff_figures import TRADEOFF, pareto_front, tradeoff_figure  # noqa: F401 (the analysis' entry points)
 
 # Default metric lists (each used when present in /summary).
 HEATMAP_METRICS = ["peak_contact_force_N", "max_position_error_m", "max_orientation_error_rad",
@@ -29,83 +28,6 @@ HISTOGRAM_METRICS = ["peak_contact_force_N", "max_position_error_m", "max_orient
 # Parameters above this many distinct values are binned on a heat map axis.
 MAX_HEATMAP_LEVELS = 15
 HEATMAP_BINS = 10
-TRADEOFF = ("peak_contact_force_N", "max_position_error_m")
-
-
-# ------------------------------------------------------------ trade-off
-def pareto_front(x, y):
-    """Indices of the points not dominated when minimising x and y, sorted by x."""
-    order = sorted(range(len(x)), key=lambda i: (x[i], y[i]))
-    front, best_y = [], math.inf
-    for i in order:
-        if y[i] < best_y:
-            front.append(i)
-            best_y = y[i]
-    return front
-
-
-def scatter_by_strategy(ax, data, idx, err_mm, force):
-    """One colour per strategy; filled: task completed, open: not."""
-    strategies = data.strategies()
-    completed = data.metric("task_completed") if "task_completed" in data.metric_columns else np.full(data.n, np.nan)
-    colors = plt.cm.tab10(np.arange(10))
-    for k, st in enumerate(dict.fromkeys(strategies[i] for i in idx)):
-        sel = [i for i in idx if strategies[i] == st]
-        done = [i for i in sel if completed[i] == 1]
-        notdone = [i for i in sel if completed[i] != 1]
-        c = colors[k % 10]
-        if done:
-            ax.scatter(err_mm[done], force[done], color=c, s=28, label=f"{st}: task completed ({len(done)})", zorder=3)
-        if notdone:
-            ax.scatter(err_mm[notdone], force[notdone], facecolors="none", edgecolors=c, s=28,
-                       label=f"{st}: task not completed ({len(notdone)})", zorder=3)
-
-
-def mark_front(ax, data, front, err_mm, force, params):
-    if not front:
-        return
-    ax.plot(err_mm[front], force[front], "k-", lw=1.2, drawstyle="steps-post", zorder=2)
-    ax.scatter(err_mm[front], force[front], s=120, facecolors="none", edgecolors="k", lw=1.5, zorder=4,
-               label=f"Pareto front ({cases(len(front))})")
-    if len(front) <= 8:
-        for i in front:
-            text = data.case_label(i, params) if params else data.names[i]
-            ax.annotate(text, (err_mm[i], force[i]), textcoords="offset points", xytext=(8, 5), fontsize=7)
-
-
-def write_front_csv(data, front, params, out):
-    """pareto_front.csv: the figure's highlighted points."""
-    strategies = data.strategies()
-    err, force = data.metric("max_position_error_m"), data.metric("peak_contact_force_N")
-    with open(os.path.join(out, "pareto_front.csv"), "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["name", "strategy"] + [p.name for p in params] + ["max_position_error_m", "peak_contact_force_N"])
-        for i in front:
-            w.writerow([data.names[i], strategies[i]] + [fmt_value(p.values[i]) for p in params]
-                       + [repr(float(err[i])), repr(float(force[i]))])
-
-
-def tradeoff_figure(data, out, formats):
-    if data.summary is None or any(m not in data.metric_columns for m in TRADEOFF):
-        return []
-    force = data.metric("peak_contact_force_N")
-    err_mm = 1e3 * data.metric("max_position_error_m")
-    finite = np.isfinite(force) & np.isfinite(err_mm)
-    idx = np.flatnonzero(data.ok & finite)
-    params = [p for p in data.varied.values() if p.name != "strategy"]
-    fig, ax = plt.subplots(figsize=(7.5, 5.2))
-    scatter_by_strategy(ax, data, idx, err_mm, force)
-    front = [int(idx[i]) for i in pareto_front(list(err_mm[idx]), list(force[idx]))]
-    mark_front(ax, data, front, err_mm, force, params)
-    note = failed_note(int((~data.ok).sum()), int((data.ok & ~finite).sum()))
-    ax.scatter([], [], s=0, label=note or "no case excluded")
-    ax.set(xlabel="max position error (mm)", ylabel="peak contact force (N)",
-           title=f"trade-off: peak force vs position error ({len(idx)} of {data.n} cases)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="best")
-    written = [save(fig, out, "tradeoff_force_vs_position_error", formats)]
-    write_front_csv(data, front, params, out)
-    return written
 
 
 # ------------------------------------------------------------- heat maps

@@ -11,7 +11,8 @@ Units: SI in the file; mm, degrees and N*m on the axes. Joints and links 1..7.
 Batch files (written by lwr-batch, or more than 20 runs) also get analysis
 figures: the trade-off of peak contact force against max position error
 (Pareto front, pareto_front.csv), heat maps of metrics over two varied
-parameters, histograms of Monte-Carlo samples (grids with a [sample]
+parameters, line plots of a metric against the parameter of one- and
+two-parameter sweeps (sweep_<param>), histograms of Monte-Carlo samples (grids with a [sample]
 section), and for detection studies (/summary column monitor.r_low_scale) an
 ROC-style figure (detection_roc.csv). Per-run figures are drawn for at most
 20 runs unless --run-figures all (or --runs). What a batch varies is read
@@ -30,7 +31,7 @@ import argparse
 import os
 import sys
 
-from . import batch_figures, detection_figures, integrator_figures
+from . import batch_figures, detection_figures, integrator_figures, sweep_figures
 from .io import BatchData, ReportInputError, is_batch, open_file, run_names, write_summary_csv
 from .kinematics import DEFAULT_MODEL, Arm
 from .run_figures import RunSeries, comparison_figure, run_figures
@@ -114,6 +115,7 @@ class AnalysisPlan:
             written += batch_figures.heatmap_figure(data, metric, px, py, out, formats)
         if args.histograms == "on" or (args.histograms == "auto" and batch_figures.histograms_wanted(data)):
             written += batch_figures.histogram_figure(data, self.hist_metrics, out, formats)
+        written += sweep_figures.sweep_figures(data, out, formats)
         written += detection_figures.roc_figure(data, out, formats, args.roc_x)
         if integrator_figures.is_integrator_study(f):
             written += integrator_figures.integrator_figure(f, out, formats)

@@ -26,7 +26,7 @@ def joint_limits_figure(s, out, formats):
     m = s.model
     pos = position_ratio(s.g["q"][:], m.q_min, m.q_max)
     speed = s.g["qd"][:] / m.qd_max
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7.5, 6.2), sharex=True)
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(9.5, 6.2), sharex=True)
     for ax, ratio, what in ((ax1, pos, "position"), (ax2, speed, "speed")):
         s.shade(ax)
         for j in range(7):
@@ -41,7 +41,8 @@ def joint_limits_figure(s, out, formats):
             ax.axhline(v, color="k", ls="--", lw=1.0, label="limit" if v > 0 else None)
         top = max(1.1, float(np.max(np.abs(ratio))) * 1.05 if ratio.size else 1.1)
         ax.set_ylim(-top, top)
-        s.legend(ax, ncol=3, fontsize=6.5, loc="lower left")
-    ax1.set(ylabel="(q − middle) / half-range", title=f"{s.title}: joints against their limits ({m.source})")
+        s.legend(ax, fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    ax1.set(ylabel="(q − middle) / half-range")
+    ax1.set_title(s.heading(f"joints against their limits\n(limits: {m.source})"), fontsize=10)
     ax2.set(ylabel="qd / qd_max", xlabel="t (s)")
     return save(fig, out, f"{s.name}_joint_limits", formats)

@@ -49,6 +49,14 @@ class RunSeries:
         self.mode_names = mode_names(path, name, g)
         self.model = RunModel(g)
         self.title = run_title(name, g)
+        self.values = run_values(g)
+
+    def heading(self, what):
+        """A figure's title: `NAME: WHAT`, and in a batch a second line with the run's values."""
+        return f"{self.name}: {what}" + (f"\n{self.values}" if self.values else "")
+
+    def title_size(self):
+        return 10 if self.values else 12
 
     def shade(self, ax):
         mark_modes(ax, self.t, self.mode, self.mode_names)
@@ -75,23 +83,29 @@ class RunSeries:
         ax.legend(handles + self.mode_handles(), labels + self.mode_labels(), **kw)
 
 
-def run_title(name, g):
-    """NAME, and in a batch file (root attributes varied_options, sampled_options) the run's
-    values of the varied and sampled options: `case-0003 (obstacle.stiffness=1e+05, strategy=relax)`."""
+def run_values(g):
+    """In a batch file (root attributes varied_options, sampled_options) the run's values of
+    the varied and sampled options, `obstacle.stiffness=1e+05, strategy=relax`; else ""."""
     root = g.file.attrs
     keys = []
     for key in ("varied_options", "sampled_options"):
         if key in root:
             keys += [decode(x) for x in np.atleast_1d(root[key])]
-    values = [f"{k}={label_of(g.attrs[k])}" for k in dict.fromkeys(keys) if k in g.attrs]
-    return f"{name} ({', '.join(values)})" if values else name
+    return ", ".join(f"{k}={label_of(g.attrs[k])}" for k in dict.fromkeys(keys) if k in g.attrs)
+
+
+def run_title(name, g):
+    """NAME, and in a batch its values: `case-0003 (obstacle.stiffness=1e+05, strategy=relax)`."""
+    values = run_values(g)
+    return f"{name} ({values})" if values else name
 
 
 def position_error_figure(s, out, formats):
     fig, ax = s.axes((7, 3.2))
     for i, c in enumerate("xyz"):
         ax.plot(s.t, 1e3 * s.g["e_pos"][:, i], label=f"e_{c}")
-    ax.set(xlabel="t (s)", ylabel="position error (mm)", title=f"{s.title}: position error")
+    ax.set(xlabel="t (s)", ylabel="position error (mm)")
+    ax.set_title(s.heading("position error"), fontsize=s.title_size())
     s.legend(ax, ncol=3, fontsize=8)
     return save(fig, out, f"{s.name}_position_error", formats)
 
@@ -100,7 +114,8 @@ def orientation_error_figure(s, out, formats):
     fig, ax = s.axes((7, 3.2))
     for i, c in enumerate(["phi_1 (z)", "phi_2 (y)", "phi_3 (x)"]):
         ax.plot(s.t, np.degrees(s.g["e_ori"][:, i]), label=c)
-    ax.set(xlabel="t (s)", ylabel="orientation error (deg)", title=f"{s.title}: orientation error (ZYX of R R0^T)")
+    ax.set(xlabel="t (s)", ylabel="orientation error (deg)")
+    ax.set_title(s.heading("orientation error (ZYX of R R0^T)"), fontsize=s.title_size())
     s.legend(ax, ncol=3, fontsize=8)
     return save(fig, out, f"{s.name}_orientation_error", formats)
 
@@ -126,7 +141,8 @@ def residuals_figure(s, out, formats):
         if v > 0:
             ax.axhline(v, color="k", ls=style, lw=1, label=key.split(".")[1])
             ax.axhline(-v, color="k", ls=style, lw=1)
-    ax.set(xlabel="t (s)", ylabel="residual r (N m)", title=f"{s.title}: residuals (dotted: r_low)")
+    ax.set(xlabel="t (s)", ylabel="residual r (N m)")
+    ax.set_title(s.heading("residuals (dotted: r_low)"), fontsize=s.title_size())
     s.legend(ax, ncol=5, fontsize=7)
     return save(fig, out, f"{s.name}_residuals", formats)
 
@@ -136,9 +152,9 @@ def torques_figure(s, out, formats):
     tau = s.g["tau"][:]
     for j in range(7):
         ax.plot(s.t, tau[:, j], color=JOINT_COLORS[j], label=f"tau_{j + 1}")
-    limit_lines(ax, s.model.tau_max, "torque limits")
-    ax.set(xlabel="t (s)", ylabel="torque (N m)",
-           title=f"{s.title}: applied control torques (dashed: limits ±tau_max,j)")
+    limit_lines(ax, s.model.tau_max, "torque limits (dashed, joint colours)")
+    ax.set(xlabel="t (s)", ylabel="torque (N m)")
+    ax.set_title(s.heading("applied control torques (dashed: limits ±tau_max,j)"), fontsize=s.title_size())
     s.legend(ax, ncol=5, fontsize=7)
     return save(fig, out, f"{s.name}_torques", formats)
 
@@ -150,7 +166,8 @@ def contact_force_figure(s, out, formats):
     for j in range(7):
         if f[:, j].max() > 0:
             ax1.plot(s.t, f[:, j], color=JOINT_COLORS[j], label=f"link {j + 1}")
-    ax1.set(ylabel="contact force (N)", title=f"{s.title}: contact force")
+    ax1.set(ylabel="contact force (N)")
+    ax1.set_title(s.heading("contact force"), fontsize=s.title_size())
     if f.max() > 0 or s.shaded_modes():
         s.legend(ax1, fontsize=8)
     ax2.step(s.t, s.g["contact_link"][:], where="post", color="k")

@@ -298,10 +298,12 @@ TEST(Grid, RootListsNameVariedSampledAndParameterColumns) {
       {"sampled_options", {"obstacle.stiffness"}},
       {"parameter_columns", {"paper_test", "obstacle.radius", "obstacle.stiffness"}},
       {"parameter_units", {"-", "m", "N/m^n"}},
+      {"varied_roles", {"controller", "controller", "environment"}},
+      {"sampled_roles", {"environment"}},
   };
   EXPECT_EQ(gridRootLists(g), expected);
   const Lists fixed = gridRootLists(parseGridText("strategy = stop\n", "g.ini"));
-  ASSERT_EQ(fixed.size(), 4u);
+  ASSERT_EQ(fixed.size(), 6u);
   for (const auto& [name, values] : fixed) EXPECT_TRUE(values.empty()) << name;
 }
 

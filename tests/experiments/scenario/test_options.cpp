@@ -208,7 +208,7 @@ TEST(Options, DirectionIsNormalised) {
 TEST(Options, AnIntOptionParsesIntegersOnly) {
   // A synthetic spec, so the rules are checked apart from the table's own int options.
   const lwr::OptionSpec spec{"test.count", lwr::OptionType::Int, 0, false, "-", "3", "[1, 10]", 1.0, 10.0,
-                             true, true, false, "", "test"};
+                             true, true, false, "", "test", "numerics"};
   EXPECT_EQ(std::get<double>(lwr::parseOptionValue(spec, "7", "--test.count")), 7.0);
   expectContainsAll(errorOf([&] { lwr::parseOptionValue(spec, "2.5", "--test.count"); }),
                     {"--test.count", "2.5 is not an integer", "[1, 10]"});
