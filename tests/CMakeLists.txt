@@ -77,6 +77,9 @@ lwr_pytest(apps.lwr_report_batch apps/test_lwr_report_batch.py $<TARGET_FILE:lwr
 # The observer-accuracy, joint-limit and torque-limit figures, recomputed independently.
 lwr_pytest(apps.lwr_report_figures apps/test_lwr_report_figures.py $<TARGET_FILE:lwr-sim> ${CMAKE_BINARY_DIR}/bin/lwr-report
            ${PROJECT_SOURCE_DIR})
+# The sweep line plots, batch run titles and the Pareto front over controller settings.
+lwr_pytest(apps.lwr_report_sweeps apps/test_lwr_report_sweeps.py $<TARGET_FILE:lwr-batch> ${CMAKE_BINARY_DIR}/bin/lwr-report
+           ${PROJECT_SOURCE_DIR})
 lwr_pytest(apps.lwr_report_integrators apps/test_lwr_report_integrators.py $<TARGET_FILE:lwr-batch> ${CMAKE_BINARY_DIR}/bin/lwr-report)
 # The report's file contract (what a batch varies, mode names) on synthetic files, and old files refused.
 lwr_pytest(apps.lwr_report_io apps/test_lwr_report_io.py ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin/lwr-report)
