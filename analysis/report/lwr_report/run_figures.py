@@ -77,9 +77,12 @@ class RunSeries:
     def mode_labels(self):
         return [f"mode {n}" for n in self.shaded_modes()]
 
-    def legend(self, ax, **kw):
-        """The axes' legend with the shaded modes added (the shading explained)."""
+    def legend(self, ax, outside=False, **kw):
+        """The axes' legend with the shaded modes added (the shading explained); outside: right
+        of the axes, for legends long enough to hide the curves."""
         handles, labels = ax.get_legend_handles_labels()
+        if outside:
+            kw.update(loc="center left", bbox_to_anchor=(1.01, 0.5), ncol=1)
         ax.legend(handles + self.mode_handles(), labels + self.mode_labels(), **kw)
 
 
@@ -121,7 +124,7 @@ def orientation_error_figure(s, out, formats):
 
 
 def residuals_figure(s, out, formats):
-    fig, ax = s.axes((7, 3.6))
+    fig, ax = s.axes((8.4, 3.6))
     r = s.g["r"][:]
     a = s.g.attrs
     for j in range(7):
@@ -143,19 +146,19 @@ def residuals_figure(s, out, formats):
             ax.axhline(-v, color="k", ls=style, lw=1)
     ax.set(xlabel="t (s)", ylabel="residual r (N m)")
     ax.set_title(s.heading("residuals (dotted: r_low)"), fontsize=s.title_size())
-    s.legend(ax, ncol=5, fontsize=7)
+    s.legend(ax, outside=True, fontsize=7)
     return save(fig, out, f"{s.name}_residuals", formats)
 
 
 def torques_figure(s, out, formats):
-    fig, ax = s.axes((7, 3.6))
+    fig, ax = s.axes((8.4, 3.6))
     tau = s.g["tau"][:]
     for j in range(7):
         ax.plot(s.t, tau[:, j], color=JOINT_COLORS[j], label=f"tau_{j + 1}")
-    limit_lines(ax, s.model.tau_max, "torque limits (dashed, joint colours)")
+    limit_lines(ax, s.model.tau_max, "torque limits\n(dashed, joint colours)")
     ax.set(xlabel="t (s)", ylabel="torque (N m)")
     ax.set_title(s.heading("applied control torques (dashed: limits ±tau_max,j)"), fontsize=s.title_size())
-    s.legend(ax, ncol=5, fontsize=7)
+    s.legend(ax, outside=True, fontsize=7)
     return save(fig, out, f"{s.name}_torques", formats)
 
 
