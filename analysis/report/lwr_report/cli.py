@@ -1,23 +1,29 @@
 """lwr-report: figures and tables from an lwr-sim / lwr-batch HDF5 file.
 
 For every run: position error, orientation error, residuals with the
-thresholds drawn, control torques, and contact force with the contact link
-(the paper's Figs. 2-12), as PNG and PDF; one figure comparing the runs; a
-scene figure like the paper's Fig. 1 (the arm's capsules and the sphere at
-t = 0, at first contact and at peak force); and the summary as CSV
+thresholds drawn, control torques with the torque limits, and contact force
+with the contact link (the paper's Figs. 2-12), the mode intervals shaded and
+named in the legend, as PNG and PDF; the observer's accuracy (r against the
+first-order filter of every torque the controller's model does not know);
+the joints' positions and speeds against their limits (the model file stored
+in the output); one figure comparing the runs; a scene figure like the
+paper's Fig. 1 (the arm's capsules and the sphere at t = 0, at first
+contact, at peak force and at the end, with the elbow's trace); and the summary as CSV
 (summary.csv: every /summary column, floats as repr, NaN as nan).
 Units: SI in the file; mm, degrees and N*m on the axes. Joints and links 1..7.
 
 Batch files (written by lwr-batch, or more than 20 runs) also get analysis
 figures: the trade-off of peak contact force against max position error
-(Pareto front, pareto_front.csv), heat maps of metrics over two varied
+(Pareto front over the controller settings, pareto_front.csv), heat maps of metrics over two varied
 parameters, line plots of a metric against the parameter of one- and
 two-parameter sweeps (sweep_<param>), histograms of Monte-Carlo samples (grids with a [sample]
 section), and for detection studies (/summary column monitor.r_low_scale) an
 ROC-style figure (detection_roc.csv). Per-run figures are drawn for at most
 20 runs unless --run-figures all (or --runs). What a batch varies is read
 from the file's root attributes varied_options, sampled_options,
-parameter_columns and parameter_units, mode names from the attribute names
+parameter_columns and parameter_units (and the options' roles from
+varied_roles and sampled_roles: without them every varied option counts as
+a controller option), mode names from the attribute names
 of each run's mode dataset (docs/schema.md); a file without them is refused.
 
 Usage: lwr-report FILE.h5 [--out DIR] [--runs test1,test2] [--formats png,pdf]

@@ -130,7 +130,9 @@ def mark_front(ax, data, st, front, err_mm, ctrl):
         for k in front:
             i = st.members[k][0]
             text = data.case_label(i, ctrl) if ctrl else data.names[i]
-            ax.annotate(text, (err_mm[k], st.force[k]), textcoords="offset points", xytext=(8, 5), fontsize=7)
+            right = err_mm[k] > 0.5 * (np.min(err_mm) + np.max(err_mm))  # text towards the middle: not clipped
+            ax.annotate(text, (err_mm[k], st.force[k]), textcoords="offset points", xytext=(-8 if right else 8, 5),
+                        ha="right" if right else "left", fontsize=7)
 
 
 def write_front_csv(data, st, front, ctrl, out):
