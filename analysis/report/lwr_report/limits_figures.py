@@ -23,6 +23,9 @@ def position_ratio(q, q_min, q_max):
 
 
 def joint_limits_figure(s, out, formats):
+    """None for a run without q and qd (files written by hand)."""
+    if "q" not in s.g or "qd" not in s.g:
+        return None
     m = s.model
     pos = position_ratio(s.g["q"][:], m.q_min, m.q_max)
     speed = s.g["qd"][:] / m.qd_max

@@ -111,8 +111,14 @@ def observer_reference(g, arm):
     return filtered(u, decay, gain), terms
 
 
+NEEDS = ("r", "q", "qd", "tau_ext")  # datasets; and the attributes observer.K_I, control.rate
+
+
 def observer_figure(s, arm, out, formats):
-    """Per joint: r and the filtered unknown torque (top), and their difference (bottom)."""
+    """Per joint: r and the filtered unknown torque (top), and their difference (bottom);
+    None for a run without the datasets and attributes it needs (files written by hand)."""
+    if any(k not in s.g for k in NEEDS) or any(k not in s.g.attrs for k in ("observer.K_I", "control.rate")):
+        return None
     r = s.g["r"][:]
     ref, terms = observer_reference(s.g, arm)
     fig, axes = plt.subplots(4, 4, figsize=(12, 7.2), sharex=True, gridspec_kw={"height_ratios": [3, 1.4, 3, 1.4]})

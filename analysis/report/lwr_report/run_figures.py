@@ -179,11 +179,12 @@ def contact_force_figure(s, out, formats):
 
 
 def run_figures(s, arm, out, formats):
-    """Every figure of one run (RunSeries); returns their names."""
-    return [position_error_figure(s, out, formats), orientation_error_figure(s, out, formats),
-            residuals_figure(s, out, formats), torques_figure(s, out, formats),
-            contact_force_figure(s, out, formats), scene_figure(s, arm, out, formats),
-            observer_figure(s, s.model.arm, out, formats), joint_limits_figure(s, out, formats)]
+    """Every figure of one run (RunSeries) its datasets allow; returns their names."""
+    names = [position_error_figure(s, out, formats), orientation_error_figure(s, out, formats),
+             residuals_figure(s, out, formats), torques_figure(s, out, formats),
+             contact_force_figure(s, out, formats), scene_figure(s, arm, out, formats),
+             observer_figure(s, s.model.arm, out, formats), joint_limits_figure(s, out, formats)]
+    return [n for n in names if n is not None]
 
 
 def comparison_figure(runs, out, formats):
