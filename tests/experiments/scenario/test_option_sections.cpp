@@ -2,7 +2,7 @@
 // docs/options.md and --help agree: every row reaches exactly one field
 // through Scenario::visit, of the row's type; every field has a row; each
 // field sits in the section its name says; the struct defaults are the
-// table's defaults parsed; and --help lists every row with its default.
+// table's defaults parsed; --help lists every row with its default; every row has a role.
 #include <gtest/gtest.h>
 
 #include <map>
@@ -133,6 +133,29 @@ TEST(OptionSections, HelpListsEveryRowWithItsDefault) {
     const std::string def = *spec.default_text ? spec.default_text : "\"\"";
     EXPECT_NE(option->description().find("default " + def + ";"), std::string::npos) << spec.name << " default " << def;
   }
+}
+
+// The role column (docs/options.md, "Columns") reaches every row, one of the four roles, and the
+// sections the page assigns wholesale carry theirs (lwr-batch's varied_roles come from here).
+TEST(OptionSections, EveryRowHasARole) {
+  const std::map<std::string, std::string> section_role = {
+      {"control", "controller"}, {"observer", "controller"}, {"monitor", "controller"},
+      {"obstacle", "environment"}, {"disturbance", "environment"}, {"friction", "environment"},
+      {"trajectory", "environment"}, {"integrator", "numerics"}, {"checks", "report"}};
+  for (const OptionSpec& spec : optionTable()) {
+    ASSERT_NE(spec.role, nullptr) << spec.name;
+    const std::string role = spec.role;
+    EXPECT_TRUE(role == "controller" || role == "environment" || role == "numerics" || role == "report")
+        << spec.name << ": role '" << role << "'";
+    const std::string name = spec.name;
+    const auto it = section_role.find(name.substr(0, name.find('.')));
+    if (it != section_role.end()) {
+      EXPECT_EQ(role, it->second) << name;
+    }
+  }
+  EXPECT_STREQ(findOption("strategy")->role, "controller");
+  EXPECT_STREQ(findOption("model.controller_mass_scale")->role, "environment");  // a model error, not a choice
+  EXPECT_STREQ(findOption("name")->role, "report");
 }
 
 }  // namespace
