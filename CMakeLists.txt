@@ -14,6 +14,17 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer for every target of the project
+# (scripts/test-sanitizers.sh builds build-asan/ with it and runs the CTest suite;
+# docs/design.md sec. 12). Debug information and frame pointers make the reports
+# readable; -fno-sanitize-recover turns every UB report into a failing exit.
+option(LWR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(LWR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Simbody 3.7 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED CONFIG)
