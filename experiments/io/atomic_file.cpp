@@ -1,9 +1,16 @@
 #include "experiments/io/atomic_file.h"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/sendfile.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <climits>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -27,6 +34,63 @@ void replaceDurably(const std::string& tmp, const std::string& path) {
   std::filesystem::rename(tmp, path);
   const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
   syncPath(dir.string(), true);
+}
+
+namespace {
+
+// The copy keeps what was written so far, because the library may read its
+// metadata back while closing. The file offset is carried over for writers
+// that do not use pwrite.
+bool moveToMemory(int fd) noexcept {
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) return false;
+  const int mem = ::memfd_create("lwr-discarded-output", MFD_CLOEXEC);
+  if (mem < 0) return false;
+  off_t offset = 0;
+  while (offset < st.st_size) {
+    if (::sendfile(mem, fd, &offset, static_cast<std::size_t>(st.st_size - offset)) <= 0) {
+      ::close(mem);
+      return false;
+    }
+  }
+  const off_t position = ::lseek(fd, 0, SEEK_CUR);
+  const bool moved = position >= 0 && ::lseek(mem, position, SEEK_SET) == position && ::dup2(mem, fd) == fd;
+  ::close(mem);
+  return moved;
+}
+
+}  // namespace
+
+bool moveOpenFileToMemory(const std::string& path) noexcept {
+  char target[PATH_MAX];
+  if (::realpath(path.c_str(), target) == nullptr) return false;
+  DIR* fds = ::opendir("/proc/self/fd");
+  if (fds == nullptr) return false;
+  bool moved = false;
+  const int own = ::dirfd(fds);
+  while (const dirent* entry = ::readdir(fds)) {
+    char* end = nullptr;
+    const long fd = std::strtol(entry->d_name, &end, 10);
+    if (end == entry->d_name || *end != '\0' || fd == own) continue;
+    char link[PATH_MAX];
+    const std::string proc = std::string("/proc/self/fd/") + entry->d_name;
+    const ssize_t n = ::readlink(proc.c_str(), link, sizeof link - 1);
+    if (n <= 0) continue;
+    link[n] = '\0';
+    if (std::strcmp(link, target) == 0) moved = moveToMemory(static_cast<int>(fd)) || moved;
+  }
+  ::closedir(fds);
+  return moved;
+}
+
+void claimNewFile(const std::string& path, std::size_t bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) throw std::system_error(errno, std::generic_category(), "cannot create '" + path + "'");
+  const std::string zeros(bytes, '\0');
+  const ssize_t n = ::write(fd, zeros.data(), zeros.size());
+  const int err = n < 0 ? errno : ENOSPC;  // a short write: no room for the rest
+  ::close(fd);
+  if (n != static_cast<ssize_t>(bytes)) throw std::system_error(err, std::generic_category(), "cannot write '" + path + "'");
 }
 
 void writeTextDurably(const std::string& path, const std::string& text) {

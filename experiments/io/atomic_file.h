@@ -3,6 +3,7 @@
 // half-written, and a crash loses nothing that was reported written): the
 // data are written to `tmp`, fsync'ed, renamed over `path`, and the directory
 // is fsync'ed so that the rename itself survives a power loss.
+#include <cstddef>
 #include <string>
 
 namespace lwr {
@@ -13,6 +14,23 @@ void syncPath(const std::string& path, bool directory = false);
 // fsync(tmp), rename(tmp, path), fsync(directory of path). Throws
 // std::system_error / std::filesystem::filesystem_error.
 void replaceDurably(const std::string& tmp, const std::string& path);
+
+// After a failed write to `path` (a temporary being discarded, e.g. on a full
+// disk): every descriptor of this process open on it is moved onto an
+// in-memory copy of its contents (memfd), so that the writes still pending in
+// a library's caches succeed and its handles close cleanly (see
+// analysis/hdf5_handle.h: HDF5 1.10 cannot close a file whose final write
+// fails). Only system calls: safe inside HDF5's error report. Returns
+// whether a descriptor was moved.
+bool moveOpenFileToMemory(const std::string& path) noexcept;
+
+// Creates (truncating) `path` with `bytes` zero bytes, or throws
+// std::system_error naming it with the system's reason. Called before HDF5
+// creates a file there: HDF5 1.10 writes its superblock inside H5Fcreate and,
+// when that first write fails, cannot release the half-made file (its
+// shutdown at exit then loops, "infinite loop closing library"). The space
+// released by H5Fcreate's truncation is what its first write reuses.
+void claimNewFile(const std::string& path, std::size_t bytes);
 
 // `text` into `path` through path + ".tmp" and replaceDurably.
 void writeTextDurably(const std::string& path, const std::string& text);

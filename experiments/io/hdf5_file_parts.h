@@ -47,22 +47,33 @@ void removeTemporary(const std::string& tmp);
 
 // `write(tmp)` into path + ".tmp", then replaceDurably. Any failure removes the
 // temporary; bad input (invalid_argument) passes through as it is, every
-// other error becomes "<who>: cannot write '<path>': ..." with HDF5's first
-// message.
+// other error becomes one line "<who>: cannot write '<path>': <reason>" with
+// the system's reason (e.g. "No space left on device") or HDF5's first message.
+// At a low-level write failure the temporary is moved to memory
+// (moveOpenFileToMemory), so that every HDF5 handle still closes cleanly and
+// the library's own shutdown at exit finds nothing broken; such a write never
+// reaches the rename, even if the failure was not reported to `write`.
 template <class Write>
 void writeDurably(const std::string& path, const char* who, Write write) {
   const std::string tmp = path + ".tmp";
-  const ErrorCapture capture;
+  bool discarded = false;
+  const ErrorCapture capture([&] { discarded = moveOpenFileToMemory(tmp) || discarded; });
   try {
     write(tmp);
+    if (discarded) throw std::runtime_error("a write to '" + tmp + "' failed");
     replaceDurably(tmp, path);
   } catch (const std::invalid_argument&) {
     removeTemporary(tmp);
     throw;
   } catch (const std::exception& e) {
     removeTemporary(tmp);
-    std::string message = std::string(who) + ": cannot write '" + path + "': " + e.what();
-    if (!capture.firstError().empty()) message += " [HDF5: " + capture.firstError() + "]";
+    std::string message = std::string(who) + ": cannot write '" + path + "': ";
+    if (!capture.ioReason().empty()) {
+      message += capture.ioReason() + " [HDF5: " + capture.firstError() + "]";  // e.what(): a consequence
+    } else {
+      message += e.what();
+      if (!capture.firstError().empty()) message += " [HDF5: " + capture.firstError() + "]";
+    }
     throw std::runtime_error(message);
   }
 }

@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cstring>
 
+#include "experiments/io/atomic_file.h"
+
 namespace lwr::h5 {
 namespace {
 
 constexpr hsize_t kChunkRows = 1024;  // 1024 × 7 × 3 float64 = 168 KiB, under the 1 MiB chunk cache
 constexpr unsigned kDeflateLevel = 4;
+constexpr std::size_t kClaimedBytes = 4096;  // a block: more than H5Fcreate's superblock (96 bytes)
 
 Handle simpleSpace(const std::vector<hsize_t>& shape) {
   return Handle(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
@@ -49,9 +52,10 @@ Handle createGroup(hid_t parent, const std::string& name) {
 }
 
 Handle createFile(const std::string& file_path) {
+  claimNewFile(file_path, kClaimedBytes);
   const Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "H5Pcreate failed");
   check(H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_SEMI), "H5Pset_fclose_degree failed");
-  return Handle(H5Fcreate(file_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()), H5Fclose,
+  return Handle(H5Fcreate(file_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()), flushAndCloseFile,
                 "cannot create '" + file_path + "'");
 }
 
@@ -99,7 +103,7 @@ Handle createDataset(hid_t loc, const std::string& name, hid_t file_type, const 
   const Handle space = simpleSpace(shape);
   const Handle dcpl = datasetCreation(shape);
   return Handle(H5Dcreate2(loc, name.c_str(), file_type, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
-                H5Dclose, "cannot create dataset '" + name + "'");
+                flushAndCloseDataset, "cannot create dataset '" + name + "'");
 }
 
 // ---------------------------------------------------------------------------

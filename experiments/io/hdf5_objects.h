@@ -32,7 +32,8 @@ Handle stringType(std::size_t width_or_variable);
 // listRuns) list runs, datasets and parameters in the order written.
 Handle createGroup(hid_t parent, const std::string& name);
 
-// Closing the file fails (instead of silently staying open) if an object leaked.
+// Closing the file fails (instead of silently staying open) if an object leaked;
+// files and datasets are flushed before they are closed (analysis/hdf5_handle.h).
 Handle createFile(const std::string& file_path);
 
 // A scalar variable-length UTF-8 string.
