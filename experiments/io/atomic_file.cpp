@@ -93,6 +93,13 @@ void claimNewFile(const std::string& path, std::size_t bytes) {
   if (n != static_cast<ssize_t>(bytes)) throw std::system_error(err, std::generic_category(), "cannot write '" + path + "'");
 }
 
+void reserveSpace(int fd, const std::string& path, std::uint64_t bytes) {
+  if (bytes == 0 || ::fallocate(fd, FALLOC_FL_KEEP_SIZE, 0, static_cast<off_t>(bytes)) == 0) return;
+  if (errno == EOPNOTSUPP || errno == ENOSYS) return;
+  throw std::system_error(errno, std::generic_category(),
+                          "cannot reserve " + std::to_string(bytes) + " bytes for '" + path + "'");
+}
+
 void writeTextDurably(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
   {

@@ -4,6 +4,7 @@
 // data are written to `tmp`, fsync'ed, renamed over `path`, and the directory
 // is fsync'ed so that the rename itself survives a power loss.
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace lwr {
@@ -31,6 +32,14 @@ bool moveOpenFileToMemory(const std::string& path) noexcept;
 // shutdown at exit then loops, "infinite loop closing library"). The space
 // released by H5Fcreate's truncation is what its first write reuses.
 void claimNewFile(const std::string& path, std::size_t bytes);
+
+// Reserves `bytes` of disk space for the open file `fd` (named `path` in the
+// message) without changing its size (fallocate, FALLOC_FL_KEEP_SIZE), so
+// that writes within them cannot fail for want of space; closing the file
+// (truncation to its size) returns what was not used. Throws
+// std::system_error when the space is not there; a file system without
+// fallocate reserves nothing and is not an error.
+void reserveSpace(int fd, const std::string& path, std::uint64_t bytes);
 
 // `text` into `path` through path + ".tmp" and replaceDurably.
 void writeTextDurably(const std::string& path, const std::string& text);

@@ -4,6 +4,8 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <set>
@@ -162,11 +164,28 @@ bool pathExists(hid_t file, const std::string& path) {
   }
 }
 
+// The sizes of the source files, plus room for the new /summary and the root.
+std::uint64_t reservedBytes(const std::vector<RunSource>& sources) {
+  constexpr std::uint64_t kMargin = 1 << 20;
+  std::set<std::string> files;
+  std::uint64_t bytes = kMargin;
+  for (const RunSource& source : sources) {
+    std::error_code ec;
+    if (!files.insert(source.file).second) continue;
+    const std::uintmax_t size = std::filesystem::file_size(source.file, ec);
+    if (!ec) bytes += size;
+  }
+  return bytes;
+}
+
 void assembleFile(const std::string& file_path, const std::vector<RunSource>& sources, const FileInfo& info,
                   const WriteOptions& options) {
   std::vector<std::string> parameters;
   const std::vector<RunResult> rows = summaryRowsOf(sources, parameters);
   Handle file = createFile(file_path);
+  // H5Ocopy crashes (HDF5 1.10) when a write inside it fails: the copies get
+  // their space before they start. The parts bound what is copied from them.
+  h5::reserveFileSpace(file.id(), file_path, reservedBytes(sources));
   writeRootAttributes(file.id(), info, options);
   {
     const Handle runs_group = createGroup(file.id(), "runs");

@@ -59,6 +59,12 @@ Handle createFile(const std::string& file_path) {
                 "cannot create '" + file_path + "'");
 }
 
+void reserveFileSpace(hid_t file, const std::string& path, std::uint64_t bytes) {
+  void* handle = nullptr;
+  check(H5Fget_vfd_handle(file, H5P_DEFAULT, &handle), "H5Fget_vfd_handle failed");
+  reserveSpace(*static_cast<int*>(handle), path, bytes);  // the default (sec2) driver's handle is the fd
+}
+
 void writeStringAttribute(hid_t loc, const std::string& name, const std::string& value) {
   const Handle type = stringType(H5T_VARIABLE);
   const Handle space = scalarSpace();

@@ -8,6 +8,7 @@
 #include <hdf5.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,6 +36,10 @@ Handle createGroup(hid_t parent, const std::string& name);
 // Closing the file fails (instead of silently staying open) if an object leaked;
 // files and datasets are flushed before they are closed (analysis/hdf5_handle.h).
 Handle createFile(const std::string& file_path);
+
+// Reserves disk space for what will be written to `file` (experiments/io/atomic_file.h,
+// reserveSpace), named `path` in the message.
+void reserveFileSpace(hid_t file, const std::string& path, std::uint64_t bytes);
 
 // A scalar variable-length UTF-8 string.
 void writeStringAttribute(hid_t loc, const std::string& name, const std::string& value);

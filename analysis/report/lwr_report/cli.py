@@ -23,16 +23,20 @@ Usage: lwr-report FILE.h5 [--out DIR] [--runs test1,test2] [--formats png,pdf]
        [--run-figures auto|all|none] [--analysis auto|on|off]
        [--heatmap METRIC:PARAM_X:PARAM_Y]... [--histograms auto|on|off]
        [--histogram-metrics m1,m2] [--roc-x auto|count|fraction]
-Exit codes: 0 success, 2 bad input (missing or unreadable file, unknown run,
-unknown metric or parameter, a file without the attributes above).
+Exit codes: 0 success, 1 the figures could not be written (e.g. a full disk:
+nothing is left behind), 2 bad input (missing or unreadable file, unknown run,
+unknown metric or parameter, a file without the attributes above, a run
+without the attributes or datasets its figures need, --out naming a file or a
+place that cannot be written, --model not a readable model file).
 """
 import argparse
 import os
 import sys
 
 from . import batch_figures, detection_figures, integrator_figures
-from .io import BatchData, ReportInputError, is_batch, open_file, run_names, write_summary_csv
+from .io import BatchData, ReportInputError, check_run, is_batch, open_file, run_names, write_summary_csv
 from .kinematics import DEFAULT_MODEL, Arm
+from .output import ReportWriteError, Staging
 from .run_figures import RunSeries, comparison_figure, run_figures
 
 MAX_AUTO_RUN_FIGURES = 20
@@ -124,6 +128,8 @@ def runs_to_draw(f, args, names):
     """The runs (RunSeries) whose figures are drawn; reading them checks their mode names
     before anything is written."""
     runs = [(n, f["runs"][n]) for n in names]
+    for n, g in runs:
+        check_run(args.file, n, g)
     with_series = [(n, g) for n, g in runs if "t" in g and g["t"].shape[0] > 0]
     wanted = args.run_figures == "all" or (args.run_figures == "auto" and (
         args.runs is not None or len(runs) <= MAX_AUTO_RUN_FIGURES))
@@ -132,11 +138,10 @@ def runs_to_draw(f, args, names):
     return [RunSeries(args.file, n, g) for n, g in with_series] if wanted else []
 
 
-def draw_runs(series, args, out, formats):
+def draw_runs(series, arm, out, formats):
     """The per-run figures and, for several runs, the comparison."""
     if not series:
         return
-    arm = Arm(args.model)
     for s in series:
         run_figures(s, arm, out, formats)
     if len(series) > 1:
@@ -149,11 +154,12 @@ def report(args):
     formats = selected_formats(args)
     plan = AnalysisPlan(f, args)
     series = runs_to_draw(f, args, names)
+    arm = Arm(args.model) if series else None
     out = args.out or (os.path.splitext(args.file)[0] + "_figures")
-    os.makedirs(out, exist_ok=True)
-    draw_runs(series, args, out, formats)
-    written = plan.draw(f, args, out, formats) if plan.on else []
-    has_csv = write_summary_csv(f, out)
+    with Staging(out) as tmp:
+        draw_runs(series, arm, tmp, formats)
+        written = plan.draw(f, args, tmp, formats) if plan.on else []
+        has_csv = write_summary_csv(f, tmp)
     print(f"lwr-report: wrote figures for {len(series)} run(s)"
           + (f", {len(written)} analysis figure(s)" if plan.on else "")
           + (", summary.csv" if has_csv else "") + f" to {out}")
@@ -168,4 +174,7 @@ def main(argv=None):
     except ReportInputError as e:
         print(f"lwr-report: {e}", file=sys.stderr)
         return 2
+    except ReportWriteError as e:
+        print(f"lwr-report: {e}", file=sys.stderr)
+        return 1
     return 0

@@ -65,6 +65,34 @@ def run_names(f):
     return names
 
 
+# What the per-run figures read (run_figures.py): a run with time series has them all.
+FIGURE_DATASETS = ("t", "mode", "q", "x_d", "e_pos", "e_ori", "r", "tau", "contact_force", "contact_link",
+                   "penetration")
+FIGURE_ATTRIBUTES = ("obstacle.center", "obstacle.radius")
+
+
+def check_run(path, name, g):
+    """ReportInputError unless /runs/<name> is a run as lwr-sim and lwr-batch write it: a group
+    with its attribute `status`, and either no per-tick datasets (lwr-batch --save summary)
+    or all those the figures read, with the obstacle attributes of the scene figure."""
+    where = f"{path}: /runs/{name}"
+    if not isinstance(g, h5py.Group):
+        raise ReportInputError(f"{where} is not a group (not written by lwr-sim or lwr-batch?)")
+    if "status" not in g.attrs:
+        raise ReportInputError(f"{where} has no attribute 'status' (not a run written by lwr-sim or lwr-batch?)")
+    present = [d for d in FIGURE_DATASETS if d in g]
+    if not present:
+        return
+    missing = [d for d in FIGURE_DATASETS if d not in g] + [a for a in FIGURE_ATTRIBUTES if a not in g.attrs]
+    if missing:
+        raise ReportInputError(f"{where} lacks {', '.join(missing)}; allowed: a run with all its per-tick "
+                               f"datasets ({', '.join(FIGURE_DATASETS)}) and attributes, or none of the datasets")
+    n = g["t"].shape[0] if g["t"].ndim == 1 else -1
+    short = [d for d in present if g[d].ndim == 0 or g[d].shape[0] != n]
+    if short:
+        raise ReportInputError(f"{where}: {', '.join(short)} do not have one row per tick (t has {n})")
+
+
 def is_batch(f):
     """A parameter study: written by lwr-batch, or too many runs to look at one by one."""
     return "grid_file" in f.attrs or "batch_cases" in f.attrs or len(f["runs"]) > MANY_RUNS

@@ -7,17 +7,42 @@ import os
 import numpy as np
 import yaml
 
+from .io import ReportInputError
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_MODEL = os.path.normpath(os.path.join(HERE, "..", "..", "..", "model", "lwr4_params.yaml"))
 
 
 class Arm:
     def __init__(self, path):
-        with open(path) as fh:
-            p = yaml.safe_load(fh)
-        self.dh = [(r["a"], r["alpha"], r["d"], r.get("theta_offset", 0.0)) for r in p["kinematics"]["dh"]]
-        shapes = [s for s in p["collision_geometry"]["shapes"] if s["link"] >= 1]
-        self.capsules = {s["link"]: (np.array(s["p0_dh"]), np.array(s["p1_dh"]), s["radius"]) for s in shapes}
+        """ReportInputError naming --model when the file cannot be read or lacks what the
+        scene figure uses (kinematics.dh, collision_geometry.shapes of links 1..7)."""
+        where = f"--model: '{path}'"
+        if not os.path.isfile(path):
+            raise ReportInputError(f"{where}: no such file; allowed: a model file like model/lwr4_params.yaml")
+        try:
+            with open(path, encoding="utf-8") as fh:
+                p = yaml.safe_load(fh)
+        except (OSError, UnicodeDecodeError) as e:
+            raise ReportInputError(f"{where}: cannot be read ({e})") from None
+        except yaml.YAMLError as e:
+            mark = getattr(e, "problem_mark", None)
+            line = f" (line {mark.line + 1})" if mark is not None else ""
+            raise ReportInputError(f"{where}: not valid YAML{line}") from None
+        if not isinstance(p, dict):
+            raise ReportInputError(f"{where}: not a mapping; allowed: a model file like model/lwr4_params.yaml")
+        try:
+            self.dh = [(float(r["a"]), float(r["alpha"]), float(r["d"]), float(r.get("theta_offset", 0.0)))
+                       for r in p["kinematics"]["dh"]]
+            shapes = [s for s in p["collision_geometry"]["shapes"] if s["link"] >= 1]
+            self.capsules = {s["link"]: (np.array(s["p0_dh"], dtype=float), np.array(s["p1_dh"], dtype=float),
+                                         float(s["radius"])) for s in shapes}
+        except (KeyError, TypeError, ValueError, AttributeError) as e:
+            raise ReportInputError(f"{where}: kinematics.dh or collision_geometry.shapes is missing or malformed "
+                                   f"({type(e).__name__}: {e})") from None
+        if len(self.dh) != 7 or sorted(self.capsules) != list(range(1, 8)):
+            raise ReportInputError(f"{where}: {len(self.dh)} DH rows and capsules of links {sorted(self.capsules)}; "
+                                   "allowed: 7 rows and one capsule per link 1..7")
 
     def frames(self, q):
         """World poses (4x4) of the DH frames 1..7 at joint positions q (rad)."""
