@@ -85,7 +85,12 @@ set_tests_properties(apps.read_results_m PROPERTIES SKIP_RETURN_CODE 77)  # with
 lwr_pytest(apps.lwr_batch apps/test_lwr_batch.py $<TARGET_FILE:lwr-batch>)
 # Bad input that used to get through: exit 2 naming the option or file, before any run, no file written.
 lwr_pytest(apps.bad_input apps/test_bad_input.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>
-           ${PROJECT_SOURCE_DIR}/model/lwr4_params.yaml)
+           ${PROJECT_SOURCE_DIR}/model/lwr4_params.yaml ${CMAKE_BINARY_DIR}/bin/lwr-report)
+# A full disk (small tmpfs mounts, root only: exit 77, skipped, otherwise): exit 1 naming the file
+# and the reason, never a signal, nothing left behind (lwr-sim, lwr-batch merge, lwr-report).
+lwr_pytest(apps.full_disk apps/test_full_disk.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>
+           ${CMAKE_BINARY_DIR}/bin/lwr-report)
+set_tests_properties(apps.full_disk PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 # The example files of experiments/examples/ run, and the README shows them as they are.
 lwr_pytest(apps.examples apps/test_examples.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch> ${PROJECT_SOURCE_DIR})
 lwr_pytest(apps.lwr_batch_shards apps/test_lwr_batch_shards.py $<TARGET_FILE:lwr-batch>)

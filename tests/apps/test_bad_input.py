@@ -1,10 +1,13 @@
 #!/usr/bin/python3
-"""lwr-sim and lwr-batch on bad input that used to get through: non-regular
-files where a file is read, stray arguments, the output naming an input or a
-directory, a controller model that skips the plant's checks, duplicated YAML
-keys, run names that are not HDF5 group names, huge masses, a shard without
-/summary. Each ends in exit 2 with a one-line message naming the option or
-file and what is allowed, before any run, with no output file written."""
+"""lwr-sim, lwr-batch and lwr-report on bad input that used to get through:
+non-regular files where a file is read, stray arguments, the output naming an
+input or a directory, a controller model that skips the plant's checks,
+duplicated YAML keys, run names that are not HDF5 group names, huge masses, a
+shard without /summary; for lwr-report an HDF5 file of another program, run
+groups without their attributes or datasets, --out naming a file or a place
+that cannot be written, --model missing or not a mapping. Each ends in exit 2
+with a one-line message naming the option or file and what is allowed, before
+any run, with no output file (and no figures folder) written."""
 import os
 import shutil
 import sys
@@ -14,7 +17,7 @@ import h5py
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 from testlib import SHORT, check, finish, run, temp_dir, write  # noqa: E402
 
-sim, batch, model = sys.argv[1], sys.argv[2], sys.argv[3]
+sim, batch, model, report = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4]
 # Short runs (testlib.SHORT) as command-line options.
 SHORT_OPTIONS = [a for line in SHORT.splitlines()[1:] for k, v in [line.split(" = ")]
                  for a in (f"--trajectory.{k}", v)]
@@ -147,5 +150,60 @@ with temp_dir() as tmp:
     merged = os.path.join(tmp, "merged.h5")
     refused(run(batch, "merge", merged, shard), "is not a complete lwr-batch shard (no readable /summary",
             "merge of a shard without /summary", merged)
+
+    # lwr-report: files it cannot draw and places it cannot write; nothing is made.
+    ok = os.path.join(tmp, "ok.h5")
+    r = run(sim, "--test", "1", *SHORT_OPTIONS, "-o", ok)
+    check(r.returncode == 0, f"a short test 1 runs (got {r.returncode}: {r.stderr})")
+    figures = os.path.join(tmp, "figures")
+
+    def report_refused(path, needle, what, *args):
+        refused(run(report, path, "--out", figures, *args), needle, f"lwr-report {what}")
+        check(not os.path.exists(figures), f"lwr-report {what}: no figures folder")
+        left = [n for n in os.listdir(tmp) if n.startswith(".figures.tmp")]
+        check(left == [], f"lwr-report {what}: no staging folder left ({left})")
+
+    def variant(name, change):
+        path = os.path.join(tmp, name)
+        shutil.copy(ok, path)
+        with h5py.File(path, "a") as f:
+            change(f)
+        return path
+
+    other = os.path.join(tmp, "other.h5")
+    with h5py.File(other, "w") as f:
+        f["x"] = [1.0, 2.0]
+    report_refused(other, f"{other}: no /runs group", "on another program's file")
+    foreign = os.path.join(tmp, "foreign.h5")
+    with h5py.File(foreign, "w") as f:
+        f.create_group("runs").create_group("a")
+    report_refused(foreign, f"{foreign}: /runs/a has no attribute 'status'", "on a run group that is empty")
+    no_attrs = variant("no_attrs.h5", lambda f: [f["runs/test1"].attrs.__delitem__(k)
+                                                 for k in list(f["runs/test1"].attrs)])
+    report_refused(no_attrs, "/runs/test1 has no attribute 'status'", "on a run without attributes")
+    no_q = variant("no_q.h5", lambda f: f["runs/test1"].__delitem__("q"))
+    report_refused(no_q, "/runs/test1 lacks q; allowed: a run with all its per-tick datasets", "on a run without q")
+    no_centre = variant("no_centre.h5", lambda f: f["runs/test1"].attrs.__delitem__("obstacle.center"))
+    report_refused(no_centre, "/runs/test1 lacks obstacle.center", "on a run without obstacle.center")
+    a_file = write(os.path.join(tmp, "a_file"), "x")
+    refused(run(report, ok, "--out", a_file), f"--out: '{a_file}' is a file; allowed: a directory",
+            "lwr-report --out FILE")
+    blocked = os.path.join(a_file, "figures")  # under a regular file: cannot be made, by anyone
+    refused(run(report, ok, "--out", blocked), f"--out: '{a_file}' is not a directory", "lwr-report --out FILE/DIR")
+    if os.geteuid() != 0:  # root writes into a read-only folder; tests/apps/test_full_disk.py mounts one
+        locked = os.path.join(tmp, "locked")
+        os.mkdir(locked, 0o555)
+        refused(run(report, ok, "--out", os.path.join(locked, "figures")), "--out: cannot write into",
+                "lwr-report --out in a read-only folder")
+        check(os.listdir(locked) == [], "lwr-report --out read-only: nothing made")
+    missing_model = os.path.join(tmp, "missing.yaml")
+    report_refused(ok, f"--model: '{missing_model}': no such file", "--model missing", "--model", missing_model)
+    for name, text, needle in [("list.yaml", "[1, 2]\n", "not a mapping"),
+                               ("broken.yaml", "a: [\n", "not valid YAML (line 2)"),
+                               ("empty_dh.yaml", "kinematics: {dh: []}\ncollision_geometry: {shapes: []}\n",
+                                "0 DH rows"),
+                               ("no_dh.yaml", "units: SI\n", "kinematics.dh or collision_geometry.shapes is missing")]:
+        path = write(os.path.join(tmp, name), text)
+        report_refused(ok, f"--model: '{path}': {needle}", f"--model {name}", "--model", path)
 
 finish("bad input: exit 2 with the option or file named, before any run, no output file")

@@ -13,6 +13,18 @@ class ReportWriteError(Exception):
     """Writing the figures failed (not the user's input): the command line prints it and exits 1."""
 
 
+def os_error_in(e):
+    """The OSError that `e` is or arose from (matplotlib's PDF writer, failing to write,
+    raises an AttributeError while cleaning up); None for other errors."""
+    seen = set()
+    while e is not None and id(e) not in seen:
+        if isinstance(e, OSError):
+            return e
+        seen.add(id(e))
+        e = e.__cause__ or e.__context__
+    return None
+
+
 class Staging:
     """`with Staging(out) as tmp:` the figures go to tmp; on success they are moved to out
     (created when missing, files of the same name replaced); on any failure tmp and the
@@ -53,7 +65,8 @@ class Staging:
                 kind, value = type(e), e
         shutil.rmtree(self.tmp, ignore_errors=True)
         self._remove_parents()
-        if isinstance(value, OSError):
+        value = os_error_in(value)
+        if value is not None:
             where = os.path.join(self.out, os.path.basename(value.filename)) if value.filename else self.out
             raise ReportWriteError(f"cannot write '{where}': {value.strerror}") from None
         return False
