@@ -16,12 +16,14 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 # AddressSanitizer + UndefinedBehaviorSanitizer for every target of the project
 # (scripts/test-sanitizers.sh builds build-asan/ with it and runs the CTest suite;
-# docs/design.md sec. 12). Debug information and frame pointers make the reports
+# docs/design.md sec. 10). Debug information and frame pointers make the reports
 # readable; -fno-sanitize-recover turns every UB report into a failing exit.
 option(LWR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(LWR_SANITIZE)
+  # -O1 -g1 (line tables): the sanitizers' usual level, and about half the
+  # compile time of -O3 -g on the Simbody and Eigen units.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -g)
+                      -fno-omit-frame-pointer -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

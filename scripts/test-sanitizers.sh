@@ -13,7 +13,7 @@ JOBS=${JOBS:-2}
 
 SETUP_SKIP_BUILD=1 scripts/setup.sh  # the Debian packages, nothing built
 
-cmake_args=(-DCMAKE_BUILD_TYPE=Release -DLWR_SANITIZE=ON -DLWR_BUILD_BENCHMARKS=ON)
+cmake_args=(-DCMAKE_BUILD_TYPE=Release -DLWR_SANITIZE=ON -DLWR_BUILD_BENCHMARKS=OFF)  # benchmarks: no tests
 command -v ccache >/dev/null && cmake_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 start=$(date +%s)
 cmake -S . -B build-asan "${cmake_args[@]}" >/dev/null
