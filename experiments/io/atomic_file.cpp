@@ -3,6 +3,7 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <sys/mman.h>
+#include <sys/resource.h>
 #include <sys/sendfile.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -87,17 +88,26 @@ void claimNewFile(const std::string& path, std::size_t bytes) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) throw std::system_error(errno, std::generic_category(), "cannot create '" + path + "'");
   const std::string zeros(bytes, '\0');
-  const ssize_t n = ::write(fd, zeros.data(), zeros.size());
-  const int err = n < 0 ? errno : ENOSPC;  // a short write: no room for the rest
+  std::size_t done = 0;
+  int err = 0;
+  while (done < bytes && err == 0) {  // a short write is retried for its reason
+    const ssize_t n = ::write(fd, zeros.data() + done, bytes - done);
+    if (n > 0) done += static_cast<std::size_t>(n);
+    else err = n < 0 ? errno : ENOSPC;
+  }
   ::close(fd);
-  if (n != static_cast<ssize_t>(bytes)) throw std::system_error(err, std::generic_category(), "cannot write '" + path + "'");
+  if (err != 0) throw std::system_error(err, std::generic_category(), "cannot write '" + path + "'");
 }
 
 void reserveSpace(int fd, const std::string& path, std::uint64_t bytes) {
+  const std::string what = "cannot reserve " + std::to_string(bytes) + " bytes for '" + path + "'";
+  // FALLOC_FL_KEEP_SIZE is not held to the file size limit; the writes are.
+  rlimit limit{};
+  if (::getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY && bytes > limit.rlim_cur)
+    throw std::system_error(EFBIG, std::generic_category(), what);
   if (bytes == 0 || ::fallocate(fd, FALLOC_FL_KEEP_SIZE, 0, static_cast<off_t>(bytes)) == 0) return;
   if (errno == EOPNOTSUPP || errno == ENOSYS) return;
-  throw std::system_error(errno, std::generic_category(),
-                          "cannot reserve " + std::to_string(bytes) + " bytes for '" + path + "'");
+  throw std::system_error(errno, std::generic_category(), what);
 }
 
 void writeTextDurably(const std::string& path, const std::string& text) {
