@@ -39,6 +39,17 @@ void replaceDurably(const std::string& tmp, const std::string& path) {
 
 namespace {
 
+thread_local bool file_size_limit_raised = false;
+thread_local rlimit saved_file_size_limit{};
+
+void raiseFileSizeLimit() noexcept {
+  rlimit limit{};
+  if (file_size_limit_raised || ::getrlimit(RLIMIT_FSIZE, &limit) != 0 || limit.rlim_cur == limit.rlim_max) return;
+  saved_file_size_limit = limit;
+  limit.rlim_cur = limit.rlim_max;
+  file_size_limit_raised = ::setrlimit(RLIMIT_FSIZE, &limit) == 0;
+}
+
 // The copy keeps what was written so far, because the library may read its
 // metadata back while closing. The file offset is carried over for writers
 // that do not use pwrite.
@@ -62,9 +73,16 @@ bool moveToMemory(int fd) noexcept {
 
 }  // namespace
 
+void restoreFileSizeLimit() noexcept {
+  if (!file_size_limit_raised) return;
+  ::setrlimit(RLIMIT_FSIZE, &saved_file_size_limit);
+  file_size_limit_raised = false;
+}
+
 bool moveOpenFileToMemory(const std::string& path) noexcept {
   char target[PATH_MAX];
   if (::realpath(path.c_str(), target) == nullptr) return false;
+  raiseFileSizeLimit();
   DIR* fds = ::opendir("/proc/self/fd");
   if (fds == nullptr) return false;
   bool moved = false;

@@ -23,7 +23,10 @@ void replaceDurably(const std::string& tmp, const std::string& path);
 // analysis/hdf5_handle.h: HDF5 1.10 cannot close a file whose final write
 // fails). Only system calls: safe inside HDF5's error report. Returns
 // whether a descriptor was moved.
+// A file size limit (RLIMIT_FSIZE, `ulimit -f`) would stop the copy too: its
+// soft limit is raised to the hard one until `restoreFileSizeLimit()`.
 bool moveOpenFileToMemory(const std::string& path) noexcept;
+void restoreFileSizeLimit() noexcept;
 
 // Creates (truncating) `path` with `bytes` zero bytes, or throws
 // std::system_error naming it with the system's reason. Called before HDF5

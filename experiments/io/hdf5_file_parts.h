@@ -59,13 +59,15 @@ void writeDurably(const std::string& path, const char* who, Write write) {
   bool discarded = false;
   const ErrorCapture capture([&] { discarded = moveOpenFileToMemory(tmp) || discarded; });
   try {
-    write(tmp);
+    write(tmp);  // every handle of tmp is closed when it returns
+    restoreFileSizeLimit();
     if (discarded) throw std::runtime_error("a write to '" + tmp + "' failed");
     replaceDurably(tmp, path);
   } catch (const std::invalid_argument&) {
     removeTemporary(tmp);
     throw;
   } catch (const std::exception& e) {
+    restoreFileSizeLimit();
     removeTemporary(tmp);
     std::string message = std::string(who) + ": cannot write '" + path + "': ";
     if (!capture.ioReason().empty()) {
