@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the project with AddressSanitizer + UndefinedBehaviorSanitizer into
 # build-asan/ (cmake -DLWR_SANITIZE=ON) and runs the whole CTest suite under it.
-# Not part of .ci/run: on two cores the build takes about half an hour
+# Not part of .ci/run: on two shared cores the build takes over an hour
 # (docs/design.md sec. 10 gives the measured times). Extra arguments go to ctest.
 #   scripts/test-sanitizers.sh                 build + every test
 #   scripts/test-sanitizers.sh -R apps.lwr_sim build + the tests matching a pattern
