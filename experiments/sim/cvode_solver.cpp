@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <memory>
 #include <stdexcept>
 
 namespace lwr {
@@ -81,9 +83,11 @@ struct CvodeSolver::Impl {
   }
 
   void check(int flag, const char* call) const {
-    if (flag < 0)
-      throw std::runtime_error(std::string("CVODE ") + call + ": " + CVodeGetReturnFlagName(flag) +
-                               (last_message.empty() ? "" : " (" + last_message + ")"));
+    if (flag >= 0) return;
+    // CVodeGetReturnFlagName returns a malloc'ed copy that is the caller's to free.
+    const std::unique_ptr<char, decltype(&std::free)> name(CVodeGetReturnFlagName(flag), &std::free);
+    throw std::runtime_error(std::string("CVODE ") + call + ": " + (name ? name.get() : "unknown flag") +
+                             (last_message.empty() ? "" : " (" + last_message + ")"));
   }
   void checkPointer(const void* p, const char* what) const {
     if (p == nullptr) throw std::runtime_error(std::string("CVODE: ") + what + " returned NULL (SUNDIALS symbol clash?)");
