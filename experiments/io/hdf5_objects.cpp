@@ -4,6 +4,8 @@
 #include <cstring>
 #include <optional>
 
+#include "experiments/io/atomic_file.h"
+
 namespace lwr::h5 {
 namespace {
 
@@ -14,6 +16,7 @@ namespace {
 // 29.5 MB). 4096 × 7 × 3 float64 = 672 KiB, under the 1 MiB chunk cache.
 constexpr hsize_t kChunkRows = 4096;
 constexpr unsigned kDeflateLevel = 1;
+constexpr std::size_t kClaimedBytes = 4096;  // a block: more than H5Fcreate's superblock (96 bytes)
 
 Handle simpleSpace(const std::vector<hsize_t>& shape) {
   return Handle(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
@@ -55,9 +58,10 @@ Handle createGroup(hid_t parent, const std::string& name) {
 }
 
 Handle createFile(const std::string& file_path) {
+  claimNewFile(file_path, kClaimedBytes);
   const Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "H5Pcreate failed");
   check(H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_SEMI), "H5Pset_fclose_degree failed");
-  return Handle(H5Fcreate(file_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()), H5Fclose,
+  return Handle(H5Fcreate(file_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()), flushAndCloseFile,
                 "cannot create '" + file_path + "'");
 }
 
@@ -71,6 +75,12 @@ hid_t variableStringType() {
 hid_t scalarSpaceId() {
   static const Handle space = scalarSpace();
   return space.id();
+}
+
+void reserveFileSpace(hid_t file, const std::string& path, std::uint64_t bytes) {
+  void* handle = nullptr;
+  check(H5Fget_vfd_handle(file, H5P_DEFAULT, &handle), "H5Fget_vfd_handle failed");
+  reserveSpace(*static_cast<int*>(handle), path, bytes);  // the default (sec2) driver's handle is the fd
 }
 
 void writeStringAttribute(hid_t loc, const std::string& name, const std::string& value) {
@@ -116,7 +126,7 @@ Handle createDataset(hid_t loc, const std::string& name, hid_t file_type, const 
   const Handle space = simpleSpace(shape);
   const Handle dcpl = datasetCreation(shape);
   return Handle(H5Dcreate2(loc, name.c_str(), file_type, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
-                H5Dclose, "cannot create dataset '" + name + "'");
+                flushAndCloseDataset, "cannot create dataset '" + name + "'");
 }
 
 // ---------------------------------------------------------------------------
