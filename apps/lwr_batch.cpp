@@ -67,7 +67,8 @@ constexpr const char* kMergeUsage =
     "unsharded lwr-batch run would have written (outside command_line, created_utc and /timing).\n"
     "Refused (exit 2, OUT not written): files that are not complete lwr-batch shards, shards of\n"
     "different grids, software versions, --save or N, a K given twice or missing.\n"
-    "Exit codes: 0 merged, 1 merged but some cases failed (status in the file), 2 refused.\n";
+    "Exit codes: 0 merged, 1 merged but some cases failed (status in the file) or OUT could not be\n"
+    "written (e.g. a full disk: nothing left behind), 2 refused.\n";
 
 // lwr-batch merge OUT.h5 SHARD.h5...: no options besides --help, so any
 // other word starting with '-' is a mistake (a stray lwr-batch option).
