@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "experiments/io/atomic_file.h"
+#include "experiments/io/hdf5_file_parts.h"
 #include "experiments/io/hdf5_objects.h"
 
 namespace lwr {
@@ -124,10 +125,11 @@ void writeAttributes(hid_t g, const ClaimsAnalysis& a, const ClaimsGeneration& g
   num("orientation_recovered_below_rad", kRecoveredOrientationRad);
 }
 
+// Adds /study/claims to `file` (a copy of the batch's output). Every handle is
+// closed (files and datasets flushed first) before it returns or throws.
 void writeGroup(const std::string& file, const ClaimsAnalysis& a, const ClaimsGeneration& gen) {
-  h5::ErrorCapture capture;
-  try {
-    const Handle f(H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "cannot open");
+  Handle f(H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), h5::flushAndCloseFile, "cannot open '" + file + "'");
+  {
     const Handle study = h5::createGroup(f.id(), "study");
     const Handle claims = h5::createGroup(study.id(), "claims");
     writeAttributes(claims.id(), a, gen);
@@ -135,25 +137,20 @@ void writeGroup(const std::string& file, const ClaimsAnalysis& a, const ClaimsGe
     writeGroups(claims.id(), a.groups);
     const Handle timing(H5Gopen2(f.id(), "timing", H5P_DEFAULT), H5Gclose, "no /timing group");
     h5::writeAttribute(timing.id(), "claims_scene_generation_s", AttributeValue(gen.generation_wall_s));
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(file + ": " + e.what() +
-                             (capture.firstError().empty() ? "" : " (" + capture.firstError() + ")"));
   }
+  h5::check(f.close(), "cannot close (flush) '" + file + "'");
 }
 
 }  // namespace
 
+// Through the writers' durable path (experiments/io/hdf5_file_parts.h,
+// writeDurably): a copy of the output gets the group and replaces it, so a
+// failure (a full disk included) leaves the output as the batch wrote it.
 void writeClaimsStudy(const std::string& path, const ClaimsAnalysis& analysis, const ClaimsGeneration& gen) {
-  const std::string tmp = path + ".tmp";
-  try {
+  h5::writeDurably(path, "writing /study/claims", [&](const std::string& tmp) {
     std::filesystem::copy_file(path, tmp, std::filesystem::copy_options::overwrite_existing);
     writeGroup(tmp, analysis, gen);
-    replaceDurably(tmp, path);
-  } catch (const std::exception& e) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(std::string("writing /study/claims: ") + e.what());
-  }
+  });
 }
 
 }  // namespace lwr

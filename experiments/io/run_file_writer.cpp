@@ -1,8 +1,6 @@
 #include "experiments/io/run_file_writer.h"
 
 #include <hdf5.h>
-#include <sys/mman.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <optional>
@@ -62,19 +60,13 @@ RunFileWriter::~RunFileWriter() {
 // Closing flushes HDF5's metadata and chunk caches, which fails on a full disk
 // and then leaves the file open inside the library, whose clean-up at exit
 // crashes on it (HDF5 1.10). The file is to be removed anyway: its descriptor
-// is pointed at an empty file in memory first (memfd: takes the writes and
-// the final truncation, needs no disk), so that the close really closes it
-// and the disk space is freed with the name.
+// is moved onto an in-memory copy first (moveOpenFileToMemory, the mechanism
+// of every other writer: experiments/io/atomic_file.h), so that the close
+// really closes it and the disk space is freed with the name.
 void RunFileWriter::abandon() {
-  void* handle = nullptr;
-  if (H5Fget_vfd_handle(objects_->file.id(), H5P_DEFAULT, &handle) >= 0 && handle) {
-    const int memory = ::memfd_create("lwr-abandoned-output", MFD_CLOEXEC);
-    if (memory >= 0) {
-      ::dup2(memory, *static_cast<int*>(handle));
-      ::close(memory);
-    }
-  }
+  moveOpenFileToMemory(tmp_);
   objects_.reset();  // closes every object, the file last
+  restoreFileSizeLimit();
   h5::removeTemporary(tmp_);
 }
 

@@ -25,10 +25,6 @@ from .style import plt, save
 # error is reduced by a factor of 20"; the orientation error "grows five time
 # bigger than before" (peak about 30 deg).
 PAPER_RATIOS = {"force_ratio": 27.0 / 55.0, "position_error_ratio": 1.0 / 20.0, "orientation_error_ratio": 5.0}
-# This project's default scene (lwr-sim with no arguments: 1e4 N/m, link 4): test 2 / test 1 of
-# 54.757 / 69.035 N, 3.786 / 7.502 mm, 55.15 / 2.006 deg (README, "Where the reproduction stands").
-DEFAULT_SCENE_RATIOS = {"force_ratio": 0.79318858821116, "position_error_ratio": 0.5046972758340631,
-                        "orientation_error_ratio": 27.497551747571922}
 RATIOS = [("force_ratio", "peak contact force"), ("position_error_ratio", "max position error"),
           ("orientation_error_ratio", "max orientation error")]
 LINK_MARKERS = {1: "v", 2: "<", 3: "^", 4: "o", 5: "s", 6: "D", 7: "P"}
@@ -60,7 +56,6 @@ def ratios_figure(scenes, out, formats):
             ax.axvspan(q1, q3, color="#7da7d9", alpha=0.2, label=f"quartiles {q1:.3g}-{q3:.3g}")
             _mark(ax, med, "#1f4e8c", "-", f"median {med:.3g}")
         _mark(ax, PAPER_RATIOS[key], "#c0392b", "--", f"paper {PAPER_RATIOS[key]:.3g}")
-        _mark(ax, DEFAULT_SCENE_RATIOS[key], "#27ae60", ":", f"default scene {DEFAULT_SCENE_RATIOS[key]:.3g}")
         ax.axvline(1.0, color="0.4", lw=0.8)
         ax.set_xscale("log")
         ax.set_xlabel(f"{label}: test 2 / test 1")
@@ -99,8 +94,6 @@ def scatter_figure(scenes, out, formats):
         fig.colorbar(sc, ax=ax, label="obstacle stiffness (N/m)")
     ax.scatter([PAPER_RATIOS["position_error_ratio"]], [PAPER_RATIOS["force_ratio"]], marker="*", s=220,
                color="#c0392b", edgecolors="k", label="paper", zorder=5)
-    ax.scatter([DEFAULT_SCENE_RATIOS["position_error_ratio"]], [DEFAULT_SCENE_RATIOS["force_ratio"]], marker="X",
-               s=120, color="#27ae60", edgecolors="k", label="default scene", zorder=5)
     ax.axhline(1.0, color="0.4", lw=0.8)
     ax.axvline(1.0, color="0.4", lw=0.8)
     ax.set_xscale("log")
