@@ -25,4 +25,5 @@ PYBIND11_MODULE(_lwrcollision, m) {
   lwr::pyapi::bindResult(m);
   lwr::pyapi::bindModel(m);
   lwr::pyapi::bindRun(m);
+  lwr::pyapi::bindBatch(m);
 }

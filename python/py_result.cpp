@@ -106,7 +106,8 @@ py::object eventsArray(const std::vector<RunEvent>& events) {
   return np.attr("array")(rows, py::arg("dtype") = dtype);
 }
 
-// /summary as a NumPy structured array: name, the parameters, status, the metrics, the text metrics.
+}  // namespace
+
 py::object summaryArray(const H5Summary& s) {
   py::module_ np = py::module_::import("numpy");
   py::list dtype;
@@ -127,6 +128,8 @@ py::object summaryArray(const H5Summary& s) {
   }
   return np.attr("array")(rows, py::arg("dtype") = dtype);
 }
+
+namespace {
 
 // A stored run back into a RunResult: `status`, the metrics and text metrics (the /summary's
 // columns), the parameters (every other attribute: the options in table order, then the rest),

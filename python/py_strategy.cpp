@@ -104,20 +104,24 @@ Vec7 PythonStrategy::builtin(const std::string& name, const ControlInput& in) {
   return it->second->torque(in);
 }
 
+StrategyFactory pythonStrategyFactory(const py::object& strategy, std::shared_ptr<ErrorSlot> slot) {
+  if (!py::hasattr(strategy, "torque") || !PyCallable_Check(strategy.attr("torque").ptr()))
+    throw py::type_error("strategy must have a method torque(tick) returning 7 joint torques (N*m)");
+  return [strategy, slot](const Scenario& s, const CartesianInverseDynamics& task) -> std::unique_ptr<Strategy> {
+    py::gil_scoped_acquire gil;  // called with the GIL released: copying `strategy` needs it
+    if (slot->error)
+      throw std::runtime_error("Python strategy: not run: the strategy raised an exception in an earlier run");
+    return std::make_unique<PythonStrategy>(strategy, s, task, slot);
+  };
+}
+
 namespace {
 
 // One run; a Python strategy's exception is raised again here, as itself.
 RunResult runOne(const Scenario& sc, const py::object& strategy) {
   auto slot = std::make_shared<ErrorSlot>();
   StrategyFactory factory;
-  if (!strategy.is_none()) {
-    if (!py::hasattr(strategy, "torque") || !PyCallable_Check(strategy.attr("torque").ptr()))
-      throw py::type_error("run(): strategy must have a method torque(tick) returning 7 joint torques (N*m)");
-    factory = [strategy, slot](const Scenario& s, const CartesianInverseDynamics& task) -> std::unique_ptr<Strategy> {
-      py::gil_scoped_acquire gil;  // called with the GIL released: copying `strategy` needs it
-      return std::make_unique<PythonStrategy>(strategy, s, task, slot);
-    };
-  }
+  if (!strategy.is_none()) factory = pythonStrategyFactory(strategy, slot);
   RunResult r;
   std::exception_ptr failure;
   {

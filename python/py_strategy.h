@@ -18,6 +18,7 @@
 #include <string>
 
 #include "experiments/scenario/scenario.h"
+#include "experiments/sim/simulator.h"
 #include "strategies/strategy.h"
 
 namespace lwr::pyapi {
@@ -67,6 +68,11 @@ class PythonStrategy : public Strategy {
   std::map<std::string, std::unique_ptr<Strategy>> builtins_;
   std::shared_ptr<ErrorSlot> slot_;
 };
+
+// The factory that puts a PythonStrategy of `strategy` in each run's place (runScenario's
+// `strategy`), its errors into `slot`. TypeError when `strategy` has no callable torque. Once the
+// slot holds an error, later runs fail at once (run_batch's cases after the one that raised).
+StrategyFactory pythonStrategyFactory(const pybind11::object& strategy, std::shared_ptr<ErrorSlot> slot);
 
 // Mode from a Python value: an int 0..4 or a name of model/mode.h; ValueError otherwise.
 Mode modeOf(const pybind11::handle& v);

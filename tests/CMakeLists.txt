@@ -181,7 +181,7 @@ endif()
 # imported from the build tree. Not under LWR_SANITIZE: /usr/bin/python3 is not built with
 # the sanitizers, and a sanitized extension module would need their runtime preloaded.
 if(NOT LWR_SANITIZE)
-  foreach(name scenario run_save_read model strategy example)
+  foreach(name scenario run_save_read model strategy example batch)
     add_test(NAME python.${name}
              COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${name}.py)
     set_tests_properties(python.${name} PROPERTIES ENVIRONMENT

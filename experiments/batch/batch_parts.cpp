@@ -124,10 +124,10 @@ void killPoint(const std::string& where) {
   if (wanted && where == wanted) std::raise(SIGKILL);
 }
 
-RunResult runCase(const GridCase& c, bool series) {
+RunResult runCase(const GridCase& c, bool series, const StrategyFactory& strategy) {
   RunResult run;
   try {
-    run = runScenario(c.scenario);
+    run = runScenario(c.scenario, strategy);
   } catch (const std::exception& e) {
     run = RunResult{};
     run.name = c.name;

@@ -58,7 +58,8 @@ void killPoint(const std::string& where);
 
 // Runs one case; any exception becomes a failed case with its reason, so the
 // batch goes on. Without `series`, the time series are dropped at once.
-RunResult runCase(const GridCase& c, bool series);
+// `strategy`: runScenario's (empty: the case's own strategy).
+RunResult runCase(const GridCase& c, bool series, const StrategyFactory& strategy = {});
 
 class Progress {
  public:

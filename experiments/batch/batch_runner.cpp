@@ -49,8 +49,9 @@ struct Finished {
 // order. Stopped and joined on destruction, whatever happens in the writer.
 class Workers {
  public:
-  Workers(const Grid& grid, const std::vector<std::size_t>& todo, bool series, unsigned threads, std::size_t window)
-      : grid_(grid), todo_(todo), series_(series), window_(window) {
+  Workers(const Grid& grid, const std::vector<std::size_t>& todo, bool series, const StrategyFactory& strategy,
+          unsigned threads, std::size_t window)
+      : grid_(grid), todo_(todo), series_(series), strategy_(strategy), window_(window) {
     for (unsigned w = 0; w < threads && !todo_.empty(); ++w) threads_.emplace_back([this, w] { work(w); });
   }
   ~Workers() {
@@ -92,7 +93,7 @@ class Workers {
   // a failure to build is the machine's (a failed case, as in batch::runCase).
   RunResult runCase(std::size_t i) const {
     try {
-      return batch::runCase(grid_.at(i), series_);
+      return batch::runCase(grid_.at(i), series_, strategy_);
     } catch (const std::exception& e) {
       RunResult run;
       run.name = caseName(i, grid_.size());
@@ -126,6 +127,7 @@ class Workers {
   const Grid& grid_;
   const std::vector<std::size_t>& todo_;
   const bool series_;
+  const StrategyFactory& strategy_;
   const std::size_t window_;
   std::mutex mutex_;
   std::condition_variable ready_, may_take_;
@@ -168,7 +170,7 @@ class BatchRun {
     {
       // Held for writing in case order: a few cases per worker with time series (megabytes each).
       const std::size_t window = series_ ? 4 * std::size_t{threads} : std::max<std::size_t>(256, 16 * threads);
-      Workers workers(grid_, todo, series_, threads, window);
+      Workers workers(grid_, todo, series_, options_.strategy, threads, window);
       progress.update(0, true);
       try {
         writeCases(workers, journal, out, progress);

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "experiments/batch/grid.h"
+#include "experiments/sim/simulator.h"
 
 namespace lwr {
 
@@ -68,6 +69,9 @@ struct BatchOptions {
   bool progress = false;             // progress line on stderr
   std::optional<Shard> shard;        // run and write only this shard's cases
   std::string command_line;          // root attribute command_line
+  // Replaces every case's strategy in its run (runScenario's `strategy`); empty: each case's own.
+  // Called from the worker threads (lwrcollision.run_batch's Python strategy: one job).
+  StrategyFactory strategy;
 };
 
 struct BatchReport {

@@ -83,9 +83,10 @@ class Grid {
 
   explicit Grid(std::shared_ptr<const grid::Plan> plan) : plan_(std::move(plan)) {}
   Grid();  // no cases
-  // A grid of the given cases (index i, named caseName(i, n), validated), in
-  // that order: studies whose cases are generated rather than a product of
-  // options (the claims study, experiments/batch/claims_study.h).
+  // A grid of the given cases (index i, validated, distinct names: caseName(i, n)
+  // for the claims study), in that order: studies whose cases are generated
+  // rather than a product of options (the claims study,
+  // experiments/batch/claims_study.h) and lwrcollision.run_batch's list of scenarios.
   static Grid fromCases(std::string source, std::string text, std::vector<std::string> varied_options,
                         std::vector<GridCase> cases);
 

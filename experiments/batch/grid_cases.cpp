@@ -2,6 +2,7 @@
 // index: nothing is kept per case except, with `invalid = skip`, one bit.
 #include <algorithm>
 #include <random>
+#include <set>
 
 #include "experiments/batch/grid_plan.h"
 #include "experiments/scenario/options.h"
@@ -36,8 +37,10 @@ void draw(const Plan& p, std::size_t full, GridCase& c, Scenario& s) {
 OptionError caseError(const Plan& p, const GridCase& c, std::size_t full, const std::string& reason) {
   std::string values;
   for (const auto& [k, v] : c.varied) values += (values.empty() ? "" : ", ") + k + " = " + v;
-  return OptionError(p.source + ": " + caseName(full, p.full_count) + (values.empty() ? "" : " (" + values + ")") +
-                     ": " + reason + " (or set invalid = skip under [grid] to drop such cases)");
+  // Listed cases (Grid::fromCases) carry their own names and have no [grid] section.
+  return OptionError(p.source + ": " + (p.listed ? c.name : caseName(full, p.full_count)) +
+                     (values.empty() ? "" : " (" + values + ")") + ": " + reason +
+                     (p.listed ? "" : " (or set invalid = skip under [grid] to drop such cases)"));
 }
 
 // validateScenario and the start checks (experiments/sim/start_checks.h) of
@@ -149,9 +152,12 @@ Grid Grid::fromCases(std::string source, std::string text, std::vector<std::stri
   auto plan = std::make_shared<grid::Plan>();
   plan->source = source;
   plan->listed = true;
-  for (std::size_t i = 0; i < cases.size(); ++i)
-    require(cases[i].index == i && cases[i].name == caseName(i, cases.size()) && cases[i].scenario.name == cases[i].name,
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    require(cases[i].index == i && cases[i].scenario.name == cases[i].name,
             "Grid::fromCases: case " + std::to_string(i) + " is not numbered in order");
+    require(names.insert(cases[i].name).second, "Grid::fromCases: the name '" + cases[i].name + "' is given twice");
+  }
   plan->full_count = cases.size();
   plan->cases = std::move(cases);
   Grid grid(std::move(plan));
