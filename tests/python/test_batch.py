@@ -151,6 +151,14 @@ def test_bad_input_is_lwr_batchs_message(tmp_path):
             lc.run_batch(str(path), output=tmp_path / "out.h5")
         assert str(e.value) == expected, name
         assert not (tmp_path / "out.h5").exists() and not (tmp_path / "out.h5.parts").exists()
+    # A listed scenario failing its start checks: named by its name, with lwr-sim's message for it.
+    bad = lc.Scenario(name="bad", **{"trajectory.q_initial": [3, 0, 0, 0, 0, 0, 0]})
+    with pytest.raises(ValueError) as e:
+        lc.run([bad])
+    alone = str(e.value)
+    with pytest.raises(ValueError) as e:
+        lc.run_batch([lc.Scenario(name="fine", **SHORT), bad])
+    assert str(e.value).startswith("run_batch scenarios: bad (") and str(e.value).endswith(": " + alone)
     with pytest.raises(ValueError, match="unknown option 'obstacle.stifness'"):
         lc.run_batch({"obstacle.stifness": [1e4, 2e4]})
     with pytest.raises(ValueError, match="'name' is set by lwr-batch"):
