@@ -2,9 +2,11 @@
 with libx264) and a small GIF per run, both from the same frames.
 
 A frame shows the links' capsules (scene_data.py: from the recorded
-link_pose), the obstacle, the desired flange path (dashed) and the flange's
-path so far, the contact force on the most loaded link as a magenta arrow
-(ARROW_M_PER_N) ending on its contact point, the time and the monitor's mode as text in the mode's
+link_pose), the obstacles (up to 4, each its shape in its colour, where
+obstacle_position has it at the frame's tick: moving obstacles move), the
+desired flange path (dashed) and the flange's path so far, each obstacle's
+contact force as a magenta arrow (ARROW_M_PER_N) ending on its contact point
+(files without obstacle_force: the most loaded link's), the time and the monitor's mode as text in the mode's
 colour, and in an inset the residuals |r_j| with r_relax and r_abort, the
 mode intervals shaded as in the figures, and a cursor at the frame's time. Frame i shows the tick nearest to
 t_i = i * speed / fps: --animate-speed 1 is real time, 0.2 (the default) five
@@ -19,6 +21,7 @@ import sys
 
 import numpy as np
 from matplotlib.lines import Line2D
+from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
 from .io import ReportInputError
 from .run_figures import mark_modes
@@ -39,6 +42,48 @@ def ffmpeg_path():
     return path
 
 
+def obstacle_artists(ax, o, p, span):
+    """The artists of obstacle `o` (scene_data.Obstacle) at position p; a plane is a square of
+    half-width `span` (m) around p."""
+    style = dict(color=o.color, alpha=0.5, lw=0, zorder=0)
+    u, v = np.mgrid[0:2 * np.pi:24j, 0:np.pi:12j]
+    if o.shape == "sphere":
+        r = o.radius
+        return [ax.plot_surface(p[0] + r * np.cos(u) * np.sin(v), p[1] + r * np.sin(u) * np.sin(v),
+                                p[2] + r * np.cos(v), **style)]
+    if o.shape == "capsule":  # one surface: the upper half sphere moved up the axis, the lower down
+        a = o.axis
+        e1 = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(a, e1)
+        u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 24), np.concatenate([np.linspace(0, np.pi / 2, 6),
+                                                                          np.linspace(np.pi / 2, np.pi, 6)]))
+        shift = np.where(np.arange(12) < 6, 0.5, -0.5)[:, None] * o.length
+        xyz = [p[i] + o.radius * (np.cos(u) * np.sin(v) * e1[i] + np.sin(u) * np.sin(v) * e2[i] + np.cos(v) * a[i])
+               + shift * a[i] for i in range(3)]
+        return [ax.plot_surface(*xyz, **style)]
+    if o.shape == "box":
+        h = o.half_extents
+        faces = []
+        for axis in range(3):
+            for sign in (-1, 1):
+                others = [i for i in range(3) if i != axis]
+                quad = []
+                for s1, s2 in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+                    c = np.zeros(3)
+                    c[axis], c[others[0]], c[others[1]] = sign, s1, s2
+                    quad.append(p + o.R @ (c * h))
+                faces.append(quad)
+        return [ax.add_collection3d(Poly3DCollection(faces, facecolor=o.color, edgecolor=o.color, alpha=0.35,
+                                                     lw=0.5, zorder=0))]
+    n = o.normal  # a plane: the solid half-space is below it
+    t1 = np.cross(n, [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0])
+    t1 /= np.linalg.norm(t1)
+    t2 = np.cross(n, t1)
+    quad = [p + span * (s1 * t1 + s2 * t2) for s1, s2 in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+    return [ax.add_collection3d(Poly3DCollection([quad], facecolor=o.color, alpha=0.25, lw=0, zorder=0))]
+
+
 def frame_times(t_end, fps, speed):
     """Times (s) of the frames: every speed / fps seconds of the run, from 0 to its end."""
     step = speed / fps
@@ -56,7 +101,7 @@ class Frame:
         self.inset = self.fig.add_axes([0.08, 0.065, 0.88, 0.13])
         self._inset()
         self.text = self.fig.text(0.02, 0.955, "", fontsize=12, weight="bold", va="center")
-        self.arrow = None
+        self.arrows = []
 
     def _scene(self):
         ax, d = self.ax, self.d
@@ -70,11 +115,9 @@ class Frame:
         ax.set_ylabel("y (m)", fontsize=8)
         ax.set_zlabel("z (m)", fontsize=8)
         ax.tick_params(labelsize=7, pad=0)
-        if d.obstacle is not None:
-            c, r = d.obstacle
-            u, v = np.mgrid[0:2 * np.pi:24j, 0:np.pi:12j]
-            ax.plot_surface(c[0] + r * np.cos(u) * np.sin(v), c[1] + r * np.sin(u) * np.sin(v),
-                            c[2] + r * np.cos(v), color="tab:red", alpha=0.5, lw=0, zorder=0)
+        self.span = 0.5 * float(np.max(hi - lo))  # half-width of a plane's square
+        # Each obstacle's artists and the tick they show: redrawn only when it has moved.
+        self.obstacles = [[o, obstacle_artists(ax, o, o.positions[0], self.span), 0] for o in d.obstacles]
         ax.plot(*d.desired.T, "k--", lw=1, label="desired flange path")
         self.path = ax.plot([], [], [], color="0.3", lw=1.5, label="flange path")[0]
         self.links = [ax.plot([], [], [], color=JOINT_COLORS[j], lw=max(2.0, 250 * d.radii[j]),
@@ -108,17 +151,22 @@ class Frame:
             line.set_data_3d(ends[:, 0], ends[:, 1], ends[:, 2])
         if d.flange is not None:
             self.path.set_data_3d(*d.flange[:k + 1].T)
-        if self.arrow is not None:
-            self.arrow.remove()
-            self.arrow = None
-        contact = d.strongest_contact(k)
-        if contact is not None:
-            point, f = contact
+        for entry in self.obstacles:
+            o, artists, shown = entry
+            if o.moving and (o.positions[k] != o.positions[shown]).any():
+                for art in artists:
+                    art.remove()
+                entry[1:] = [obstacle_artists(self.ax, o, o.positions[k], self.span), k]
+        for arrow in self.arrows:
+            arrow.remove()
+        self.arrows = []
+        for point, f in d.contacts(k):
             tail = point - f * ARROW_M_PER_N  # the arrow ends on the contact point, pushing the link
-            self.arrow = self.ax.quiver(*tail, *(f * ARROW_M_PER_N), color=FORCE_COLOR, lw=3,
-                                        arrow_length_ratio=0.3, zorder=5)
+            self.arrows.append(self.ax.quiver(*tail, *(f * ARROW_M_PER_N), color=FORCE_COLOR, lw=3,
+                                              arrow_length_ratio=0.3, zorder=5))
         name = d.mode_names[d.mode[k]]
-        force = f", contact {np.linalg.norm(contact[1]):.1f} N" if contact is not None else ""
+        total = np.linalg.norm(d.force[k], axis=1).max()
+        force = f", contact {total:.1f} N" if total > 0 else ""
         self.text.set_text(f"{d.name}   t = {d.t[k]:.3f} s   mode: {name}{force}")
         self.text.set_color(mode_color(name))
         self.cursor.set_xdata([d.t[k], d.t[k]])

@@ -33,14 +33,16 @@ Usage: lwr-report FILE.h5 [--out DIR] [--runs test1,test2] [--formats png,pdf]
        [--run-figures auto|all|none] [--analysis auto|on|off]
        [--heatmap METRIC:PARAM_X:PARAM_Y]... [--histograms auto|on|off]
        [--histogram-metrics m1,m2] [--roc-x auto|count|fraction]
-       [--animate [RUNS]] [--animate-speed S] [--animate-fps F] [--html]
+       [--animate [RUNS]] [--animate-speed S] [--animate-fps F] [--viewer]
 
 --animate writes <run>_animation.mp4 (H.264) and <run>_animation.gif for the
 selected runs (or the comma-separated RUNS) with time series: the capsules,
-the obstacle, the paths, the contact force arrow, the mode and the residuals
-(animation.py; needs ffmpeg). --html writes run.html, one self-contained page
-(three.js embedded, works offline) with the runs' 3-D scene, a time slider,
-play and speed, and the mode and residual plots (viewer.py).
+the obstacles, the paths, the contact force arrows, the mode and the residuals
+(animation.py; needs ffmpeg). --viewer (or --html) writes run.html, one
+self-contained page (three.js embedded when the project is built, works
+offline) with the runs' 3-D scene (one run, side by side or overlaid), a time
+slider, play and speed, and the mode, residual, force and error plots
+(viewer.py).
 Exit codes: 0 success, 1 the figures could not be written (e.g. a full disk:
 nothing is left behind), 2 bad input (missing or unreadable file, unknown run,
 unknown metric or parameter, a file without the attributes above, a run
@@ -95,8 +97,9 @@ def parse_args(argv):
                     help="run seconds per video second: 1 real time, 0.2 (default) five times slower; (0, 10]")
     ap.add_argument("--animate-fps", type=int, default=25, metavar="F",
                     help="MP4 frames per second (default 25; the GIF has half); 2..60")
-    ap.add_argument("--html", action="store_true",
-                    help="write run.html: a self-contained interactive 3-D viewer of the selected runs")
+    ap.add_argument("--viewer", "--html", dest="viewer", action="store_true",
+                    help="write run.html: a self-contained interactive 3-D viewer of the selected runs "
+                         "(--html: the same)")
     return ap.parse_args(argv)
 
 
@@ -224,8 +227,8 @@ def report(args):
     if args.robot is not None and args.model != DEFAULT_MODEL:
         raise ReportInputError("--robot and --model both name the robot; allowed: one of them")
     animated = animation_runs(f, args, names)
-    shown = [run_with_series(f, args, n, "--html") for n in few_runs(names, args, "--html")] if args.html else []
-    three = viewer.three_sources() if args.html else None
+    shown = [run_with_series(f, args, n, "--viewer") for n in few_runs(names, args, "--viewer")] if args.viewer else []
+    template = viewer.page_template() if args.viewer else None
     arm = (UrdfArm.from_disk(args.robot) if args.robot is not None else Arm(args.model)) if series else None
     out = args.out or (os.path.splitext(args.file)[0] + "_figures")
     with Staging(out) as tmp:
@@ -234,7 +237,7 @@ def report(args):
         for s in animated:
             written += animation.animate_run(s, tmp, args.animate_fps, args.animate_speed)[0]
         if shown:
-            written.append(viewer.write_viewer(shown, three, tmp, args.file))
+            written.append(viewer.write_viewer(shown, template, tmp, args.file))
         has_csv = write_summary_csv(f, tmp)
     print(f"lwr-report: wrote figures for {len(series)} run(s)"
           + (f", {len(written)} analysis figure(s)" if plan.on else "")

@@ -1,17 +1,22 @@
 """What the animation and the HTML viewer show of one run, from the file alone:
 the links' capsules at every tick (placed from the recorded `link_pose`, or,
 for files written before it existed, from q with the run's own model file),
-the obstacle, the flange path and its reference, the contact forces, the mode
-and the residuals with their thresholds (docs/schema.md)."""
+the obstacles (up to 4, each its shape, at its recorded position of every
+tick), the flange path and its reference, the contact forces, the mode and
+the residuals with their thresholds (docs/schema.md)."""
 import numpy as np
 
 from .io import ReportInputError
+from .scene_figures import rotation
 
 # Colours of the mode text and of the viewer's mode band, by mode name (names from the file).
 MODE_COLORS = {"tracking": "#2e7d32", "reacting": "#ef6c00", "relaxed": "#1565c0", "aborted": "#c62828",
                "stopped": "#616161"}
 OTHER_MODE_COLOR = "#6a1b9a"
 FORCE_COLOR = "#ff00ff"  # the contact force arrow: a colour nothing else in a frame has
+# Obstacles 1..4: tab:red (the paper's sphere, as in the figures), then colours no link has.
+OBSTACLE_COLORS = ("#d62728", "#bcbd22", "#17becf", "#7f7f7f")
+MAX_OBSTACLES = 4  # model/types.h kMaxObstacles
 
 
 def mode_color(name):
@@ -40,6 +45,60 @@ def link_frames(g, arm):
     return frames[:, :, :3, 3], frames[:, :, :3, :3], "q and the model's kinematics"
 
 
+def attr_text(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+class Obstacle:
+    """Obstacle `index` (1..4) of a run: its shape and size parameters (docs/options.md,
+    "Obstacles") and its position at every tick (`obstacle_position`; files without it: the
+    options' centre throughout). Obstacles translate only: the orientation is the options'."""
+
+    def __init__(self, g, index, n):
+        a, prefix = g.attrs, ("obstacle." if index == 1 else f"obstacle.{index}.")
+        self.index, self.color = index, OBSTACLE_COLORS[index - 1]
+        self.shape = attr_text(a.get(prefix + "shape", "sphere"))
+        if self.shape not in ("sphere", "capsule", "box", "plane"):
+            raise ReportInputError(f"{g.name}: {prefix}shape is '{self.shape}'; allowed: sphere, capsule, box, plane")
+        vec = lambda key: np.asarray(a[prefix + key], dtype=float).reshape(3)  # noqa: E731
+        self.radius = float(a[prefix + "radius"]) if self.shape in ("sphere", "capsule") else None
+        self.axis = self.half_extents = self.normal = None
+        self.R = np.eye(3)
+        if self.shape == "capsule":
+            self.axis = vec("axis") / np.linalg.norm(vec("axis"))
+            self.length = float(a[prefix + "length"])
+        elif self.shape == "box":
+            self.half_extents, self.R = vec("half_extents"), rotation(vec("rotation"))
+        elif self.shape == "plane":
+            self.normal = vec("normal") / np.linalg.norm(vec("normal"))
+        if "obstacle_position" in g:
+            self.positions = np.asarray(g["obstacle_position"][:, index - 1], dtype=float)
+        else:
+            self.positions = np.repeat(vec("center")[None, :], n, axis=0)
+        self.moving = bool((self.positions != self.positions[:1]).any())
+
+    def extent(self):
+        """The points a box around the scene must hold (a plane: its point only)."""
+        p = self.positions
+        if self.shape == "plane":
+            return p
+        if self.shape == "box":
+            r = np.abs(self.R) @ self.half_extents
+        else:
+            r = self.radius + (0.5 * self.length * np.abs(self.axis) if self.shape == "capsule" else 0.0)
+        return np.concatenate([p - r, p + r])
+
+
+def obstacles_of(g, n):
+    """The obstacles in the scene of run group `g` (enabled ones; obstacle 1 by default)."""
+    a, out = g.attrs, []
+    for i in range(1, MAX_OBSTACLES + 1):
+        prefix = "obstacle." if i == 1 else f"obstacle.{i}."
+        if prefix + "center" in a and a.get(prefix + "enabled", 1.0 if i == 1 else 0.0):
+            out.append(Obstacle(g, i, n))
+    return out
+
+
 class SceneData:
     """One run's scene over its ticks, SI units, links 1..7 at index 0..6."""
 
@@ -52,13 +111,14 @@ class SceneData:
         self.capsules = np.einsum("nkij,kej->nkei", R, ends) + p[:, :, None, :]
         self.radii = np.array([arm.capsules[k][2] for k in range(1, 8)])
         a = g.attrs
-        self.obstacle = None
-        if a.get("obstacle.enabled", 1.0):
-            self.obstacle = (np.array(a["obstacle.center"], dtype=float), float(a["obstacle.radius"]))
+        self.obstacles = obstacles_of(g, len(self.t))
         self.flange = g["x"][:, :3] if "x" in g else None
         self.desired = g["x_d"][:, :3]
         self.force = g["contact_force"][:]  # [N, 7, 3]
         self.point = g["contact_point"][:] if "contact_point" in g else self.capsules.mean(axis=2)
+        # Per obstacle (index i-1): the sum of its forces and its strongest link's contact point.
+        self.obstacle_force = g["obstacle_force"][:] if "obstacle_force" in g else None
+        self.obstacle_point = g["obstacle_point"][:] if "obstacle_point" in g else None
         self.r = g["r"][:]
         self.thresholds = {key: float(a[key]) for key in ("monitor.r_relax", "monitor.r_abort")
                            if key in a and float(a[key]) > 0}
@@ -78,11 +138,18 @@ class SceneData:
         j = int(np.argmax(norms))
         return (self.point[k, j], self.force[k, j]) if norms[j] > 0 else None
 
+    def contacts(self, k):
+        """[(point, force)] of the contacts at tick k: one per obstacle that touches, from
+        obstacle_force and obstacle_point; files without them: the most loaded link's."""
+        if self.obstacle_force is None or self.obstacle_point is None:
+            c = self.strongest_contact(k)
+            return [] if c is None else [c]
+        return [(self.obstacle_point[k, i], self.obstacle_force[k, i]) for i in range(self.obstacle_force.shape[1])
+                if np.linalg.norm(self.obstacle_force[k, i]) > 0]
+
     def bounds(self):
         """(low, high) corners of a box holding the arm, the paths and the obstacle over the run."""
         pts = [self.capsules.reshape(-1, 3), self.desired]
-        if self.obstacle is not None:
-            c, r = self.obstacle
-            pts.append(np.array([c - r, c + r]))
+        pts += [o.extent() for o in self.obstacles]
         allp = np.concatenate(pts)
         return allp.min(axis=0) - 0.1, allp.max(axis=0) + 0.1
