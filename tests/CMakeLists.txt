@@ -124,9 +124,15 @@ lwr_pytest(apps.lwr_report_sweeps apps/test_lwr_report_sweeps.py $<TARGET_FILE:l
 lwr_pytest(apps.lwr_report_integrators apps/test_lwr_report_integrators.py $<TARGET_FILE:lwr-batch> ${CMAKE_BINARY_DIR}/bin/lwr-report)
 # lwr-report --animate: frame count and size of the MP4 and GIF, the force arrow at the peak, the same bytes twice.
 lwr_pytest(apps.lwr_report_animate apps/test_lwr_report_animate.py $<TARGET_FILE:lwr-sim> ${CMAKE_BINARY_DIR}/bin/lwr-report)
-# lwr-report --html in headless Chromium (software WebGL): drawn without errors, the arm moves, the arrow.
-lwr_pytest(apps.lwr_report_viewer apps/test_lwr_report_viewer.py $<TARGET_FILE:lwr-sim> ${CMAKE_BINARY_DIR}/bin/lwr-report)
-set_tests_properties(apps.lwr_report_animate apps.lwr_report_viewer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
+# lwr-report --viewer in headless Chromium (software WebGL): drawn without errors in every layout, the
+# flange from link_pose projected with the page's camera on the arm's pixels, the arrow.
+lwr_pytest(apps.lwr_report_viewer apps/test_lwr_report_viewer.py $<TARGET_FILE:lwr-sim> ${CMAKE_BINARY_DIR}/bin/lwr-report
+           ${PROJECT_SOURCE_DIR})
+# The obstacles of the shipped examples (box, spheres, a moving one) in the viewer and the animation.
+lwr_pytest(apps.lwr_report_obstacles apps/test_lwr_report_obstacles.py $<TARGET_FILE:lwr-sim>
+           ${CMAKE_BINARY_DIR}/bin/lwr-report ${PROJECT_SOURCE_DIR})
+set_tests_properties(apps.lwr_report_animate apps.lwr_report_viewer apps.lwr_report_obstacles PROPERTIES
+                     SKIP_RETURN_CODE 77 TIMEOUT 600)
 # The report's file contract (what a batch varies, mode names) on synthetic files, and old files refused.
 lwr_pytest(apps.lwr_report_io apps/test_lwr_report_io.py ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin/lwr-report)
 # Reading the files without this program: docs/schema.md names everything written; the readers.

@@ -42,8 +42,11 @@ function build() {
   for (const p of panes) for (const v of p.views) p.scene.add(v.group);
   const box = sceneBox(runs);
   const mid = box.getCenter(new THREE.Vector3()), size = box.getSize(new THREE.Vector3()).length();
-  controls.target.copy(mid);  // from the front left, at a distance that holds the runs
-  camera.position.set(mid.x - 0.55 * size, mid.y - 1.1 * size, mid.z + 0.6 * size);
+  // From the front left, at a distance that holds the runs; farther in narrow panes (side by side),
+  // whose width, not height, must hold the scene.
+  const aspect = canvas.clientWidth / panes.length / Math.max(1, canvas.clientHeight), far = Math.max(1, 1.1 / aspect);
+  controls.target.copy(mid);
+  camera.position.set(mid.x - 0.55 * size * far, mid.y - 1.1 * size * far, mid.z + 0.6 * size * far);
   controls.update();
   const tEnd = Math.max(...runs.map((r) => r.t[r.t.length - 1]));
   $("slider").max = tEnd;
