@@ -20,7 +20,8 @@ controls.addEventListener("change", () => draw());
 // A colour per run (its index in the file) for the plots of several runs and the pane labels.
 const RUN_COLORS = ["#222222", "#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"];
 const runColor = (r) => RUN_COLORS[DATA.runs.indexOf(r) % RUN_COLORS.length];
-let layout = "single", primary = null, panes = [], time = 0;
+// view: where the camera starts (front left, from above, from the side), until the mouse moves it.
+let layout = "single", primary = null, panes = [], time = 0, view = "front";
 
 function shownRuns() {
   if (layout === "single") return [primary];
@@ -46,7 +47,8 @@ function build() {
   // whose width, not height, must hold the scene.
   const aspect = canvas.clientWidth / panes.length / Math.max(1, canvas.clientHeight), far = Math.max(1, 1.1 / aspect);
   controls.target.copy(mid);
-  camera.position.set(mid.x - 0.55 * size * far, mid.y - 1.1 * size * far, mid.z + 0.6 * size * far);
+  const eye = {front: [-0.55, -1.1, 0.6], top: [0, -0.02, 1.3], side: [1.25, 0, 0.3]}[view];
+  camera.position.set(mid.x + eye[0] * size * far, mid.y + eye[1] * size * far, mid.z + eye[2] * size * far);
   controls.update();
   const tEnd = Math.max(...runs.map((r) => r.t[r.t.length - 1]));
   $("slider").max = tEnd;
@@ -195,7 +197,8 @@ function select(name, newLayout) {
 }
 
 // ---- start: the URL's fragment may choose the run, the time, the layout and the runs shown
-// (#run=test2&t=0.35&layout=side&runs=test1,test2,test3; default: all runs shown)
+// and the camera's start (#run=test2&t=0.35&layout=side&runs=test1,test2,test3&view=top; default:
+// all runs shown, view=front)
 const hash = new URLSearchParams(location.hash.slice(1));
 const wanted = hash.get("runs") ? hash.get("runs").split(",") : DATA.runs.map((r) => r.name);
 for (const r of DATA.runs) {
@@ -212,6 +215,8 @@ for (const r of DATA.runs) {
   $("shown").appendChild(label);
 }
 time = parseFloat(hash.get("t") || "0");
+view = hash.get("view") || "front";
+if (!["front", "top", "side"].includes(view)) fail("view '" + view + "'; allowed: front, top, side");
 select(hash.get("run") || DATA.runs[0].name, hash.get("layout") || "single");
 const gl = renderer.getContext();
 if (!gl || gl.isContextLost()) fail("the WebGL context is lost");
