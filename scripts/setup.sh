@@ -13,7 +13,7 @@ PKGS=(
   libsimbody-dev libsundials-dev libeigen3-dev libhdf5-dev libboost-program-options-dev
   libyaml-cpp-dev liborocos-kdl-dev liburdfdom-dev libtinyxml2-dev libkdl-parser-dev libgtest-dev libbenchmark-dev pkg-config
   python3-numpy python3-h5py python3-matplotlib python3-yaml
-  ffmpeg libjs-three     # lwr-report --animate (H.264 and GIF), --html (three.js embedded in the page)
+  ffmpeg libjs-three     # lwr-report --animate (H.264 and GIF), --viewer (the build embeds three.js in its page)
   chromium-headless-shell  # tests/apps/test_lwr_report_viewer.py loads the page (skipped without it)
   pybind11-dev python3-pybind11 python3-dev python3-pytest  # python/: the module lwrcollision and its tests
   slurm-wlm munge  # tests/apps/test_slurm.py: a single-node cluster for lwr-batch --shard

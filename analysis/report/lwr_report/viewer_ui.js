@@ -47,7 +47,7 @@ function build() {
   // whose width, not height, must hold the scene.
   const aspect = canvas.clientWidth / panes.length / Math.max(1, canvas.clientHeight), far = Math.max(1, 1.1 / aspect);
   controls.target.copy(mid);
-  const eye = {front: [-0.55, -1.1, 0.6], top: [0, -0.02, 1.3], side: [1.25, 0, 0.3]}[view];
+  const eye = {front: [-0.55, -1.1, 0.6], top: [0, -0.02, 1.9], side: [1.25, 0, 0.3]}[view];
   camera.position.set(mid.x + eye[0] * size * far, mid.y + eye[1] * size * far, mid.z + eye[2] * size * far);
   controls.update();
   const tEnd = Math.max(...runs.map((r) => r.t[r.t.length - 1]));
