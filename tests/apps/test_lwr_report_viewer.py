@@ -23,8 +23,9 @@ headless Chromium with software WebGL (SwiftShader):
   overlaid: test 3's flange at its end lands on its translucent ghost (not the
   background) on test 2's scene, test 2's on test 2's arm;
 - the magenta force arrow at test 2's peak force only.
-Skipped (exit 77) without a Chromium (Debian's chromium-headless-shell or
-chromium).
+The build's bundler (viewer_bundle.py) without three.js is exit 1 naming the
+missing file and LWR_THREE_DIR, writing nothing. The rest is skipped (exit
+77) without a Chromium (Debian's chromium-headless-shell or chromium).
 
 Usage: test_lwr_report_viewer.py LWR-SIM LWR-REPORT SOURCE-DIR"""
 import json
@@ -37,12 +38,20 @@ import numpy as np
 import yaml
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from testlib import check, finish, run, temp_dir  # noqa: E402
+from testlib import check, failures, finish, run, temp_dir  # noqa: E402
 from viewer_testlib import (BROWSER, LINK_RGB, background, flange, matches, neighbourhood, project,  # noqa: E402
                             screenshot, status)
 
 sim, report, src = sys.argv[1], sys.argv[2], sys.argv[3]
+with temp_dir() as tmp:  # the build's bundler without three.js: exit 1 naming the file, nothing written
+    bundler = os.path.join(src, "analysis", "report", "lwr_report", "viewer_bundle.py")
+    r = run("/usr/bin/python3", "-B", bundler, os.path.join(tmp, "no-three"), os.path.join(tmp, "page.html"))
+    check(r.returncode == 1 and "no-three/three.min.js' not found" in r.stderr and "LWR_THREE_DIR" in r.stderr,
+          f"viewer_bundle.py without three.js: exit {r.returncode}, {r.stderr.strip()}")
+    check(not os.listdir(tmp), f"viewer_bundle.py without three.js: wrote {os.listdir(tmp)}")
 if BROWSER is None:
+    if failures:
+        finish("")
     print("SKIP: no headless Chromium (scripts/setup.sh installs Debian's chromium-headless-shell)")
     sys.exit(77)
 with open(os.path.join(src, "model", "lwr4_params.yaml"), encoding="utf-8") as fh:
