@@ -16,7 +16,11 @@ endif()
 set(_lwr_orbit_js "${LWR_THREE_DIR}/examples/js/controls/OrbitControls.js")
 foreach(_f IN ITEMS "${_lwr_three_js}" "${_lwr_orbit_js}")
   if(NOT EXISTS "${_f}")
-    message(FATAL_ERROR "lwr-report's viewer needs three.js: '${_f}' not found. Install Debian's libjs-three "
+    set(_alt "")
+    if(_f STREQUAL _lwr_three_js)
+      set(_alt " (nor '${LWR_THREE_DIR}/three.min.js')")
+    endif()
+    message(FATAL_ERROR "lwr-report's viewer needs three.js: '${_f}' not found${_alt}. Install Debian's libjs-three "
                         "(scripts/setup.sh does) or give -DLWR_THREE_DIR=<folder of npm's three@0.111>.")
   endif()
 endforeach()
