@@ -89,7 +89,7 @@ def loaded(page, fragment, run_name, time, n_panes):
     return panes
 
 
-def on_arm(img, pane, p, what, palette=LINK_RGB, share=0.6, **kw):
+def on_arm(img, pane, p, what, palette=LINK_RGB, share=0.5, **kw):
     """Checks that world point p projects into the pane onto pixels of `palette`; returns the pixel."""
     at, inside = project(pane, p)
     nb = neighbourhood(img, at)
