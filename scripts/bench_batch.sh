@@ -9,6 +9,8 @@
 # Usage: scripts/bench_batch.sh [BUILD_DIR] [BATCH...]
 #   BATCH: short400 short4000 (50 ms motions without obstacle, --save summary),
 #          paper200 (200 cases of the paper's scene, --save summary),
+#          paper10000 (10,000 cases of the paper's scene, --save summary: the
+#          memory and after-last-case targets; about 20 min on 2 idle cores),
 #          rotor (--study rotor: 12 cases with time series),
 #          series25 (25 cases of the paper's scene with time series),
 #          merge8x1250 (8 shards x 1,250 cases of 2 ms motions, --save summary, then
@@ -48,11 +50,15 @@ write_grid() {  # NAME -> $dir/NAME.ini, and the lwr-batch arguments in $args
       printf '%s\n' '# 40 x 5 = 200 cases around the paper'"'"'s obstacle' '[obstacle]' \
         'stiffness = linspace(5e3, 2e4, 40)' 'radius = 0.03:0.005:0.05' > "$dir/$1.ini"
       args="--grid $dir/$1.ini --save summary" ;;
+    paper10000)
+      printf '%s\n' '# 100 x 100 = 10,000 cases around the paper'"'"'s obstacle' '[obstacle]' \
+        'stiffness = linspace(5e3, 2e4, 100)' 'radius = linspace(0.03, 0.05, 100)' > "$dir/$1.ini"
+      args="--grid $dir/$1.ini --save summary" ;;
     rotor) args="--study rotor" ;;
     series25)
       printf '%s\n' '[obstacle]' 'stiffness = linspace(5e3, 2e4, 5)' 'radius = 0.03:0.005:0.05' > "$dir/$1.ini"
       args="--grid $dir/$1.ini --save series" ;;
-    *) echo "bench_batch.sh: unknown batch '$1' (short400 short4000 paper200 rotor series25 merge8x1250)" >&2
+    *) echo "bench_batch.sh: unknown batch '$1' (short400 short4000 paper200 paper10000 rotor series25 merge8x1250)" >&2
        exit 2 ;;
   esac
 }
