@@ -9,4 +9,4 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 mkdir -p results
 build/bin/lwr-sim --output results/paper.h5 "$@"
-build/bin/lwr-report results/paper.h5 --out results/paper_figures --animate test2 --html
+build/bin/lwr-report results/paper.h5 --out results/paper_figures --animate test2 --viewer
