@@ -12,6 +12,8 @@ inline constexpr const char* kModelFileHashAttribute = "model.file_sha256";
 inline constexpr const char* kControllerFileHashAttribute = "model.controller_file_sha256";
 // The plant's URDF (model.robot; "" for a YAML model file).
 inline constexpr const char* kUrdfHashAttribute = "model.urdf_sha256";
+// The robot's defaults file the scenario was built on (model.robot's NAME.ini; "" none).
+inline constexpr const char* kRobotDefaultsHashAttribute = "model.robot_defaults_sha256";
 
 // Records the plant's and the controller's model files in `run`: model_files
 // and the three hash attributes (appended to run.parameters). A URDF robot's

@@ -14,6 +14,7 @@
 #include "apps/app_main.h"
 #include "apps/scene_search_trends.h"
 #include "experiments/scenario/options.h"
+#include "experiments/scenario/robot_defaults.h"
 #include "experiments/scenario/scenario_ini.h"
 #include "experiments/sim/runner.h"
 #include "experiments/sim/scene_generator.h"
@@ -171,15 +172,21 @@ int run(int argc, char** argv) {
     std::fputs(kHelp, stdout);
     return lwr::app::kOk;
   }
-  lwr::Scenario sc = vm.count("scenario") ? lwr::loadScenarioFile(vm["scenario"].as<std::string>()) : lwr::Scenario{};
+  std::string robot;
   if (vm.count("robot")) {
-    std::string robot = vm["robot"].as<std::string>();
+    robot = vm["robot"].as<std::string>();
     if (lwr::isPathValue("model.robot", robot)) robot = std::filesystem::absolute(robot).lexically_normal().string();
     try {
       lwr::loadRobot(robot);
+      lwr::loadRobotDefaults(robot);
     } catch (const lwr::InputError& e) {
       throw lwr::OptionError(std::string("--robot: ") + e.what());
     }
+  }
+  // The robot's defaults under the scenario file (experiments/scenario/robot_defaults.h).
+  lwr::Scenario sc = vm.count("scenario") ? lwr::loadScenarioFile(vm["scenario"].as<std::string>(), robot)
+                                          : lwr::robotScenario(robot);
+  if (!robot.empty()) {
     sc.model.robot = robot;
     lwr::validateScenario(sc);
   }

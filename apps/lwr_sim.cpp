@@ -227,12 +227,14 @@ std::vector<lwr::Scenario> scenariosOf(const Plan& p, const po::variables_map& m
   if (stored) {
     scenarios = {stored->scenario};
   } else if (!p.scenario_file.empty()) {
-    scenarios = {lwr::loadScenarioFile(p.scenario_file)};
+    const auto robot = merged.find("model.robot");  // the command line's robot wins over the file's
+    scenarios = {lwr::loadScenarioFile(
+        p.scenario_file, robot == merged.end() || robot->second.empty() ? "" : robot->second.as<std::string>())};
   } else if (!p.strategy.empty()) {
-    scenarios = {lwr::Scenario{}};
+    scenarios = {lwr::robotScenarioOf(merged)};  // the robot's defaults (docs/options.md)
     scenarios[0].name = p.strategy;  // --name, below, may rename it
   } else {
-    scenarios = lwr::paperTests(lwr::Scenario{});
+    scenarios = lwr::paperTests(lwr::robotScenarioOf(merged));
     if (p.test > 0) scenarios = {scenarios[static_cast<std::size_t>(p.test - 1)]};
   }
   for (lwr::Scenario& s : scenarios) {

@@ -8,6 +8,7 @@
 #include "experiments/batch/grid_values.h"
 #include "experiments/scenario/ini.h"
 #include "experiments/scenario/options.h"
+#include "experiments/scenario/robot_defaults.h"
 #include "experiments/sim/runner.h"
 #include "experiments/sim/scene_generator.h"
 
@@ -30,10 +31,20 @@ double settingNumber(const IniEntry& e, const std::string& source, double min, d
   return v;
 }
 
-// The base scenario: the default one with the options of the text's other sections.
+// The base scenario: the default one (the robot's, with model.robot:
+// experiments/scenario/robot_defaults.h) with the options of the text's other sections.
 Scenario baseScenario(const std::string& text, const std::string& source) {
+  const std::vector<IniEntry> entries = parseIni(text, source);
+  std::string robot;
+  for (const IniEntry& e : entries)
+    if (e.key == "model.robot") robot = e.value;
   Scenario base;
-  for (const IniEntry& e : parseIni(text, source)) {
+  try {
+    base = robotScenario(robot);
+  } catch (const OptionError& e) {
+    throw OptionError(source + ": model.robot: " + e.what());
+  }
+  for (const IniEntry& e : entries) {
     if (e.section == "claims") continue;
     if (!findOption(e.key) || e.key == "name")
       throw OptionError(source + ":" + std::to_string(e.line) + ": unknown option '" + e.key +

@@ -5,6 +5,7 @@
 
 #include "experiments/batch/grid_plan.h"
 #include "experiments/scenario/options.h"
+#include "experiments/scenario/robot_defaults.h"
 #include "experiments/sim/runner.h"
 #include "experiments/sim/start_checks.h"
 
@@ -108,7 +109,12 @@ GridCase buildCase(const Plan& p, std::size_t full, std::size_t index, std::size
   GridCase c;
   c.index = index;
   c.name = caseName(index, count);
-  Scenario s;
+  // The case's robot first: its defaults (experiments/scenario/robot_defaults.h)
+  // lie under paper_test and every value of the grid.
+  std::string robot;
+  for (std::size_t k = 0; k < p.axes.size(); ++k)
+    if (p.axes[k].option == "model.robot") robot = p.axes[k].value(digit[k]);
+  Scenario s = robotScenario(robot);
   // paper_test first, so that the options below can still override it.
   for (std::size_t k = 0; k < p.axes.size(); ++k) {
     if (p.axes[k].option != kPaperTest) continue;

@@ -11,6 +11,7 @@
 #include "analysis/hdf5_reader.h"
 #include "analysis/model_files.h"
 #include "experiments/scenario/options.h"
+#include "experiments/scenario/robot_defaults.h"
 #include "model/sha256.h"
 #include "model/urdf_robot.h"
 
@@ -128,6 +129,15 @@ StoredRun loadStoredRun(const std::string& path, const std::string& run) {
                                    [&](const ModelFileUse& u) { return sha && u.sha256 == *sha; });
     checkModelFile(path, where, kUrdfHashAttribute, "model.robot's URDF", copy == stored.end() ? "" : copy->path,
                    stored, substituted, out);
+  }
+  // The robot's defaults file the run was built on: the rerun records it again.
+  const auto defaults_hash = out.other_attributes.find(kRobotDefaultsHashAttribute);
+  const std::string* defaults_sha =
+      defaults_hash == out.other_attributes.end() ? nullptr : std::get_if<std::string>(&defaults_hash->second);
+  if (!m.robot.empty() && defaults_sha && !defaults_sha->empty()) {
+    out.scenario.robot_defaults = robotDefaultsFile(m.robot);
+    checkModelFile(path, where, kRobotDefaultsHashAttribute, "model.robot's defaults file",
+                   out.scenario.robot_defaults, stored, substituted, out);
   }
   checkModelFile(path, where, kControllerFileHashAttribute,
                  m.controller_file.empty() ? "the controller's model file" : "model.controller_file", controller, stored,

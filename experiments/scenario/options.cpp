@@ -15,6 +15,7 @@
 #include "experiments/scenario/ini.h"
 #include "experiments/scenario/option_fields.h"
 #include "experiments/scenario/option_values.h"
+#include "experiments/scenario/robot_defaults.h"
 #include "model/lwr_parameters.h"
 #include "model/urdf_robot.h"
 
@@ -160,12 +161,17 @@ void applyOptions(const po::variables_map& vm, Scenario& s) {
   validateScenario(s);
 }
 
-Scenario loadScenarioFile(const std::string& ini_path) {
+Scenario loadScenarioFile(const std::string& ini_path, const std::string& robot) {
   const po::options_description desc = scenarioOptions();
   po::variables_map vm;
   storeConfigFile(ini_path, desc, vm);
   Scenario s;
   try {
+    // The robot's defaults under the file's values (robot_defaults.h): the
+    // robot the caller names (its command line), else the file's model.robot.
+    const auto it = vm.find("model.robot");
+    const bool in_file = it != vm.end() && !it->second.empty();
+    s = robotScenario(!robot.empty() || !in_file ? robot : boost::any_cast<std::string>(it->second.value()));
     applyOptions(vm, s);  // values were checked with their lines; only cross-field rules can fail
   } catch (const OptionError& e) {
     const std::string what = e.what();
@@ -173,6 +179,16 @@ Scenario loadScenarioFile(const std::string& ini_path) {
     throw OptionError(ini_path + ": " + what);
   }
   return s;
+}
+
+Scenario robotScenarioOf(const po::variables_map& vm) {
+  const auto it = vm.find("model.robot");
+  if (it == vm.end() || it->second.empty()) return Scenario{};
+  try {
+    return robotScenario(boost::any_cast<std::string>(it->second.value()));
+  } catch (const OptionError& e) {
+    throw OptionError(whereOf(vm, "model.robot") + ": " + e.what());
+  }
 }
 
 void setOption(Scenario& s, const std::string& name, const std::string& value_text) {

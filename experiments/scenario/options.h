@@ -84,7 +84,14 @@ void storeConfigFile(const std::string& ini_path, const boost::program_options::
 void applyOptions(const boost::program_options::variables_map& vm, Scenario& s);
 
 // A default Scenario overridden by an INI file of table options, validated.
-Scenario loadScenarioFile(const std::string& ini_path);
+// With model.robot (`robot`, as the caller's command line names it, else the
+// file's own), the defaults are the robot's (robotScenario,
+// experiments/scenario/robot_defaults.h) and the file's values go on top.
+Scenario loadScenarioFile(const std::string& ini_path, const std::string& robot = "");
+
+// robotScenario of the model.robot that vm holds (the command line or a
+// --config file), or the built-in defaults; errors name where it was set.
+Scenario robotScenarioOf(const boost::program_options::variables_map& vm);
 
 // Sets one option from its text (as on the command line), without the
 // cross-field checks of validateScenario; for grid runners.

@@ -18,6 +18,12 @@ struct Scenario {
   // with model.robot the thresholds are 1 % of that robot's effort limits
   // (validateScenario; docs/options.md). Not an option, not stored.
   bool r_low_given = false;
+  // The robot's defaults file applied to this scenario (experiments/scenario/
+  // robot_defaults.h; "" none) and its thresholds of the paper's tests 2 and 3
+  // (paperTests(); the LWR's 3 and 4 N*m by default). Not options: the run
+  // stores the file itself (docs/schema.md, "Model files").
+  std::string robot_defaults;
+  double paper_r_relax = 3.0, paper_r_abort = 4.0;
 #define LWR_SCENARIO_MEMBER(Struct, member) Struct member;
   LWR_SCENARIO_SECTIONS(LWR_SCENARIO_MEMBER)  // one member per section, named like it
 #undef LWR_SCENARIO_MEMBER

@@ -7,6 +7,7 @@
 #include "analysis/run_warnings.h"
 #include "model/urdf_robot.h"
 #include "experiments/scenario/options.h"
+#include "experiments/scenario/robot_defaults.h"
 #include "experiments/scenario/scenario_warnings.h"
 #include "experiments/sim/simulator.h"
 #include "experiments/sim/start_checks.h"
@@ -67,6 +68,18 @@ void attachWarnings(const Scenario& scenario, const LwrParameters& params, RunRe
     run.status = RunStatus::failure("strict: " + warnings.front());
 }
 
+// The robot's defaults file the scenario was built on, stored like a model
+// file (docs/schema.md, "Model files"); "" without one.
+void recordRobotDefaults(RunResult& run, const Scenario& scenario) {
+  std::string sha;
+  if (!scenario.robot_defaults.empty()) {
+    const RobotDefaults& d = loadRobotDefaults(scenario.model.robot);
+    run.model_files.push_back({d.path, d.sha256, d.text});
+    sha = d.sha256;
+  }
+  run.parameters.emplace_back(kRobotDefaultsHashAttribute, sha);
+}
+
 }  // namespace
 
 RunResult runScenario(const Scenario& given, const StrategyFactory& strategy) {
@@ -82,6 +95,7 @@ RunResult runScenario(const Scenario& given, const StrategyFactory& strategy) {
   run.parameters = scenarioAttributes(scenario);
   if (cal) addCalibrationAttributes(cal->fit, run);
   recordModelFiles(run, params, controller);  // docs/schema.md, "Model files"
+  recordRobotDefaults(run, given);
   MetricsContext ctx = makeMetricsContext(params.qd_max_rad_per_s, params.q_min_rad, params.q_max_rad,
                                           params.tau_max_Nm);
   ctx.contact_point_speed_m_per_s = &run.contact_point_speed;
@@ -108,10 +122,12 @@ std::vector<Scenario> paperTests(const Scenario& base) {
   tests[0].strategy.kind = "nullspace";
   tests[0].monitor.r_relax = 0.0;  // test 1: no r_relax, no r_abort
   tests[0].monitor.r_abort = 0.0;
-  tests[1].monitor.r_relax = 3.0;  // test 2: r_relax = 3 N·m
+  // The LWR's r_relax = 3 N·m (test 2) and r_abort = 4 N·m (test 3) unless
+  // the robot's defaults give its own (experiments/scenario/robot_defaults.h).
+  tests[1].monitor.r_relax = base.paper_r_relax;  // test 2: r_relax only
   tests[1].monitor.r_abort = 0.0;
-  tests[2].monitor.r_relax = 3.0;  // test 3: r_relax = 3, r_abort = 4 N·m
-  tests[2].monitor.r_abort = 4.0;
+  tests[2].monitor.r_relax = base.paper_r_relax;  // test 3: r_relax and r_abort
+  tests[2].monitor.r_abort = base.paper_r_abort;
   return tests;
 }
 
