@@ -111,6 +111,8 @@ lwr_pytest(apps.lwr_scene_search apps/test_lwr_scene_search.py $<TARGET_FILE:lwr
 lwr_pytest(apps.lwr_sim_from apps/test_lwr_sim_from.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>)
 lwr_pytest(apps.robot_option apps/test_robot_option.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-dynamics>
            ${PROJECT_SOURCE_DIR}/model/robots ${CMAKE_BINARY_DIR}/bin/lwr-report)
+lwr_pytest(apps.robot_defaults apps/test_robot_defaults.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>
+           ${PROJECT_SOURCE_DIR}/model/robots ${PROJECT_SOURCE_DIR}/docs/options.md)
 # model/robots/lwr4 is the output of its generator from the YAML model file (docs/model.md).
 add_test(NAME scripts.make_lwr4_urdf COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/make_lwr4_urdf.py --check)
 lwr_pytest(apps.lwr_report apps/test_lwr_report.py $<TARGET_FILE:lwr-sim> ${CMAKE_BINARY_DIR}/bin/lwr-report)
