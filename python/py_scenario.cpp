@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "experiments/scenario/options.h"
+#include "experiments/scenario/robot_defaults.h"
 #include "experiments/scenario/scenario_ini.h"
 #include "experiments/sim/runner.h"
 #include "python/bindings.h"
@@ -81,6 +82,17 @@ void applyOverrides(Scenario& s, const py::dict& overrides) {
   applyOptions(vm, s);
 }
 
+// The robot the options name (model.robot, or model={"robot": ...}), "" for none:
+// its defaults lie under every option (experiments/scenario/robot_defaults.h).
+static std::string robotOf(const py::dict& overrides) {
+  std::vector<std::pair<std::string, std::string>> kv;
+  flatten(overrides, "", kv);
+  std::string robot;
+  for (const auto& [k, v] : kv)
+    if (k == "model.robot") robot = v;
+  return robot;
+}
+
 namespace {
 
 py::object attributeObject(const AttributeValue& v) {
@@ -98,7 +110,7 @@ py::dict optionsDict(const Scenario& s) {
 
 Scenario fromIni(const std::string& path, const py::kwargs& overrides) {
   requireRegularFile("--scenario", path);
-  Scenario s = loadScenarioFile(path);
+  Scenario s = loadScenarioFile(path, robotOf(overrides));
   applyOverrides(s, overrides);
   return s;
 }
@@ -117,7 +129,7 @@ std::vector<Scenario> paperTestScenarios(const py::kwargs& overrides) {
       throw OptionError("--name: the paper's runs are named test1, test2, test3; allowed with --scenario FILE "
                         "or --strategy NAME");
   }
-  std::vector<Scenario> tests = paperTests(Scenario{});
+  std::vector<Scenario> tests = paperTests(robotScenario(robotOf(overrides)));
   for (Scenario& s : tests) applyOverrides(s, overrides);
   return tests;
 }
@@ -132,7 +144,7 @@ void bindScenario(py::module_& m) {
                              "nested, obstacle={\"stiffness\": 2e4}. Values: numbers, bools, strings, sequences "
                              "for vectors. A bad value raises ValueError with the command line's message.")
       .def(py::init([](const py::kwargs& kw) {
-             Scenario s;
+             Scenario s = robotScenario(robotOf(kw));
              applyOverrides(s, kw);
              return s;
            }),
