@@ -1,7 +1,9 @@
 // model.robot (docs/options.md): the `--robot` short form, one way to name the
 // robot (model.robot and model.file exclude each other), a URDF robot's one
 // dynamics set, the thresholds' default of 1 % of the robot's effort limits,
-// and a FILE.urdf in an INI file resolved against the file's folder.
+// and a FILE.urdf in an INI file resolved against the file's folder; a
+// robot's own defaults (NAME.ini, experiments/scenario/robot_defaults.h):
+// none without a robot, inside the robot's limits, under a scenario file.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,6 +14,7 @@
 #include <boost/program_options.hpp>
 
 #include "experiments/scenario/options.h"
+#include "experiments/scenario/robot_defaults.h"
 #include "model/urdf_robot.h"
 
 namespace po = boost::program_options;
@@ -87,6 +90,46 @@ TEST(RobotOptions, OneWayToNameTheRobot) {
                        "gaz2016_verbatim"}),
             "");
   EXPECT_CONTAINS(argsError({"--robot", "nosuch"}), "--model.robot: model.robot: no robot 'nosuch' in");
+}
+
+TEST(RobotDefaults, NoneWithoutARobot) {
+  // The default run's scenario is the table's defaults, option for option.
+  EXPECT_EQ(scenarioAttributes(robotScenario("")), scenarioAttributes(Scenario{}));
+  EXPECT_EQ(robotScenario("").robot_defaults, "");
+  EXPECT_EQ(robotDefaultsFile("panda"), robotsDirectory() + "/panda/panda.ini");
+}
+
+TEST(RobotDefaults, EachShippedStartIsInsideItsLimits) {
+  for (const char* name : {"panda", "iiwa14"}) {
+    const Scenario s = robotScenario(name);
+    const LwrParameters p = loadRobot(name);
+    EXPECT_EQ(s.model.robot, name);
+    EXPECT_EQ(s.robot_defaults, robotDefaultsFile(name));
+    for (int j = 0; j < 7; ++j) {
+      EXPECT_GE(s.trajectory.q_initial[j], p.q_min_rad[j] + 0.1) << name << " joint " << j + 1;
+      EXPECT_LE(s.trajectory.q_initial[j], p.q_max_rad[j] - 0.1) << name << " joint " << j + 1;
+    }
+    // Not set by the file: 1 % of the efforts. The paper's tests' thresholds (paperTests;
+    // tests/apps/test_robot_defaults.py) lie above every r_low (r_relax) and above r_relax (r_abort).
+    EXPECT_EQ(s.monitor.r_low, p.tau_max_Nm / 100.0) << name;
+    EXPECT_GT(s.paper_r_relax, s.monitor.r_low.maxCoeff()) << name;
+    EXPECT_GT(s.paper_r_abort, s.paper_r_relax) << name;
+    EXPECT_EQ(s.monitor.r_relax, 0.0) << name << ": a custom scenario keeps the table's r_relax";
+  }
+}
+
+TEST(RobotDefaults, UnderTheScenarioFile) {
+  const std::string dir = ::testing::TempDir() + "robot_defaults";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/s.ini") << "[model]\nrobot = panda\n[obstacle]\nstiffness = 2e4\n";
+  const Scenario s = loadScenarioFile(dir + "/s.ini"), robot = robotScenario("panda");
+  EXPECT_EQ(s.obstacle.stiffness, 2e4);
+  EXPECT_EQ(s.obstacle.center, robot.obstacle.center);
+  EXPECT_EQ(s.trajectory.q_initial, robot.trajectory.q_initial);
+  EXPECT_NE(s.trajectory.q_initial, Scenario{}.trajectory.q_initial);
+  // The caller's robot (its command line) over the file's.
+  EXPECT_EQ(loadScenarioFile(dir + "/s.ini", "iiwa14").trajectory.q_initial,
+            robotScenario("iiwa14").trajectory.q_initial);
 }
 
 }  // namespace
