@@ -10,6 +10,7 @@
 #include "experiments/scenario/option_fields.h"
 #include "experiments/scenario/option_values.h"
 #include "experiments/scenario/options.h"
+#include "experiments/scenario/robot_defaults.h"
 
 namespace lwr {
 
@@ -33,7 +34,10 @@ std::string scenarioIniText(const Scenario& s, const std::string& comment) {
   std::ostringstream out;
   std::istringstream lines(comment);
   for (std::string line; std::getline(lines, line);) out << "# " << line << "\n";
-  const Scenario defaults;
+  // What loadScenarioFile starts from: the robot's defaults with model.robot
+  // (robot_defaults.h), so that a value equal to the table's default but not
+  // to the robot's is written too.
+  const Scenario defaults = robotScenario(s.model.robot);
   for (const OptionSpec& spec : optionTable()) {
     const AttributeValue v = getField(s, spec);
     if (v == getField(defaults, spec)) continue;

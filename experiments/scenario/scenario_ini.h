@@ -1,7 +1,8 @@
 #pragma once
 // A scenario written back as an INI file of table options (docs/options.md,
 // "Syntax"), the form lwr-sim --scenario and loadScenarioFile read: every
-// option whose value differs from the default, numbers in their shortest
+// option whose value differs from the default (with model.robot: that robot's
+// defaults, experiments/scenario/robot_defaults.h), numbers in their shortest
 // exact text (so the file reads back to the same Scenario bit for bit), path
 // options made absolute (the file may be written to another folder).
 #include <string>
