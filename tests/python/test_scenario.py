@@ -92,6 +92,29 @@ def test_paper_tests_are_the_three_tests_of_docs_design_sec_7():
     assert all(s["obstacle.stiffness"] == 3e4 for s in t) and t[2].name == "test3"
 
 
+def test_a_robot_s_defaults_lie_under_the_options(examples, tmp_path):
+    # model/robots/panda/panda.ini, read here with configparser: the start and the [paper_tests] thresholds.
+    ini = configparser.ConfigParser(inline_comment_prefixes=("#",))
+    ini.read(os.path.join(examples, "..", "..", "model", "robots", "panda", "panda.ini"))
+    q = [float(x) for x in ini["trajectory"]["q_initial"].split(",")]
+    relax, abort = float(ini["paper_tests"]["r_relax"]), float(ini["paper_tests"]["r_abort"])
+    t = lc.paper_tests(**{"model.robot": "panda", "obstacle.stiffness": 2e4})
+    assert [s["monitor.r_relax"] for s in t] == [0, relax, relax]
+    assert [s["monitor.r_abort"] for s in t] == [0, 0, abort]
+    assert all(np.array_equal(s["trajectory.q_initial"], q) and s["obstacle.stiffness"] == 2e4 for s in t)
+    s = lc.Scenario(model={"robot": "panda"})
+    assert np.array_equal(s["trajectory.q_initial"], q) and s["monitor.r_relax"] == 0
+    # A value equal to the table's default but not to the robot's survives to_ini / from_ini.
+    lwr_q = lc.Scenario()["trajectory.q_initial"]
+    s = lc.Scenario(**{"model.robot": "panda", "control.K_V0": [25, 20, 15, 10, 7.5, 6.5, 5]})
+    p = tmp_path / "p.ini"
+    p.write_text(s.to_ini())
+    back = lc.Scenario.from_ini(str(p))
+    for k, v in s.options().items():
+        assert np.array_equal(back[k], v), k
+    assert not np.array_equal(back["trajectory.q_initial"], lwr_q)
+
+
 def test_paper_tests_refuse_what_lwr_sim_refuses():
     sim = program("LWR_SIM")
     with pytest.raises(ValueError) as e:
