@@ -101,7 +101,8 @@ TEST(RobotDefaults, NoneWithoutARobot) {
 
 TEST(RobotDefaults, EachShippedStartIsInsideItsLimits) {
   for (const char* name : {"panda", "iiwa14"}) {
-    const Scenario s = robotScenario(name);
+    Scenario s = robotScenario(name);
+    validateScenario(s);  // as every program does before a run (the r_low rule)
     const LwrParameters p = loadRobot(name);
     EXPECT_EQ(s.model.robot, name);
     EXPECT_EQ(s.robot_defaults, robotDefaultsFile(name));
