@@ -40,7 +40,8 @@ std::string scenarioIniText(const Scenario& s, const std::string& comment) {
   const Scenario defaults = robotScenario(s.model.robot);
   for (const OptionSpec& spec : optionTable()) {
     const AttributeValue v = getField(s, spec);
-    if (v == getField(defaults, spec)) continue;
+    const bool robot = std::string(spec.name) == "model.robot" && !s.model.robot.empty();  // names the base
+    if (v == getField(defaults, spec) && !robot) continue;
     out << spec.name << " = " << valueText(spec, v) << "\n";
   }
   return out.str();
