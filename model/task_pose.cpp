@@ -24,7 +24,6 @@ Mat3 eulerZYXRateMatrix(const Vec3& phi) {
   return T;
 }
 
-namespace {
 // Ṫ(φ, φ̇) for the ZYX rate matrix above.
 Mat3 eulerZYXRateMatrixDot(const Vec3& phi, const Vec3& phid) {
   const double c1 = std::cos(phi[0]), s1 = std::sin(phi[0]);
@@ -35,7 +34,6 @@ Mat3 eulerZYXRateMatrixDot(const Vec3& phi, const Vec3& phid) {
         0.0, 0.0, -c2 * phid[1];
   return Td;
 }
-}  // namespace
 
 Vec6 taskPose(const Model& model, Data& data, const Vec7& q, const Mat3& R0) {
   forwardKinematics(model, data, q);

@@ -15,6 +15,8 @@ Vec3 eulerZYX(const Mat3& R);
 
 // T(φ) with ω = T(φ) φ̇ for ZYX angles.
 Mat3 eulerZYXRateMatrix(const Vec3& phi);
+// Ṫ(φ, φ̇), so that ω̇ = T φ̈ + Ṫ φ̇.
+Mat3 eulerZYXRateMatrixDot(const Vec3& phi, const Vec3& phid);
 
 // From the geometric Jacobian J = [J_v; J_ω] and bias J̇q̇ to the analytical
 // ones at Euler angles φ: J_A = [J_v; T⁻¹ J_ω] and

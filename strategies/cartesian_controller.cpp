@@ -1,6 +1,7 @@
 #include "strategies/cartesian_controller.h"
 
 #include <Eigen/Cholesky>
+#include <cmath>
 
 #include "model/kinematics.h"
 #include "model/task_pose.h"
@@ -17,11 +18,17 @@ void CartesianInverseDynamics::updateTask(const Data& terms, const Vec7& qd, con
   const Vec3 phi = eulerZYX(flange.R * R0_.transpose());
   geometricToAnalytical(phi, terms.J, terms.Jdot_qd, qd, J_, Jdot_qd_);
   x_ << flange.p, phi;
-  x_d_ << ref.p_m, Vec3::Zero();
-  e_ = x_d_ - x_;  // φ is wrapped to (−π, π] and φ_d = 0
+  x_d_ << ref.p_m, ref.phi_rad;
+  e_ = x_d_ - x_;
+  // φ lies in (−π, π]; with φ_d ≠ 0 the difference of an angle that wrapped
+  // is brought back into [−π, π] (with φ_d = 0 it already is: no change).
+  for (int i = 3; i < 6; ++i) {
+    if (e_[i] > M_PI) e_[i] -= 2.0 * M_PI;
+    else if (e_[i] < -M_PI) e_[i] += 2.0 * M_PI;
+  }
   Vec6 xd_d;
-  xd_d << ref.pd_m_per_s, Vec3::Zero();
-  xdd_d_ << ref.pdd_m_per_s2, Vec3::Zero();
+  xd_d << ref.pd_m_per_s, ref.phid_rad_per_s;
+  xdd_d_ << ref.pdd_m_per_s2, ref.phidd_rad_per_s2;
   ed_ = xd_d - J_ * qd;
 }
 

@@ -6,7 +6,8 @@
 //   Λ = (J M⁻¹ Jᵀ)⁻¹,  H_M = Λ J M⁻¹,                             (18)
 // so that, without external forces, ë + K_D ė + K_P e = 0 (22) whatever τ0.
 // The full task is x = (p, φ), m = 6, φ = ZYX angles of R R_0ᵀ
-// (model/task_pose.h) with a constant reference orientation (φ_d = 0); the
+// (model/task_pose.h), R_0 fixed; the paper's line keeps the orientation
+// (φ_d = 0), other paths give φ_d(t) and its derivatives; the
 // relaxed task (eq. 26) is the position p alone, m_r = 3, with J_rel, Λ_rel,
 // H_M,rel built the same way from the first three rows.
 // Uses only the controller's own model: measured q, q̇ in, torque out.
@@ -19,6 +20,9 @@ struct TaskReference {
   Vec3 p_m = Vec3::Zero();
   Vec3 pd_m_per_s = Vec3::Zero();
   Vec3 pdd_m_per_s2 = Vec3::Zero();
+  Vec3 phi_rad = Vec3::Zero();  // φ_d, φ̇_d, φ̈_d: ZYX angles of R_d R_0ᵀ
+  Vec3 phid_rad_per_s = Vec3::Zero();
+  Vec3 phidd_rad_per_s2 = Vec3::Zero();
 };
 
 enum class TaskSpace { Full, PositionOnly };
@@ -41,7 +45,7 @@ class CartesianInverseDynamics {
   const Vec6& error() const { return e_; }
   const Vec6& errorRate() const { return ed_; }
   const Mat6x7& analyticalJacobian() const { return J_; }
-  // ẍ_d of the reference (φ̈_d = 0) and J̇_A q̇, the other terms of eq. (21); the gains K_P, K_D.
+  // ẍ_d of the reference and J̇_A q̇, the other terms of eq. (21); the gains K_P, K_D.
   const Vec6& xddDesired() const { return xdd_d_; }
   const Vec6& analyticalJdotQd() const { return Jdot_qd_; }
   double Kp() const { return Kp_; }

@@ -56,7 +56,7 @@ lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_contact_e
           LIBS lwr_metrics)
 
 # experiments/
-lwr_gtest(test_trajectory SOURCES experiments/sim/test_trajectory.cpp LIBS lwr_trajectory)
+lwr_gtest(test_trajectory SOURCES experiments/sim/test_trajectory.cpp experiments/sim/test_waypoint_path.cpp LIBS lwr_trajectory)
 lwr_gtest(test_hdf5_writer SOURCES experiments/io/test_hdf5_writer.cpp experiments/io/test_hdf5_record.cpp
           experiments/io/test_model_files_io.cpp experiments/io/test_run_journal.cpp experiments/io/test_write_failures.cpp LIBS lwr_hdf5 lwr_model)
 lwr_gtest(test_options SOURCES experiments/scenario/test_options.cpp experiments/scenario/test_option_sections.cpp

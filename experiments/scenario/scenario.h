@@ -34,6 +34,12 @@ struct Scenario {
   const ObstacleConfig& obstacleAt(int i) const { return i == 0 ? obstacle : obstacle_extra[static_cast<std::size_t>(i - 1)]; }
   ObstacleConfig& obstacleAt(int i) { return i == 0 ? obstacle : obstacle_extra[static_cast<std::size_t>(i - 1)]; }
 
+  // Waypoint i of a waypoints path, 0-based (0 is `waypoint`, i the section
+  // `[waypoint.<i+1>]`; docs/options.md, "Paths").
+  static constexpr int kWaypoints = WaypointConfig::kInstances;
+  const WaypointConfig& waypointAt(int i) const { return i == 0 ? waypoint : waypoint_extra[static_cast<std::size_t>(i - 1)]; }
+  WaypointConfig& waypointAt(int i) { return i == 0 ? waypoint : waypoint_extra[static_cast<std::size_t>(i - 1)]; }
+
   // The controller's period 1/control.rate (s).
   double controlPeriod() const { return 1.0 / control.rate; }
   // Rest + motion + rest (s): the simulated time of the run. Not

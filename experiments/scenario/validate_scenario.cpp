@@ -175,6 +175,7 @@ void validateScenario(Scenario& s) {
   checkName(s.name);
   s.trajectory.direction.normalize();  // nonzero was checked above
   validateObstacles(s);
+  validateTrajectory(s);
   checkMaxStep(s);
   checkCvodeRotors(s);
   checkRobotOptions(s.model);

@@ -74,7 +74,8 @@ void controllerTick(RunContext& c, SimTK::State& s) {
   Vec7 q = q_true, qd = qd_true;
   if (!ctl.ideal_sensors) ctl.sensors.measure(q_true, qd_true, q, qd);
   computeAllTerms(ctl.model, ctl.terms, q, qd);  // one pass for observer, task and strategy
-  ctl.task.updateTask(ctl.terms, qd, {ref.p_m, ref.pd_m_per_s, ref.pdd_m_per_s2});
+  ctl.task.updateTask(ctl.terms, qd,
+                      {ref.p_m, ref.pd_m_per_s, ref.pdd_m_per_s2, ref.phi_rad, ref.phid_rad_per_s, ref.phidd_rad_per_s2});
   // The observer sees the torque applied over the previous tick (saturated, held), eq. (7).
   const Vec7 f = isZeroFriction(ctl.friction_model) ? Vec7::Zero() : frictionTorque(ctl.friction_model, qd);
   const Vec7 tau_seen = ctl.ideal_sensors ? ctl.tau_applied_prev : ctl.sensors.measuredTorque(ctl.tau_applied_prev);

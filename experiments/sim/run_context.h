@@ -44,7 +44,7 @@ struct RunContext {
   const Scenario& sc;
   SimbodyPlant& plant;
   const ObstacleContact* contact;
-  const LineTrajectory& trajectory;
+  const Reference& trajectory;  // the line or another path (trajectory.type)
   Controller& controller;
   Vec7 tau_max;
   RunResult& out;

@@ -5,6 +5,7 @@
 #include "experiments/sim/force_sources.h"
 #include "experiments/sim/integrator_choice.h"
 #include "experiments/sim/plant_events.h"
+#include "experiments/sim/reference_path.h"
 #include "experiments/sim/run_context.h"
 #include "model/joint_friction.h"
 #include "model/kinematics.h"
@@ -60,7 +61,8 @@ RunResult simulateRun(const Scenario& sc, const LwrParameters& plant_params, con
 
   const Model cmodel = buildModel(cp);
   const Pose start = initialFlangePose(cmodel, sc.trajectory);
-  const LineTrajectory trajectory = makeLineTrajectory(sc.trajectory, start.p + sc.trajectory.start_offset);
+  const std::unique_ptr<Reference> reference = makeReference(sc, cmodel, start.p + sc.trajectory.start_offset, start.R);
+  const Reference& trajectory = *reference;
   Controller controller = makeController(sc, cmodel, start.R, cp.capsules);  // its own model's capsules
   controller.strategy =
       strategy ? strategy(sc, controller.task) : makeStrategy(sc.strategy, sc.control, controller.task);

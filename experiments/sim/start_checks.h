@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "experiments/scenario/scenario.h"
+#include "experiments/sim/path_reach.h"
 #include "model/lwr_parameters.h"
 
 namespace lwr {
@@ -43,22 +44,6 @@ struct StartContact {
 // at t = 0) at q_initial, obstacle by obstacle (empty without obstacles).
 std::vector<StartContact> startContacts(const Scenario& sc, const LwrParameters& plant);
 
-struct PathReach {
-  bool reachable = true;
-  int samples = 0;             // samples of the line checked (up to the first miss)
-  double s_reached_m = 0.0;    // arc length of the last sample reached
-  double s_missed_m = 0.0;     // the first sample missed (when !reachable)
-  double position_error_m = 0.0;     // the limit-respecting IK's error there
-  double orientation_error_rad = 0.0;
-  int beyond_joint = 0;        // 1..7: without the limits the sample is reached with this joint beyond its limit
-  double beyond_q_rad = 0.0;   // that joint's value then
-  // The first sample that the walk along the line misses but another branch
-  // reaches inside the limits (a wrist flip, a joint turned by 2π): every
-  // pose is reachable, but not by following the line from q_initial.
-  double s_branch_m = std::numeric_limits<double>::quiet_NaN();
-  int branch_joint = 0;        // 1..7: the joint the walk would need beyond its limit there (0: none found)
-  double branch_q_rad = 0.0;
-};
 // IK along the line of sc.trajectory as the simulator builds it: the start is
 // the controller model's flange at q_initial plus start_offset, R_0 its
 // orientation; the poses are reached by the plant's kinematics and limits.

@@ -74,24 +74,38 @@ class TrapezoidalAccelerationProfile {
   std::vector<Segment> segments_;  // non-empty pieces, by t0
 };
 
-// Desired flange position and its derivatives. The orientation is constant
-// (the start orientation R_0), so in the task coordinates of
-// model/task_pose.h (φ relative to R_0) the desired φ, φ̇, φ̈ are all zero.
+// Desired flange pose and its derivatives in the task coordinates of
+// model/task_pose.h: position p and φ = ZYX angles of R_d R_0ᵀ (R_0 the
+// flange orientation at the start). The paper's line keeps R_d = R_0, so its
+// φ, φ̇, φ̈ are exactly zero; other paths (experiments/sim/reference_path.h)
+// set them.
 struct CartesianReference {
   Vec3 p_m = Vec3::Zero();
   Vec3 pd_m_per_s = Vec3::Zero();
   Vec3 pdd_m_per_s2 = Vec3::Zero();
+  Vec3 phi_rad = Vec3::Zero();
+  Vec3 phid_rad_per_s = Vec3::Zero();
+  Vec3 phidd_rad_per_s2 = Vec3::Zero();
 
-  // x_d, ẋ_d, ẍ_d of the six task coordinates (p, φ), φ-part zero.
-  Vec6 taskPose() const { return (Vec6() << p_m, Vec3::Zero()).finished(); }
-  Vec6 taskVelocity() const { return (Vec6() << pd_m_per_s, Vec3::Zero()).finished(); }
-  Vec6 taskAcceleration() const { return (Vec6() << pdd_m_per_s2, Vec3::Zero()).finished(); }
+  // x_d, ẋ_d, ẍ_d of the six task coordinates (p, φ).
+  Vec6 taskPose() const { return (Vec6() << p_m, phi_rad).finished(); }
+  Vec6 taskVelocity() const { return (Vec6() << pd_m_per_s, phid_rad_per_s).finished(); }
+  Vec6 taskAcceleration() const { return (Vec6() << pdd_m_per_s2, phidd_rad_per_s2).finished(); }
+};
+
+// The reference of a run: the line below, or a path of
+// experiments/sim/reference_path.h (trajectory.type).
+class Reference {
+ public:
+  virtual ~Reference() = default;
+  // t measured from the start of the run.
+  virtual CartesianReference at(double t_run_s) const = 0;
 };
 
 // x_d(t) for a whole run: at rest at start_m for rest_before_s, then the line
 // start_m + s(t) u, then at rest at start_m + L u for as long as the run lasts
 // (the rest after the motion needs no parameter here).
-class LineTrajectory {
+class LineTrajectory : public Reference {
  public:
   // direction is normalised here; zero or non-finite → std::invalid_argument,
   // as are a non-finite start_m and a negative or non-finite rest_before_s.
@@ -99,7 +113,7 @@ class LineTrajectory {
                  double rest_before_s);
 
   // t measured from the start of the run.
-  CartesianReference at(double t_run_s) const;
+  CartesianReference at(double t_run_s) const override;
 
   const Vec3& start() const { return start_m_; }
   const Vec3& direction() const { return direction_; }  // unit vector
