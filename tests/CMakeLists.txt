@@ -76,6 +76,8 @@ lwr_gtest(test_runner SOURCES experiments/sim/test_paper_tests.cpp experiments/s
           LIBS lwr_runner)
 lwr_gtest(test_obstacle_examples SOURCES experiments/sim/test_obstacle_examples.cpp LIBS lwr_runner)
 target_compile_definitions(test_obstacle_examples PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+lwr_gtest(test_paths SOURCES experiments/sim/test_paths_run.cpp LIBS lwr_runner)
+target_compile_definitions(test_paths PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lwr_gtest(test_scenes SOURCES experiments/sim/test_scene_placement.cpp experiments/sim/test_scene_generator.cpp
           LIBS lwr_scenes)
 lwr_gtest(test_app_main SOURCES apps/test_app_main.cpp LIBS lwr_options lwr_model)
