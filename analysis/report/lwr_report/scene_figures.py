@@ -1,7 +1,9 @@
 """The scene of one run, like the paper's Fig. 1: the arm's capsules and the
 obstacles (each in its shape, where `obstacle_position` has it at that tick;
 older files: the sphere of obstacle.center) at t = 0, at first contact, at peak force and at the end of the run,
-with the desired flange path and the elbow's trace over the whole run (the
+with the desired flange path (whatever its shape: the line, a path through
+waypoints, marked, or a joint move), the flange's own path and the elbow's
+trace over the whole run (the
 elbow: joint 4's centre, the origin of DH frame 3), a dot where the elbow is
 at the panel's time. Poses from q with the model's kinematics (kinematics.py).
 """
@@ -86,6 +88,22 @@ def draw_obstacles(ax, s, k):
         draw_obstacle(ax, a, prefix, centre)
 
 
+def waypoint_positions(a, start):
+    """World positions [N, 3] of the enabled waypoints of a trajectory.type waypoints run
+    (docs/options.md, "Paths"); `start` is where the path starts (x_d at t = 0)."""
+    text = lambda v: v.decode() if isinstance(v, bytes) else str(v)  # noqa: E731
+    if text(a.get("trajectory.type", "line")) != "waypoints":
+        return np.zeros((0, 3))
+    out = []
+    for i in range(1, 7):
+        prefix = "waypoint." if i == 1 else f"waypoint.{i}."
+        if prefix + "position" not in a or not a.get(prefix + "enabled", 1.0 if i == 1 else 0.0):
+            break
+        p = np.asarray(a[prefix + "position"], float)
+        out.append(start + p if text(a[prefix + "frame"]) == "start" else p)
+    return np.array(out).reshape(-1, 3)
+
+
 def scene_panel(ax, s, arm, q_k, elbow, k, first):
     for link, p0, p1, r in arm.capsule_segments(q_k):
         ax.plot(*zip(p0, p1), color=JOINT_COLORS[link - 1], lw=max(2.0, 120 * r), solid_capstyle="round",
@@ -93,6 +111,14 @@ def scene_panel(ax, s, arm, q_k, elbow, k, first):
     draw_obstacles(ax, s, k)
     path = s.g["x_d"][:, :3]
     ax.plot(path[:, 0], path[:, 1], path[:, 2], "k--", lw=1, label="desired flange path" if first else None)
+    if "x" in s.g:
+        flange = s.g["x"][:, :3]
+        ax.plot(flange[:, 0], flange[:, 1], flange[:, 2], color="tab:orange", lw=0.8,
+                label="flange path" if first else None)
+    points = waypoint_positions(s.g.attrs, path[0])
+    if len(points):
+        ax.scatter(points[:, 0], points[:, 1], points[:, 2], marker="x", color="k", s=22, depthshade=False,
+                   label="waypoints" if first else None)
     ax.plot(elbow[:, 0], elbow[:, 1], elbow[:, 2], color="0.35", lw=1.2, label="elbow trace" if first else None)
     ax.scatter(*elbow[k], color="0.2", s=14, depthshade=False)
     ax.set(xlim=(-0.1, 0.9), ylim=(-0.6, 0.6), zlim=(0, 1.0))
@@ -114,7 +140,7 @@ def scene_figure(s, arm, out, formats):
         ax = fig.add_subplot(1, len(ticks), i + 1, projection="3d")
         scene_panel(ax, s, arm, q[k], elbow, k, i == 0)
         ax.set_title(label, fontsize=9)
-    fig.legend(loc="lower center", ncol=9, fontsize=7)
+    fig.legend(loc="lower center", ncol=6, fontsize=7)
     fig.suptitle(f"{s.title}: scene", fontsize=10)
     fig.subplots_adjust(left=0.0, right=1.0, bottom=0.08, top=0.92, wspace=0.0)
     return save(fig, out, f"{s.name}_scene", formats, rect=None, layout=False)
