@@ -150,6 +150,9 @@ lwr_pytest(apps.examples apps/test_examples.py $<TARGET_FILE:lwr-sim> $<TARGET_F
 # Several obstacles: the examples, bad obstacle parameters (exit 2 naming them), grids over [obstacle.2].
 lwr_pytest(apps.obstacle_options apps/test_obstacle_options.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>
            ${CMAKE_BINARY_DIR}/bin/lwr-report ${PROJECT_SOURCE_DIR})
+# Paths through waypoints: the example, lwr-report's scene of it, bad paths (exit 2 naming them), a grid over [waypoint.2].
+lwr_pytest(apps.paths apps/test_paths.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>
+           ${CMAKE_BINARY_DIR}/bin/lwr-report ${PROJECT_SOURCE_DIR})
 # Runs and grids that ask for unbounded work: refused before they start, or ended by the step budget.
 lwr_pytest(apps.bounded_work apps/test_bounded_work.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>)
 lwr_pytest(apps.lwr_batch_shards apps/test_lwr_batch_shards.py $<TARGET_FILE:lwr-batch>)
