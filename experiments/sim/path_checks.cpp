@@ -163,15 +163,17 @@ void checkOtherPath(const Scenario& sc, const PathReach& r, const LwrParameters&
   forwardKinematics(model, d, sc.trajectory.q_initial);
   const Pose start = flangePose(model, d);
   const WaypointPath path = scenarioPath(sc, start);
-  for (std::size_t i = 1; i < path.points().size(); ++i) {  // slerp keeps the pitch between its ends' only per axis: sample
+  // The pitch along a slerp is not bounded by its ends' (the axis need not
+  // be the pitch axis): sampled, and the segment's largest named.
+  for (std::size_t i = 1; i < path.points().size(); ++i) {
     const double t0 = path.points()[i - 1].t_s, t1 = path.points()[i].t_s;
-    for (int k = 1; k <= 50; ++k) {
-      const double pitch = taskPitch(path.at(t0 + (t1 - t0) * k / 50).q.toRotationMatrix(), start.R);
-      const WaypointConfig& w = sc.waypointAt(static_cast<int>(i) - 1);
-      if (pitch > kMaxTaskPitch_rad)
-        pitchError(waypointOption(static_cast<int>(i), w.orientation == "quaternion" ? "quaternion" : "rpy"),
-                   "the path to waypoint " + std::to_string(i), pitch);
-    }
+    double pitch = 0.0;
+    for (int k = 1; k <= 50; ++k)
+      pitch = std::max(pitch, taskPitch(path.at(t0 + (t1 - t0) * k / 50).q.toRotationMatrix(), start.R));
+    const WaypointConfig& w = sc.waypointAt(static_cast<int>(i) - 1);
+    if (pitch > kMaxTaskPitch_rad)
+      pitchError(waypointOption(static_cast<int>(i), w.orientation == "quaternion" ? "quaternion" : "rpy"),
+                 "the path to waypoint " + std::to_string(i), pitch);
   }
   checkWaypointReach(sc, r, path, plant);
 }

@@ -78,6 +78,7 @@ TEST(OptionSections, EachSectionVisitsItsOwnOptions) {
   expectPrefix(s.plant, "plant");
   expectPrefix(s.trajectory, "trajectory");
   expectPrefix(s.obstacle, "obstacle");
+  expectPrefix(s.waypoint, "waypoint");
   expectPrefix(s.control, "control");
   expectPrefix(s.strategy, "strategy");
   expectPrefix(s.observer, "observer");
@@ -141,7 +142,7 @@ TEST(OptionSections, EveryRowHasARole) {
   const std::map<std::string, std::string> section_role = {
       {"control", "controller"}, {"observer", "controller"}, {"monitor", "controller"},
       {"obstacle", "environment"}, {"disturbance", "environment"}, {"friction", "environment"},
-      {"trajectory", "environment"}, {"integrator", "numerics"}, {"checks", "report"}};
+      {"trajectory", "environment"}, {"waypoint", "environment"}, {"integrator", "numerics"}, {"checks", "report"}};
   for (const OptionSpec& spec : optionTable()) {
     ASSERT_NE(spec.role, nullptr) << spec.name;
     const std::string role = spec.role;

@@ -184,7 +184,11 @@ TEST(PathChecks, StartChecksAlongThePath) {
   EXPECT_TRUE(starts(m, "waypoint.2.position: the path from waypoint 1 to waypoint 2 leaves the reachable poses")) << m;
   Scenario pitch = example();
   pitch.waypoint.rpy = Vec3(0.0, 1.4, 0.0);  // 80° about y
-  EXPECT_TRUE(starts(startRefusal(pitch), "waypoint.rpy: the path to waypoint 1 turns the flange to a ZYX pitch")) << startRefusal(pitch);
+  // R R_0ᵀ = Ry(1.4) at waypoint 1: a pitch of 1.4 rad = 80.2°.
+  EXPECT_TRUE(starts(startRefusal(pitch), "waypoint.rpy: the path to waypoint 1 turns the flange to a ZYX pitch of 80.2 deg"))
+      << startRefusal(pitch);
+  pitch.waypoint.rpy = Vec3(0.0, 1.2, 0.0);  // 68.8°: allowed
+  EXPECT_EQ(startRefusal(pitch), "");
 
   Scenario joint;
   joint.trajectory.type = "joint";
