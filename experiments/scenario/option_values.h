@@ -23,6 +23,8 @@ void checkStored(const OptionSpec& spec, const AttributeValue& value);
 void validateObstacles(Scenario& s);
 // The rules of trajectory.type and the waypoint sections (validate_trajectory.cpp), part of validateScenario.
 void validateTrajectory(Scenario& s);
+// The trajectory options (`trajectory.*`, `waypoint.*`, `waypoint.2.*`, ...) away from their rows' defaults.
+std::set<std::string> changedPathOptions(const Scenario& s);
 // The obstacle options (`obstacle.*`, `obstacle.2.*`, ...) away from their rows' defaults.
 std::set<std::string> changedObstacleOptions(const Scenario& s);
 

@@ -24,6 +24,22 @@ void disabledObstacles(const Scenario& s, std::vector<std::string>& out) {
   }
 }
 
+// Waypoints 2.. set up but not on a waypoints path (`enabled = true`
+// forgotten under [waypoint.N]): the first option changed. Other types
+// refuse any waypoint option (validateTrajectory).
+void disabledWaypoints(const Scenario& s, std::vector<std::string>& out) {
+  if (s.trajectory.type != "waypoints") return;
+  const std::set<std::string> changed = changedPathOptions(s);
+  for (int i = 1; i < Scenario::kWaypoints; ++i) {
+    if (s.waypointAt(i).enabled) continue;
+    const std::string prefix = "waypoint." + std::to_string(i + 1) + ".";
+    const auto it = changed.lower_bound(prefix);
+    if (it == changed.end() || it->rfind(prefix, 0) != 0) continue;
+    out.push_back(*it + " is set, but " + prefix + "enabled is false: waypoint " + std::to_string(i + 1) +
+                  " is not on the path (docs/options.md, \"Paths\")");
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> scenarioWarnings(const Scenario& s) {
@@ -41,6 +57,7 @@ std::vector<std::string> scenarioWarnings(const Scenario& s) {
     out.push_back("strategy relax without monitor.r_relax and monitor.r_abort is strategy nullspace "
                   "(the same torques, bit for bit; docs/design.md sec. 5)");
   disabledObstacles(s, out);
+  disabledWaypoints(s, out);
   return out;
 }
 

@@ -16,25 +16,6 @@ namespace {
 
 std::string waypointPrefix(int i) { return i == 0 ? "waypoint." : "waypoint." + std::to_string(i + 1) + "."; }
 
-// The trajectory.* and waypoint.* options away from their rows' defaults.
-std::set<std::string> changedPathOptions(const Scenario& s) {
-  static const std::map<std::string, AttributeValue> defaults = [] {
-    std::map<std::string, AttributeValue> m;
-    for (const OptionSpec& spec : optionTable()) {
-      const std::string name = spec.name;
-      if (name.rfind("trajectory.", 0) == 0 || name.rfind("waypoint.", 0) == 0)
-        m.emplace(name, parseOptionValue(spec, spec.default_text, spec.name));
-    }
-    return m;
-  }();
-  std::set<std::string> out;
-  forEachField(s, [&](const OptionSpec& spec, const AttributeValue& value) {
-    const auto it = defaults.find(spec.name);
-    if (it != defaults.end() && !(it->second == value)) out.insert(spec.name);
-  });
-  return out;
-}
-
 // The trajectory fields that only some types read (the others, q_initial,
 // duration, rest_before, rest_after and type, belong to all).
 const std::vector<std::pair<std::string, std::vector<std::string>>>& typeFields() {
@@ -106,6 +87,24 @@ void checkWaypoints(Scenario& s, const std::set<std::string>& changed) {
 }
 
 }  // namespace
+
+std::set<std::string> changedPathOptions(const Scenario& s) {
+  static const std::map<std::string, AttributeValue> defaults = [] {
+    std::map<std::string, AttributeValue> m;
+    for (const OptionSpec& spec : optionTable()) {
+      const std::string name = spec.name;
+      if (name.rfind("trajectory.", 0) == 0 || name.rfind("waypoint.", 0) == 0)
+        m.emplace(name, parseOptionValue(spec, spec.default_text, spec.name));
+    }
+    return m;
+  }();
+  std::set<std::string> out;
+  forEachField(s, [&](const OptionSpec& spec, const AttributeValue& value) {
+    const auto it = defaults.find(spec.name);
+    if (it != defaults.end() && !(it->second == value)) out.insert(spec.name);
+  });
+  return out;
+}
 
 void validateTrajectory(Scenario& s) {
   const std::set<std::string> changed = changedPathOptions(s);

@@ -8,9 +8,11 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "experiments/scenario/option_error.h"
 #include "experiments/scenario/options.h"
+#include "experiments/scenario/scenario_warnings.h"
 #include "experiments/sim/reference_path.h"
 #include "experiments/sim/runner.h"
 #include "experiments/sim/start_checks.h"
@@ -174,6 +176,14 @@ TEST(PathChecks, ValidationNamesTheOption) {
   EXPECT_TRUE(starts(validationRefusal("waypoint.enabled", "false"), "waypoint.enabled: false"));
   EXPECT_TRUE(starts(validationRefusal("trajectory.type", "spiral"), "trajectory.type"));
   EXPECT_EQ(validationRefusal("trajectory.timing", "segment"), "");
+  // A waypoint set up but not enabled is not on the path: a warning of the run, as for obstacles.
+  Scenario forgot = example();
+  setOption(forgot, "waypoint.5.position", "0.1,0.2,0.3");
+  validateScenario(forgot);
+  const std::vector<std::string> w = scenarioWarnings(forgot);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_TRUE(starts(w[0], "waypoint.5.position is set, but waypoint.5.enabled is false")) << w[0];
+  EXPECT_TRUE(scenarioWarnings(example()).empty());
 }
 
 TEST(PathChecks, StartChecksAlongThePath) {
