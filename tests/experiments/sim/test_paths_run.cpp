@@ -197,8 +197,8 @@ TEST(PathChecks, StartChecksAlongThePath) {
   // R R_0ᵀ = Ry(1.4) at waypoint 1: a pitch of 1.4 rad = 80.2°.
   EXPECT_TRUE(starts(startRefusal(pitch), "waypoint.rpy: the path to waypoint 1 turns the flange to a ZYX pitch of 80.2 deg"))
       << startRefusal(pitch);
-  pitch.waypoint.rpy = Vec3(0.0, 1.2, 0.0);  // 68.8°: allowed
-  EXPECT_EQ(startRefusal(pitch), "");
+  pitch.waypoint.rpy = Vec3(0.0, 1.2, 0.0);  // 68.8°: within the bound (though out of this arm's reach there)
+  EXPECT_TRUE(startRefusal(pitch).find("pitch") == std::string::npos) << startRefusal(pitch);
 
   Scenario joint;
   joint.trajectory.type = "joint";
