@@ -56,7 +56,7 @@ lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_contact_e
           LIBS lwr_metrics)
 
 # experiments/
-lwr_gtest(test_trajectory SOURCES experiments/sim/test_trajectory.cpp LIBS lwr_trajectory)
+lwr_gtest(test_trajectory SOURCES experiments/sim/test_trajectory.cpp experiments/sim/test_waypoint_path.cpp LIBS lwr_trajectory)
 lwr_gtest(test_hdf5_writer SOURCES experiments/io/test_hdf5_writer.cpp experiments/io/test_hdf5_record.cpp
           experiments/io/test_model_files_io.cpp experiments/io/test_run_journal.cpp experiments/io/test_write_failures.cpp LIBS lwr_hdf5 lwr_model)
 lwr_gtest(test_options SOURCES experiments/scenario/test_options.cpp experiments/scenario/test_option_sections.cpp
@@ -76,6 +76,8 @@ lwr_gtest(test_runner SOURCES experiments/sim/test_paper_tests.cpp experiments/s
           LIBS lwr_runner)
 lwr_gtest(test_obstacle_examples SOURCES experiments/sim/test_obstacle_examples.cpp LIBS lwr_runner)
 target_compile_definitions(test_obstacle_examples PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+lwr_gtest(test_paths SOURCES experiments/sim/test_paths_run.cpp LIBS lwr_runner)
+target_compile_definitions(test_paths PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lwr_gtest(test_scenes SOURCES experiments/sim/test_scene_placement.cpp experiments/sim/test_scene_generator.cpp
           LIBS lwr_scenes)
 lwr_gtest(test_app_main SOURCES apps/test_app_main.cpp LIBS lwr_options lwr_model)
@@ -155,6 +157,9 @@ set_tests_properties(apps.full_disk PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 lwr_pytest(apps.examples apps/test_examples.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch> ${PROJECT_SOURCE_DIR})
 # Several obstacles: the examples, bad obstacle parameters (exit 2 naming them), grids over [obstacle.2].
 lwr_pytest(apps.obstacle_options apps/test_obstacle_options.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>
+           ${CMAKE_BINARY_DIR}/bin/lwr-report ${PROJECT_SOURCE_DIR})
+# Paths through waypoints: the example, lwr-report's scene of it, bad paths (exit 2 naming them), a grid over [waypoint.2].
+lwr_pytest(apps.paths apps/test_paths.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>
            ${CMAKE_BINARY_DIR}/bin/lwr-report ${PROJECT_SOURCE_DIR})
 # Runs and grids that ask for unbounded work: refused before they start, or ended by the step budget.
 lwr_pytest(apps.bounded_work apps/test_bounded_work.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>)
