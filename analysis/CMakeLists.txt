@@ -1,5 +1,5 @@
 # Metrics over an in-memory run result (pure: no Simbody, no HDF5).
-add_library(lwr_metrics metrics.cpp pipeline_metrics.cpp contact_episodes.cpp run_warnings.cpp)
+add_library(lwr_metrics metrics.cpp pipeline_metrics.cpp contact_episodes.cpp run_warnings.cpp iso15066_verdict.cpp)
 target_include_directories(lwr_metrics PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_metrics PUBLIC Eigen3::Eigen lwr_sections lwr_model PRIVATE lwr_warnings)  # lwr_model: the spike filter
 

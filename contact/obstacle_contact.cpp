@@ -18,7 +18,7 @@ std::array<ObstacleConfig, kMaxObstacles> onlyFirst(const ObstacleConfig& c) {
 
 }  // namespace
 
-ObstacleContact::ObstacleContact(const SimbodyPlant& plant, const LwrParameters& params,
+ObstacleContact::ObstacleContact(SimbodyPlant& plant, const LwrParameters& params,
                                  const std::array<ObstacleConfig, kMaxObstacles>& obstacles)
     : plant_(plant), configs_(obstacles), capsules_(params.capsules) {
   first_ = -1;
@@ -32,9 +32,10 @@ ObstacleContact::ObstacleContact(const SimbodyPlant& plant, const LwrParameters&
     damped_ = damped_ || c.damping != 0.0;
   }
   if (first_ < 0) first_ = 0;
+  addRegionBodies(plant);
 }
 
-ObstacleContact::ObstacleContact(const SimbodyPlant& plant, const LwrParameters& params, const ObstacleConfig& obstacle)
+ObstacleContact::ObstacleContact(SimbodyPlant& plant, const LwrParameters& params, const ObstacleConfig& obstacle)
     : ObstacleContact(plant, params, onlyFirst(obstacle)) {}
 
 ObstacleContact::Segment ObstacleContact::segment(const SimTK::State& state, int k) const {
@@ -50,17 +51,16 @@ ObstacleContact::Segments ObstacleContact::segments(const SimTK::State& state) c
   return seg;
 }
 
-ObstacleShape ObstacleContact::shapeAt(int i, double t) const {
+ObstacleShape ObstacleContact::shapeAt(int i, const SimTK::State& state) const {
   const std::size_t ii = static_cast<std::size_t>(i);
-  const ObstacleMotion& m = motion_[ii];
-  if (!m.moving()) return shapes_[ii];
+  if (!moves(i)) return shapes_[ii];
   ObstacleShape s = shapes_[ii];
-  s.center = configs_[ii].center + m.at(t).offset_m;
+  s.center = configs_[ii].center + kinematics(state, i).offset_m;
   return s;
 }
 
-ObstacleContact::Contacts ObstacleContact::contacts(int i, double t, const Segments& seg) const {
-  const ObstacleShape shape = shapeAt(i, t);
+ObstacleContact::Contacts ObstacleContact::contacts(int i, const SimTK::State& state, const Segments& seg) const {
+  const ObstacleShape shape = shapeAt(i, state);
   Contacts c;
   std::array<Vec3, kNumJoints> a, b;
   std::array<double, kNumJoints> r{};
@@ -79,7 +79,7 @@ double ObstacleContact::gap(const SimTK::State& state, int k) const {
   bool any = false;
   for (int i = 0; i < kMaxObstacles; ++i) {
     if (!present(i)) continue;
-    const double gi = shapeCapsuleGeometry(shapeAt(i, state.getTime()), seg.a, seg.b, r).gap_m;
+    const double gi = shapeCapsuleGeometry(shapeAt(i, state), seg.a, seg.b, r).gap_m;
     g = any ? std::min(g, gi) : gi;
     any = true;
   }
@@ -88,13 +88,13 @@ double ObstacleContact::gap(const SimTK::State& state, int k) const {
 
 void ObstacleContact::evaluateObstacle(const SimTK::State& state, int i, const Segments& seg,
                                        ObstacleRecord& rec) const {
-  const ObstacleMotion& motion = motion_[static_cast<std::size_t>(i)];
   const ObstacleConfig& config = configs_[static_cast<std::size_t>(i)];
-  const ObstacleKinematics kin = motion.at(state.getTime());
+  const bool moving = moves(i);
+  const ObstacleKinematics kin = kinematics(state, i);
   rec.present = true;
-  rec.position_m = motion.moving() ? Vec3(config.center + kin.offset_m) : config.center;
+  rec.position_m = moving ? Vec3(config.center + kin.offset_m) : config.center;
   rec.velocity_m_per_s = kin.velocity_m_per_s;
-  const Contacts c = contacts(i, state.getTime(), seg);
+  const Contacts c = contacts(i, state, seg);
   double strongest = 0.0;
   for (int k = 0; k < kNumJoints; ++k) {
     const std::size_t kk = static_cast<std::size_t>(k);
@@ -109,7 +109,7 @@ void ObstacleContact::evaluateObstacle(const SimTK::State& state, int i, const S
     lc.point_velocity_m_per_s = toEigen(body.findStationVelocityInGround(state, station));
     // δ = -gap: the material point at the contact point moves along the
     // normal like the axis point; the obstacle's surface with its velocity.
-    lc.penetration_rate_m_per_s = motion.moving() ? -c.geo[kk].normal.dot(lc.point_velocity_m_per_s - kin.velocity_m_per_s)
+    lc.penetration_rate_m_per_s = moving ? -c.geo[kk].normal.dot(lc.point_velocity_m_per_s - kin.velocity_m_per_s)
                                                   : -c.geo[kk].normal.dot(lc.point_velocity_m_per_s);
     lc.normal_force_N = huntCrossleyForce(config, lc.penetration_m, lc.penetration_rate_m_per_s);
     lc.force_N = lc.normal_force_N * c.geo[kk].normal;
@@ -185,8 +185,12 @@ void ObstacleContact::addBodyForces(const SimTK::State& state, SimTK::Vector_<Si
       const SimTK::MobilizedBody& body = plant_.link(k);
       const SimTK::Vec3 station = body.findStationAtGroundPoint(state, toSimTK(lc.point_m));
       body.applyForceToBodyPoint(state, station, toSimTK(lc.force_N), bodyForces);
+      // Newton's third law on the region's point mass (at its centre: it cannot turn).
+      const int i = static_cast<int>(&rec - snap.obstacles.data());
+      if (hasBody(i)) this->body(i).applyForceToBodyPoint(state, SimTK::Vec3(0), toSimTK(-lc.force_N), bodyForces);
     }
   }
+  addAnchorForces(state, bodyForces);
 }
 
 double ObstacleContact::potentialEnergy(const SimTK::State& state) const {
@@ -194,11 +198,11 @@ double ObstacleContact::potentialEnergy(const SimTK::State& state) const {
   double V = 0.0;
   for (int i = 0; i < kMaxObstacles; ++i) {
     if (!present(i)) continue;
-    const Contacts c = contacts(i, state.getTime(), seg);
+    const Contacts c = contacts(i, state, seg);
     for (std::size_t k = 0; k < kNumJoints; ++k)
       if (c.active[k]) V += huntCrossleyPotential(configs_[static_cast<std::size_t>(i)], -c.geo[k].gap_m);
   }
-  return V;
+  return V + anchorEnergy(state);
 }
 
 Vec7 ObstacleContact::jointTorques(const SimTK::State& state, const ContactSnapshot& snap) const {

@@ -18,6 +18,17 @@
 // interact with one another; their forces add. The base is not a contact
 // body; the link-6 sphere is a zero-length capsule and the flange cylinder a
 // capsule on its axis (model file).
+//
+// A body region (`obstacle.region`, `obstacle.region_support`; docs/simulation.md,
+// "Body regions"), after ISO/TS 15066's two-body model: with support `free`
+// or `anchored` the obstacle is a point mass m_H of the plant (three
+// translational mobilities: the contact normal need not be the approach
+// direction, and a point mass takes all of the force where a slider would
+// absorb its sideways part), its centre the body's position; `anchored` adds
+// a spring and damper to the set-point of the obstacle's motion. With any
+// support but `rigid` the contact law is the region's linear spring k_H
+// (compression only, undamped). Each contact force acts on the robot and,
+// opposite, on the body.
 #include <array>
 #include <vector>
 
@@ -32,10 +43,24 @@ namespace lwr {
 class ObstacleContact : public BodyForceSource {
  public:
   // The enabled obstacles of `obstacles` (obstacle i at index i).
-  ObstacleContact(const SimbodyPlant& plant, const LwrParameters& params,
+  // Adds the point masses of free or anchored body regions to `plant`
+  // (before plant.initialize()).
+  ObstacleContact(SimbodyPlant& plant, const LwrParameters& params,
                   const std::array<ObstacleConfig, kMaxObstacles>& obstacles);
   // One obstacle, as obstacle 1.
-  ObstacleContact(const SimbodyPlant& plant, const LwrParameters& params, const ObstacleConfig& obstacle);
+  ObstacleContact(SimbodyPlant& plant, const LwrParameters& params, const ObstacleConfig& obstacle);
+
+  // Whether obstacle i is a point mass of the plant (region_support free or
+  // anchored), and its mobilized body.
+  bool hasBody(int i) const { return body_[static_cast<std::size_t>(i)].isValid(); }
+  const SimTK::MobilizedBody& body(int i) const;
+  // The point masses' initial positions and velocities: the motion's offset
+  // at t = 0 and (free) obstacle.velocity or (anchored) the motion's velocity at t = 0.
+  void setInitialState(SimTK::State& state) const;
+  // Obstacle i's translation from obstacle.center and its rates at the
+  // state's time: its motion's, or its body's (acceleration only at
+  // Acceleration stage, with `acceleration`).
+  ObstacleKinematics kinematics(const SimTK::State& state, int i, bool acceleration = false) const;
 
   // Signed gap of link k's capsule to the nearest obstacle (m); needs Position
   // stage. The witness of the contact onset/loss events.
@@ -69,19 +94,25 @@ class ObstacleContact : public BodyForceSource {
   double potentialEnergy(const SimTK::State& state) const override;
 
  private:
+  // The region bodies' forces besides the contacts: the anchor springs (and
+  // their potential energy).
+  void addAnchorForces(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces) const;
+  double anchorEnergy(const SimTK::State& state) const;
+  void addRegionBodies(SimbodyPlant& plant);
+  bool moves(int i) const { return hasBody(i) || motion_[static_cast<std::size_t>(i)].moving(); }
   struct Segment {
     Vec3 a = Vec3::Zero(), b = Vec3::Zero();
   };
   using Segments = std::array<Segment, kNumJoints>;
   Segment segment(const SimTK::State& state, int k) const;
   Segments segments(const SimTK::State& state) const;
-  ObstacleShape shapeAt(int i, double t) const;
+  ObstacleShape shapeAt(int i, const SimTK::State& state) const;
   // Obstacle i against every link: geometry and which links act.
   struct Contacts {
     std::array<CapsuleGeometry, kNumJoints> geo;
     std::array<bool, kNumJoints> active{};
   };
-  Contacts contacts(int i, double t, const Segments& seg) const;
+  Contacts contacts(int i, const SimTK::State& state, const Segments& seg) const;
   void evaluateObstacle(const SimTK::State& state, int i, const Segments& seg, ObstacleRecord& rec) const;
   static void combine(ContactSnapshot& snap);
 
@@ -91,6 +122,7 @@ class ObstacleContact : public BodyForceSource {
   std::vector<ObstacleMotion> motion_;  // one per obstacle
   std::vector<ObstacleShape> shapes_;   // one per obstacle, at rest (shapeAt moves it)
   std::array<CollisionCapsule, kNumJoints> capsules_;
+  std::array<SimTK::MobilizedBodyIndex, kMaxObstacles> body_{};  // valid: a free or anchored region
   int first_ = 0;  // the first present obstacle
   bool damped_ = false;
 };

@@ -65,13 +65,12 @@ ObstacleContact::NormalMotion ObstacleContact::normalMotion(const SimTK::State& 
     m.ab = toEigen(body.findStationAccelerationInGround(state, p1));
   }
   const ObstacleConfig& config = configs_[static_cast<std::size_t>(i)];
-  const ObstacleMotion& motion = motion_[static_cast<std::size_t>(i)];
-  const ObstacleKinematics kin = motion.at(state.getTime());
+  const ObstacleKinematics kin = kinematics(state, i, acceleration);
   NormalMotion out;
-  const ObstacleShape shape = shapeAt(i, state.getTime());
+  const ObstacleShape shape = shapeAt(i, state);
   if (shape.kind == ShapeKind::Sphere) {
     double D = 0.0, Dd = 0.0, Ddd = 0.0;
-    sphereDistance(m, shape.center, motion.moving() ? &kin : nullptr, D, Dd, Ddd);
+    sphereDistance(m, shape.center, moves(i) ? &kin : nullptr, D, Dd, Ddd);
     out.depth_m = config.radius + cap.radius_m - D;
     out.rate_m_per_s = -Dd;
     out.accel_m_per_s2 = acceleration ? -Ddd : 0.0;

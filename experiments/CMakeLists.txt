@@ -42,7 +42,7 @@ target_include_directories(lwr_simulator PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_simulator PUBLIC lwr_cvode lwr_contact lwr_strategies lwr_trajectory PRIVATE lwr_warnings)
 
 # A scenario end to end (simulate + attributes + metrics) and the paper's tests.
-add_library(lwr_runner sim/runner.cpp sim/start_checks.cpp sim/threshold_calibration_run.cpp)
+add_library(lwr_runner sim/runner.cpp sim/start_checks.cpp sim/threshold_calibration_run.cpp sim/iso15066_run.cpp)
 target_include_directories(lwr_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_runner PUBLIC lwr_simulator lwr_options lwr_metrics PRIVATE lwr_warnings)
 

@@ -102,6 +102,7 @@ class PlantForces : public SimTK::Force::Custom::Implementation {
     const SimTK::Vector Q = -residual;
     SimTK::Matrix Ms;
     matter_.calcM(s, Ms);
+    if (Ms.nrow() > kNumJoints) return addArmatureBeyondJoints(Ms, Q, mobilityForces);
     Mat7 A;
     Vec7 q;
     for (int i = 0; i < kNumJoints; ++i) {
@@ -110,6 +111,22 @@ class PlantForces : public SimTK::Force::Custom::Implementation {
     }
     A.diagonal() += B_;
     const Vec7 qdd = A.llt().solve(q);
+    for (int i = 0; i < kNumJoints; ++i) mobilityForces[i] -= B_[i] * qdd[i];
+  }
+
+  // The same with more mobilities than joints (point masses after the
+  // links): q̈ = (M + B̃)⁻¹ Q over all n mobilities, B̃ = diag(B, 0, ..., 0).
+  // The 7-joint case above keeps its fixed-size solve, bit for bit.
+  void addArmatureBeyondJoints(const SimTK::Matrix& Ms, const SimTK::Vector& Q, SimTK::Vector& mobilityForces) const {
+    const int n = Ms.nrow();
+    Eigen::MatrixXd A(n, n);
+    Eigen::VectorXd q(n);
+    for (int i = 0; i < n; ++i) {
+      q[i] = Q[i];
+      for (int j = 0; j < n; ++j) A(i, j) = Ms(i, j);
+    }
+    A.diagonal().head<kNumJoints>() += B_;
+    const Eigen::VectorXd qdd = A.llt().solve(q);
     for (int i = 0; i < kNumJoints; ++i) mobilityForces[i] -= B_[i] * qdd[i];
   }
 
@@ -185,6 +202,17 @@ SimbodyPlant::SimbodyPlant(const LwrParameters& params, RotorModel rotors)
     rotor_bodies.push_back(rotor);
   }
   if (!joints.empty()) Constraint::Custom(new RotorSpeedConstraint(matter_, joints, rotor_bodies));
+}
+
+SimTK::MobilizedBodyIndex SimbodyPlant::addPointMass(double mass_kg, const Vec3& rest_m) {
+  using namespace SimTK;
+  if (initialized_) throw std::logic_error("SimbodyPlant::addPointMass after initialize()");
+  // A translation-only body: its rotational inertia never enters the dynamics.
+  Body::Rigid body(MassProperties(mass_kg, SimTK::Vec3(0), Inertia(0)));
+  MobilizedBody::Translation mass(matter_.Ground(), Transform(toSimTK(rest_m)), body, Transform());
+  gravity_.setDefaultBodyIsExcluded(mass.getMobilizedBodyIndex(), true);
+  ++num_point_masses_;
+  return mass.getMobilizedBodyIndex();
 }
 
 void SimbodyPlant::addBodyForceSource(const BodyForceSource* source) {

@@ -16,6 +16,12 @@
 // applied force to pass through this plant (initialize() refuses foreign
 // Force elements). Its energy is Simbody's plus ½ q̇ᵀ B q̇.
 //
+// Beyond the arm (addPointMass): free point masses on three translational
+// mobilities each (the body regions of contact/), after the links, so the
+// joints keep mobilities 0..6. Their mass matrix block is decoupled from the
+// arm's (both hang on Ground), but the armature solve takes the whole M + B
+// with B zero on their mobilities, so nothing depends on that.
+//
 // RotorModel::ConstrainedBodies (reference). Rotor i is a thin disk,
 // Inertia(B_i/2, B_i/2, B_i), on a ground-fixed Pin, tied to joint i by the
 // velocity constraint u_rotor,i - u_i = 0 (one Constraint::Custom), so its
@@ -71,6 +77,12 @@ class SimbodyPlant {
   // Before initialize(): adds a body-force source (not owned; must outlive the plant).
   void addBodyForceSource(const BodyForceSource* source);
 
+  // Before initialize(): a point mass of `mass_kg` on a MobilizedBody::Translation
+  // from Ground at `rest_m` (world), so its q is its displacement from there
+  // (m) and u its velocity (m/s); gravity does not act on it. Returns its index.
+  SimTK::MobilizedBodyIndex addPointMass(double mass_kg, const Vec3& rest_m);
+  int numPointMasses() const { return num_point_masses_; }
+
   // Link k (0-based) of the arm; its body frame is DH frame k+1.
   const SimTK::MobilizedBody& link(int k) const { return matter_.getMobilizedBody(link_index_[k]); }
   SimTK::MobilizedBodyIndex linkIndex(int k) const { return link_index_[k]; }
@@ -108,6 +120,7 @@ class SimbodyPlant {
   std::array<SimTK::MobilizedBodyIndex, kNumJoints> link_index_{};
   std::array<SimTK::MobilizedBodyIndex, kNumJoints> rotor_index_{};
   SimTK::Vec3 flange_in_link7_;
+  int num_point_masses_ = 0;
   bool initialized_ = false;
 };
 

@@ -67,7 +67,7 @@ lwr_gtest(test_options SOURCES experiments/scenario/test_options.cpp experiments
 lwr_gtest(test_simulator SOURCES experiments/sim/test_simulator.cpp experiments/sim/test_observer.cpp
           experiments/sim/test_cvode_integrator.cpp experiments/sim/test_link_pose.cpp LIBS lwr_simulator)
 lwr_gtest(test_plant_events SOURCES experiments/sim/test_impact_closed_form.cpp experiments/sim/test_joint_stops_run.cpp
-          contact/test_contact_rates.cpp
+          contact/test_contact_rates.cpp contact/test_body_region.cpp
           LIBS lwr_simulator)
 lwr_gtest(test_runner SOURCES experiments/sim/test_paper_tests.cpp experiments/sim/test_model_error.cpp
           experiments/sim/test_dynamic_thresholds.cpp experiments/sim/test_threshold_calibration_run.cpp

@@ -68,6 +68,30 @@ void checkWaypoints(const ObstacleConfig& o, int i) {
                         std::to_string(o.waypoints) + " waypoints of " + prefix(i) + "waypoints");
 }
 
+// A body region (docs/options.md, "Body regions"): a support other than
+// rigid needs a region and brings the region's own contact spring; the
+// anchor's options belong to `anchored`; a free body starts at its velocity.
+void checkRegion(const std::set<std::string>& changed, const ObstacleConfig& o, int i) {
+  const std::string p = prefix(i);
+  if (o.region_support != "rigid" && o.region == "none")
+    throw OptionError(p + "region_support: " + o.region_support + " needs a body region; allowed: rigid with " + p +
+                      "region none, or a region (" + p + "region = hand, ...)");
+  if (o.region_support != "rigid")
+    for (const char* f : {"stiffness", "exponent", "damping"})
+      if (changed.count(p + f))
+        throw OptionError(p + f + ": set, but " + p + "region_support " + o.region_support +
+                          " uses the region's spring k_H (ISO/TS 15066 Table A.3); allowed: " + p +
+                          "region_support rigid");
+  if (o.region_support != "anchored")
+    for (const char* f : {"region_anchor_stiffness", "region_anchor_damping"})
+      if (changed.count(p + f))
+        throw OptionError(p + f + ": set, but " + p + "region_support is " + o.region_support + "; allowed for: " +
+                          p + "region_support anchored");
+  if (o.region_support == "free" && (o.motion == "waypoints" || o.start_time != 0.0))
+    throw OptionError(p + "region_support: free starts at " + p + "velocity at t = 0; allowed: " + p +
+                      "motion fixed, or velocity with " + p + "start_time 0");
+}
+
 }  // namespace
 
 std::set<std::string> changedObstacleOptions(const Scenario& s) {
@@ -94,6 +118,7 @@ void validateObstacles(Scenario& s) {
     checkOwned(changed, i, o.shape, "shape", shapeFields());
     checkOwned(changed, i, o.motion, "motion", motionFields());
     checkWaypoints(o, i);
+    checkRegion(changed, o, i);
     o.axis.normalize();    // nonzero: checked against its row
     o.normal.normalize();
   }

@@ -47,6 +47,7 @@ LinkPose plantLinkPoses(const SimbodyPlant& plant, const SimTK::State& s) {
 SimTK::State initialState(RunContext& c) {
   SimTK::State s = c.plant.initialize();
   c.plant.setJointState(s, c.sc.trajectory.q_initial, Vec7::Zero());
+  if (c.contact) c.contact->setInitialState(s);  // the body regions' point masses
   c.plant.system().realize(s, SimTK::Stage::Position);
   return s;
 }

@@ -1,5 +1,5 @@
 // The plant integrated by SUNDIALS CVODE instead of a Simbody integrator:
-// y = (q, q̇) of the joints, y' from Simbody's realize(Acceleration) (the
+// y = (q, q̇) of the joints and of the body regions' point masses, y' from Simbody's realize(Acceleration) (the
 // implicit-armature plant, so q̈ = (M + B)⁻¹(τ + τ_K − Cq̇ − g − f) with every
 // term from Simbody), the plant's events as root functions (the links'
 // signed gaps, the joints' stop margins: experiments/sim/plant_events.h),
@@ -32,8 +32,11 @@ class CvodePlant {
  public:
   CvodePlant(RunContext& c, SimTK::State& s)
       : c_(c), s_(s), sys_(c.plant.system()), nq_(s.getNQ()), nu_(s.getNU()) {
-    if (s.getNY() != nq_ + nu_ || nq_ != kNumJoints)
-      throw std::logic_error("cvode: the plant's state is not (q, u) of the 7 joints (rotor bodies?)");
+    // The joints' (q, u), then three (q, u) per point mass (body regions,
+    // MobilizedBody::Translation: q̇ = u); constrained rotor bodies are refused.
+    const int expected = kNumJoints + 3 * c.plant.numPointMasses();
+    if (s.getNY() != nq_ + nu_ || nq_ != expected || nu_ != expected)
+      throw std::logic_error("cvode: the plant's state is not (q, u) of the 7 joints and the point masses (rotor bodies?)");
   }
   int size() const { return nq_ + nu_; }
   int numRoots() const { return c_.events->numWitnesses(); }

@@ -8,6 +8,7 @@
 #include "model/urdf_robot.h"
 #include "experiments/scenario/options.h"
 #include "experiments/scenario/scenario_warnings.h"
+#include "experiments/sim/iso15066_run.h"
 #include "experiments/sim/simulator.h"
 #include "experiments/sim/start_checks.h"
 #include "experiments/sim/threshold_calibration_run.h"
@@ -93,6 +94,8 @@ RunResult runScenario(const Scenario& given, const StrategyFactory& strategy) {
   run.metrics.emplace_back("integrator_steps", static_cast<double>(stats.steps));
   run.metrics.emplace_back("integrator_realizations", static_cast<double>(stats.realizations));
   run.text_metrics.emplace_back("links_hit", linksHitString(run));
+  // The plant's model (rotor inertias scaled as the plant's): m_u of the verdict.
+  appendIso15066(iso15066Verdict(run, run.metrics, iso15066Context(scenario, scaledParameters(params, scenario.model), run, run.metrics)), run);
   attachWarnings(scenario, params, run);
   return run;
 }
