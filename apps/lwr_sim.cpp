@@ -88,6 +88,22 @@ void printWarnings(const std::vector<lwr::RunResult>& runs) {
   if (!any) std::printf("\nwarnings: none\n");
 }
 
+// The ISO/TS 15066 verdict, one line per run, when some run has a body region
+// (docs/schema.md, "ISO/TS 15066 verdict").
+void printIso15066(const std::vector<lwr::RunResult>& runs) {
+  bool any = false;
+  for (const lwr::RunResult& r : runs) any = any || text(r, "iso15066_verdict") != "n/a";
+  if (!any) return;
+  std::printf("\n");
+  for (const lwr::RunResult& r : runs)
+    std::printf("%-8s ISO/TS 15066 %s: %s (force %s, pressure %s, energy %s, speed %s with m_R = M/2, %s with the "
+                "arm's effective mass; a ratio > 1 fails)\n",
+                r.name.c_str(), text(r, "iso15066_region").c_str(), text(r, "iso15066_verdict").c_str(),
+                cell(metric(r, "iso15066_force_ratio"), 2).c_str(), cell(metric(r, "iso15066_pressure_ratio"), 2).c_str(),
+                cell(metric(r, "iso15066_energy_ratio"), 2).c_str(), cell(metric(r, "iso15066_speed_ratio"), 2).c_str(),
+                cell(metric(r, "iso15066_speed_ratio_effective_mass"), 2).c_str());
+}
+
 // The collision pipeline's scores against the ground truth (docs/pipeline.md).
 void printPipeline(const std::vector<lwr::RunResult>& runs) {
   std::printf("\n%-8s %9s %7s %9s %9s %9s %9s %9s %7s  %s\n", "run", "isolated", "ticks", "F_err50", "F_err90",
@@ -325,6 +341,7 @@ int simMain(int argc, char** argv) {
   lwr::writeRunsToHdf5(plan.output, runs, {commandLine(argc, argv), ""}, {});
   printTable(runs);
   printWarnings(runs);
+  printIso15066(runs);
   printPipeline(runs);
   if (plan.paperTests() && plan.test == 0) printPaperComparison(runs);
   std::printf("\nwrote %s\n", plan.output.c_str());

@@ -52,7 +52,7 @@ lwr_gtest(test_strategies_simbody SOURCES strategies/test_strategies_simbody.cpp
 lwr_gtest(test_tick_allocations SOURCES strategies/test_tick_allocations.cpp LIBS lwr_strategies)
 lwr_gtest(test_collision_pipeline SOURCES strategies/test_collision_pipeline.cpp LIBS lwr_strategies)
 lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_contact_episodes.cpp analysis/test_geodesic_angle.cpp
-          analysis/test_run_warnings.cpp analysis/test_pipeline_metrics.cpp
+          analysis/test_run_warnings.cpp analysis/test_pipeline_metrics.cpp analysis/test_iso15066_verdict.cpp
           LIBS lwr_metrics)
 
 # experiments/
