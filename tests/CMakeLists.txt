@@ -74,7 +74,8 @@ lwr_gtest(test_runner SOURCES experiments/sim/test_paper_tests.cpp experiments/s
           experiments/sim/test_sensors.cpp experiments/sim/test_saturation.cpp experiments/sim/test_start_checks.cpp
           experiments/sim/test_bounded_work.cpp
           LIBS lwr_runner)
-lwr_gtest(test_obstacle_examples SOURCES experiments/sim/test_obstacle_examples.cpp LIBS lwr_runner)
+lwr_gtest(test_obstacle_examples SOURCES experiments/sim/test_obstacle_examples.cpp
+          experiments/sim/test_hand_region_example.cpp LIBS lwr_runner)
 target_compile_definitions(test_obstacle_examples PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lwr_gtest(test_scenes SOURCES experiments/sim/test_scene_placement.cpp experiments/sim/test_scene_generator.cpp
           LIBS lwr_scenes)
@@ -147,6 +148,9 @@ set_tests_properties(apps.full_disk PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 lwr_pytest(apps.examples apps/test_examples.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch> ${PROJECT_SOURCE_DIR})
 # Several obstacles: the examples, bad obstacle parameters (exit 2 naming them), grids over [obstacle.2].
 lwr_pytest(apps.obstacle_options apps/test_obstacle_options.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>
+           ${CMAKE_BINARY_DIR}/bin/lwr-report ${PROJECT_SOURCE_DIR})
+# A body region: the hand_region example, its ISO/TS 15066 verdict, bad region options (exit 2 naming them).
+lwr_pytest(apps.body_region_options apps/test_body_region_options.py $<TARGET_FILE:lwr-sim>
            ${CMAKE_BINARY_DIR}/bin/lwr-report ${PROJECT_SOURCE_DIR})
 # Runs and grids that ask for unbounded work: refused before they start, or ended by the step budget.
 lwr_pytest(apps.bounded_work apps/test_bounded_work.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>)

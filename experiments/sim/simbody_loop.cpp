@@ -77,6 +77,7 @@ SimTK::State addWitnessHandlers(RunContext& c, double window_fraction) {
     system.addEventHandler(new WitnessHandler(*c.events, i, window_fraction));
   SimTK::State s = system.realizeTopology();
   c.plant.setJointState(s, c.sc.trajectory.q_initial, Vec7::Zero());
+  if (c.contact) c.contact->setInitialState(s);  // as initialState() does
   system.realize(s, SimTK::Stage::Position);
   return s;
 }
