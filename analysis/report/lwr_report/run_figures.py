@@ -162,6 +162,24 @@ def torques_figure(s, out, formats):
     return save(fig, out, f"{s.name}_torques", formats)
 
 
+def iso15066_verdict(ax, attrs):
+    """The run's ISO/TS 15066 verdict (docs/schema.md), when it has a body region: the
+    transient force limit F_T as a dashed line and the ratios as text."""
+    verdict = attrs.get("iso15066_verdict")
+    if verdict is None or str(verdict) == "n/a":
+        return
+    ratio = float(attrs["iso15066_force_ratio"])
+    if ratio > 0:
+        limit = float(attrs["iso15066_peak_force_N"]) / ratio
+        ax.axhline(limit, color="0.4", ls="--", lw=1, label="ISO/TS 15066 transient limit")
+        ax.set_ylim(top=max(ax.get_ylim()[1], 1.2 * limit))  # room for the text above the line
+    names = ("force", "pressure", "energy", "speed")
+    values = [float(attrs.get(f"iso15066_{n}_ratio", np.nan)) for n in names]
+    text = ", ".join(f"{n} {v:.2f}" for n, v in zip(names, values) if np.isfinite(v))
+    ax.text(0.01, 0.97, f"ISO/TS 15066 {attrs['iso15066_region']}: {verdict} ({text})", transform=ax.transAxes,
+            va="top", fontsize=8, color="firebrick" if str(verdict) == "fail" else "darkgreen")
+
+
 def contact_force_figure(s, out, formats):
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 4.2), sharex=True, gridspec_kw={"height_ratios": [3, 1]})
     s.shade(ax1)
@@ -171,6 +189,7 @@ def contact_force_figure(s, out, formats):
             ax1.plot(s.t, f[:, j], color=JOINT_COLORS[j], label=f"link {j + 1}")
     ax1.set(ylabel="contact force (N)")
     ax1.set_title(s.heading("contact force"), fontsize=s.title_size())
+    iso15066_verdict(ax1, s.g.attrs)
     if f.max() > 0 or s.shaded_modes():
         s.legend(ax1, fontsize=8)
     ax2.step(s.t, s.g["contact_link"][:], where="post", color="k")
