@@ -52,7 +52,7 @@ lwr_gtest(test_strategies_simbody SOURCES strategies/test_strategies_simbody.cpp
 lwr_gtest(test_tick_allocations SOURCES strategies/test_tick_allocations.cpp LIBS lwr_strategies)
 lwr_gtest(test_collision_pipeline SOURCES strategies/test_collision_pipeline.cpp LIBS lwr_strategies)
 lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_contact_episodes.cpp analysis/test_geodesic_angle.cpp
-          analysis/test_run_warnings.cpp analysis/test_pipeline_metrics.cpp
+          analysis/test_run_warnings.cpp analysis/test_pipeline_metrics.cpp analysis/test_iso15066_verdict.cpp
           LIBS lwr_metrics)
 
 # experiments/
@@ -67,14 +67,15 @@ lwr_gtest(test_options SOURCES experiments/scenario/test_options.cpp experiments
 lwr_gtest(test_simulator SOURCES experiments/sim/test_simulator.cpp experiments/sim/test_observer.cpp
           experiments/sim/test_cvode_integrator.cpp experiments/sim/test_link_pose.cpp LIBS lwr_simulator)
 lwr_gtest(test_plant_events SOURCES experiments/sim/test_impact_closed_form.cpp experiments/sim/test_joint_stops_run.cpp
-          contact/test_contact_rates.cpp
+          contact/test_contact_rates.cpp contact/test_body_region.cpp
           LIBS lwr_simulator)
 lwr_gtest(test_runner SOURCES experiments/sim/test_paper_tests.cpp experiments/sim/test_model_error.cpp
           experiments/sim/test_dynamic_thresholds.cpp experiments/sim/test_threshold_calibration_run.cpp
           experiments/sim/test_sensors.cpp experiments/sim/test_saturation.cpp experiments/sim/test_start_checks.cpp
           experiments/sim/test_bounded_work.cpp
           LIBS lwr_runner)
-lwr_gtest(test_obstacle_examples SOURCES experiments/sim/test_obstacle_examples.cpp LIBS lwr_runner)
+lwr_gtest(test_obstacle_examples SOURCES experiments/sim/test_obstacle_examples.cpp
+          experiments/sim/test_hand_region_example.cpp LIBS lwr_runner)
 target_compile_definitions(test_obstacle_examples PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lwr_gtest(test_paths SOURCES experiments/sim/test_paths_run.cpp LIBS lwr_runner)
 target_compile_definitions(test_paths PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -160,6 +161,9 @@ lwr_pytest(apps.obstacle_options apps/test_obstacle_options.py $<TARGET_FILE:lwr
            ${CMAKE_BINARY_DIR}/bin/lwr-report ${PROJECT_SOURCE_DIR})
 # Paths through waypoints: the example, lwr-report's scene of it, bad paths (exit 2 naming them), a grid over [waypoint.2].
 lwr_pytest(apps.paths apps/test_paths.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>
+           ${CMAKE_BINARY_DIR}/bin/lwr-report ${PROJECT_SOURCE_DIR})
+# A body region: the hand_region example, its ISO/TS 15066 verdict, bad region options (exit 2 naming them).
+lwr_pytest(apps.body_region_options apps/test_body_region_options.py $<TARGET_FILE:lwr-sim>
            ${CMAKE_BINARY_DIR}/bin/lwr-report ${PROJECT_SOURCE_DIR})
 # Runs and grids that ask for unbounded work: refused before they start, or ended by the step budget.
 lwr_pytest(apps.bounded_work apps/test_bounded_work.py $<TARGET_FILE:lwr-sim> $<TARGET_FILE:lwr-batch>)
