@@ -99,6 +99,7 @@
 //                            or a row), NaN without a force > 0.
 //  isolation_accuracy ... contact_point_error_m  (extra) the collision
 //                            pipeline's scores: analysis/pipeline_metrics.h.
+#include <array>
 #include <cstddef>
 #include <limits>
 #include <string>
@@ -142,6 +143,9 @@ struct MetricsContext {
   // The observer's gain K_I (observer.K_I, 1/s): the filter of the
   // identification score against the filtered force (analysis/pipeline_metrics.h).
   Vec7 observer_K_I_per_s = Vec7::Constant(std::numeric_limits<double>::quiet_NaN());
+  // The scenario's labels (obstacle.N.intentional): obstacle i's contacts are
+  // intentional; the truth of classification_accuracy (analysis/pipeline_metrics.h).
+  std::array<bool, kMaxObstacles> obstacle_intentional{};
 };
 
 // The context with the default detection thresholds r_low = 1 % of τ_max

@@ -33,6 +33,25 @@ struct TickTruth {
   bool observable = false;
 };
 
+// The class of the obstacles in contact at row k by the scenario's labels (0: none touches).
+int trueClassAt(const RunResult& run, const MetricsContext& ctx, std::size_t k) {
+  int cls = 0;
+  for (std::size_t i = 0; i < kMaxObstacles; ++i) {
+    if (run.obstacle_force[k][i].norm() == 0.0) continue;
+    if (!ctx.obstacle_intentional[i]) return 1;
+    cls = 2;
+  }
+  return cls;
+}
+
+// The most frequent value of v in 0..7 (the lower on a tie); NaN when v is empty.
+double modeOf(const std::vector<int>& v) {
+  if (v.empty()) return kNaN;
+  std::array<std::size_t, kNumJoints + 1> count{};
+  for (int x : v) ++count[static_cast<std::size_t>(std::clamp(x, 0, kNumJoints))];
+  return static_cast<double>(std::max_element(count.begin(), count.end()) - count.begin());
+}
+
 TickTruth truthAt(const RunResult& run, std::size_t k) {
   TickTruth t;
   double total = 0.0;
@@ -70,14 +89,18 @@ MetricList pipelineMetrics(const RunResult& run, const MetricsContext& ctx, cons
                     {"identification_error_p90", kNaN},
                     {"identification_error_filtered_median", kNaN},
                     {"identification_error_filtered_p90", kNaN},
-                    {"contact_point_error_m", kNaN}};
+                    {"contact_point_error_m", kNaN},
+                    {"classification_accuracy", kNaN},
+                    {"true_link_mode", kNaN},
+                    {"isolated_link_mode", kNaN}};
   if (n == 0 || !hasRows(detect, n) || !hasRows(run.isolated_link, n) || !hasRows(run.force_estimate, n) ||
       !hasRows(run.contact_point_estimate, n) || !hasRows(run.contact_force, n) || !hasRows(run.contact_point, n) ||
-      !hasRows(run.tau_ext, n))
+      !hasRows(run.tau_ext, n) || !hasRows(run.contact_class, n) || !hasRows(run.obstacle_force, n))
     return out;
   const double K_I = ctx.observer_K_I_per_s.mean();
   const std::vector<LinkVec3> filtered = std::isfinite(K_I) ? filteredForces(run, K_I) : std::vector<LinkVec3>();
-  std::size_t scored = 0, right = 0, unobservable = 0;
+  std::size_t scored = 0, right = 0, unobservable = 0, classified = 0;
+  std::vector<int> true_links, isolated_links;
   std::vector<double> force_err, filtered_err, point_err;
   for (std::size_t k = 0; k < n; ++k) {
     const TickTruth truth = truthAt(run, k);
@@ -89,6 +112,9 @@ MetricList pipelineMetrics(const RunResult& run, const MetricsContext& ctx, cons
     if (!detect[k]) continue;
     ++scored;
     right += run.isolated_link[k] == truth.link;
+    classified += run.contact_class[k] == trueClassAt(run, ctx, k);
+    true_links.push_back(truth.link);
+    isolated_links.push_back(run.isolated_link[k]);
     if (run.isolated_link[k] == 0) continue;
     const auto j = static_cast<std::size_t>(truth.link - 1);
     const Vec3& F = run.contact_force[k][j];
@@ -105,6 +131,9 @@ MetricList pipelineMetrics(const RunResult& run, const MetricsContext& ctx, cons
   out[5].second = linearQuantile(filtered_err, 0.5);
   out[6].second = linearQuantile(filtered_err, 0.9);
   out[7].second = linearQuantile(point_err, 0.5);
+  out[8].second = scored ? static_cast<double>(classified) / static_cast<double>(scored) : kNaN;
+  out[9].second = modeOf(true_links);
+  out[10].second = modeOf(isolated_links);
   return out;
 }
 

@@ -25,6 +25,14 @@
 //                                  d = exp(−K̄_I Δt), K̄_I the mean of observer.K_I
 //                                  (r lags τ_ext so; only this isolates the estimator's error)
 //  contact_point_error_m           median ‖p̂ − p‖ over the scored ticks with an estimate
+//  classification_accuracy         share of the scored ticks whose contact_class is the
+//                                  scenario's label: 2 (intentional) when every obstacle
+//                                  touching at that tick is labelled intentional
+//                                  (ctx.obstacle_intentional), else 1 (accidental)
+//  true_link_mode, isolated_link_mode
+//                                  the most frequent true link and isolated_link (0..7)
+//                                  over the scored ticks, the lower on a tie (one case of
+//                                  the pipeline study's confusion matrix)
 // Quantiles: linear interpolation between order statistics (numpy's default).
 #include <vector>
 

@@ -40,6 +40,8 @@ using LinkPose = std::array<Vec7, kNumJoints>;  // [link 1..7][x, y, z, qw, qx, 
 using ObstacleVec3 = std::array<Vec3, kMaxObstacles>;  // [obstacle 1..4][x, y, z]
 using ObstacleInt = std::array<int, kMaxObstacles>;    // [obstacle 1..4]
 inline constexpr std::array<const char*, 0> kNoValueNames{};
+// strategies/contact_classifier.h ContactClass: names[v] of value v.
+inline constexpr std::array<const char*, 3> kContactClassNames = {"none", "accidental", "intentional"};
 
 // clang-format off
 #define LWR_RUN_RECORD_FIELDS(X) \
@@ -89,7 +91,9 @@ inline constexpr std::array<const char*, 0> kNoValueNames{};
   X(force_estimate, Vec3, "N", "collision pipeline: estimated contact force, world frame, on the robot (0 when none)", \
     Always, kNoValueNames) \
   X(contact_point_estimate, Vec3, "m", "collision pipeline: estimated contact point, world frame (0 when none)", \
-    Always, kNoValueNames)
+    Always, kNoValueNames) \
+  X(contact_class, int, "1", "collision pipeline: 0 none, 1 accidental collision, 2 intentional contact (while detecting)", \
+    Always, kContactClassNames)
 // clang-format on
 
 enum class Presence { Always, WithSensors };

@@ -23,6 +23,7 @@
 #include "experiments/batch/batch_merge.h"
 #include "experiments/batch/batch_runner.h"
 #include "experiments/batch/claims_study.h"
+#include "experiments/batch/pipeline_study.h"
 #include "experiments/batch/grid.h"
 #include "experiments/scenario/options.h"
 #include "lwr_version.h"
@@ -103,8 +104,11 @@ po::options_description batchOptions() {
       "K_R0), rotor (rotor inertia x the paper's tests), detection (threshold methods x spike filters under noise and model error, strategy none), "
       "detection_noise (threshold scale x torque noise), integrators (6 integrators x contact stiffness x accuracy; run with --jobs 1) or claims (the paper's three "
       "tests on 200 seeded random feasible scenes, obstacle stiffness log-uniform in 1e3..1e5 N/m; the scenes are "
-      "generated first, the analysis is written to /study/claims and printed); docs/batch.md, docs/studies.md")(
-      "quick", "with --study claims: 6 scenes instead of 200 (18 cases, about half a minute)")(
+      "generated first, the analysis is written to /study/claims and printed) or pipeline (the collision pipeline "
+      "scored over 6 random contacts per link x 3 sensor noise levels; confusion matrix in /study/pipeline, "
+      "docs/pipeline.md); docs/batch.md, docs/studies.md")(
+      "quick", "with --study claims: 6 scenes instead of 200 (18 cases, about half a minute); with --study pipeline: "
+      "1 contact per link instead of 6")(
       "output,o", po::value<std::string>()->value_name("FILE.h5"),
       "HDF5 file to write (default results.h5); parts go to FILE.h5.parts/")(
       "jobs,j", po::value<int>()->value_name("N"), "worker threads (default: the number of cores)")(
@@ -272,6 +276,35 @@ int claimsMain(const po::variables_map& vm, int argc, char** argv) {
   return r.failed ? kRunFailed : kOk;
 }
 
+// --study pipeline: the contacts placed first, then their cases as a batch,
+// then the analysis of the file (experiments/batch/pipeline_study.h).
+int pipelineMain(const po::variables_map& vm, int argc, char** argv) {
+  if (vm.count("shard"))
+    throw lwr::OptionError("--shard: not available with --study pipeline (its analysis needs every case in one "
+                           "file); allowed: without --shard");
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string source = "study pipeline";
+  const std::string text = lwr::pipelineStudyText(vm.count("quick") > 0) + flagLines(vm);
+  lwr::BatchOptions options = readBatchOptions(vm);
+  options.command_line = commandLine(argc, argv);
+  if (vm.count("dry-run")) {
+    const lwr::PipelineSettings s = lwr::pipelineSettings(text, source);
+    std::printf("up to %zu cases (%s: 7 links x %zu contacts x %zu noise levels; placed when it runs)\n",
+                7 * s.contacts * s.tau_noise.size(), source.c_str(), s.contacts, s.tau_noise.size());
+    return kOk;
+  }
+  lwr::app::checkOutputFile(options.output, {{"model.file", lwr::defaultModelFile()}});
+  const lwr::PipelineStudy study = lwr::buildPipelineStudy(text, source);
+  const lwr::BatchReport r = lwr::runBatch(study.grid, options);
+  printReport(r, options);
+  const lwr::PipelineStudyAnalysis a = lwr::finishPipelineStudy(options.output, study.placement);
+  lwr::printPipelineStudy(stdout, a, study.placement);
+  std::printf("wall time %.1f s (batch %.1f s); wrote /study/pipeline to %s\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), r.wall_s,
+              options.output.c_str());
+  return r.failed ? kRunFailed : kOk;
+}
+
 int batchMain(int argc, char** argv) {
   const po::options_description desc = batchOptions();
   const po::variables_map vm = lwr::parseCommandLine(argc, argv, desc);
@@ -289,7 +322,8 @@ int batchMain(int argc, char** argv) {
   if (vm.count("grid") == vm.count("study"))
     throw lwr::OptionError("give exactly one of --grid FILE and --study NAME (see --help)");
   if (vm.count("study") && vm["study"].as<std::string>() == lwr::kClaimsStudy) return claimsMain(vm, argc, argv);
-  if (vm.count("quick")) throw lwr::OptionError("--quick: an option of --study claims only");
+  if (vm.count("study") && vm["study"].as<std::string>() == lwr::kPipelineStudy) return pipelineMain(vm, argc, argv);
+  if (vm.count("quick")) throw lwr::OptionError("--quick: an option of --study claims and --study pipeline only");
   std::optional<lwr::Shard> shard;
   if (vm.count("shard")) shard = lwr::parseShard(vm["shard"].as<std::string>());
   const lwr::Grid grid = readGrid(vm);

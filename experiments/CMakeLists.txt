@@ -87,3 +87,10 @@ target_link_libraries(lwr_stored_run PUBLIC lwr_hdf5 lwr_options PRIVATE lwr_war
 add_library(lwr_claims batch/claims_study.cpp io/claims_hdf5.cpp ${PROJECT_SOURCE_DIR}/analysis/claims_analysis.cpp)
 target_include_directories(lwr_claims PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lwr_claims PUBLIC lwr_batch lwr_scenes PRIVATE lwr_warnings)
+
+# lwr-batch --study pipeline: random contacts on every link at several noise levels, the analysis of
+# /summary added as /study/pipeline (experiments/batch/pipeline_study.h).
+add_library(lwr_pipeline_study batch/pipeline_study.cpp io/pipeline_hdf5.cpp
+            ${PROJECT_SOURCE_DIR}/analysis/pipeline_study.cpp)
+target_include_directories(lwr_pipeline_study PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lwr_pipeline_study PUBLIC lwr_batch lwr_scenes PRIVATE lwr_warnings)

@@ -83,7 +83,7 @@ Vec7 PythonStrategy::torque(const ControlInput& in) {
 }
 
 Mode PythonStrategy::mode(const ControlInput& in) const {
-  if (!mode_fn_) return in.monitor.mode();
+  if (!mode_fn_) return in.monitorMode();
   py::gil_scoped_acquire gil;
   return callPython(mode_fn_, "mode(tick)", in, [](const py::object& v) { return modeOf(v); });
 }

@@ -65,8 +65,9 @@ void bindState(py::class_<Tick>& c) {
                              "Collision detection index, eq. (23) (unfiltered).")
       .def_property_readonly("r_CD", getter([](const ControlInput& in, const Tick&) { return in.monitor.rCD(); }),
                              "max_j |r_j|, eq. (25) (N*m).")
-      .def_property_readonly("detecting", getter([](const ControlInput& in, const Tick&) { return in.monitor.detecting(); }),
-                             "CD > 1 after spike rejection: the detection test the strategies use.")
+      .def_property_readonly("detecting", getter([](const ControlInput& in, const Tick&) { return in.detecting(); }),
+                             "CD > 1 after spike rejection: the detection test the strategies use (false for a "
+                             "contact classified intentional under strategy.react_to accidental).")
       .def_property_readonly("detected", getter([](const ControlInput& in, const Tick&) { return in.monitor.detected(); }),
                              "detecting at least once so far.")
       .def_property_readonly("r_low", getter([](const ControlInput& in, const Tick&) { return Vec7(in.monitor.thresholds()); }),

@@ -68,8 +68,9 @@ PipelineEstimate estimateContact(const PipelineConfig& config, const Model& mode
 }
 
 CollisionPipeline::CollisionPipeline(const PipelineConfig& config,
-                                     const std::array<CollisionCapsule, kNumJoints>& capsules)
-    : config_(config), capsules_(capsules) {
+                                     const std::array<CollisionCapsule, kNumJoints>& capsules,
+                                     double control_period_s)
+    : config_(config), capsules_(capsules), classifier_(config, control_period_s) {
   if (!(config.damping >= 0.0)) throw std::invalid_argument("pipeline.damping must be >= 0");
   if (!(config.isolation_margin >= 0.0)) throw std::invalid_argument("pipeline.isolation_margin must be >= 0");
   parseForcePoint(config.force_point);
@@ -78,8 +79,9 @@ CollisionPipeline::CollisionPipeline(const PipelineConfig& config,
 const PipelineEstimate& CollisionPipeline::update(const Model& model, const Data& terms, const Vec7& r,
                                                   const CollisionMonitor& monitor) {
   estimate_ = PipelineEstimate{};
-  if (config_.enabled && monitor.detecting())
-    estimate_ = estimateContact(config_, model, terms, capsules_, r, monitor.thresholds());
+  if (!config_.enabled) return estimate_;
+  if (monitor.detecting()) estimate_ = estimateContact(config_, model, terms, capsules_, r, monitor.thresholds());
+  estimate_.contact_class = classifier_.update(r, monitor.thresholds(), monitor.detecting());
   return estimate_;
 }
 

@@ -19,11 +19,15 @@
 //     (J_c J_cᵀ + λ² I)⁻¹ J_c r, λ = pipeline.damping (m), J_c the point
 //     Jacobian of the link at p (pipeline.force_point fit) or at the middle
 //     of its capsule's axis (midpoint).
-// Not detecting, or pipeline.enabled false: link 0 and zero vectors.
+//  4. classification: accidental collision or intentional contact from the
+//     residual's frequency content (strategies/contact_classifier.h), updated
+//     every tick, whether detecting or not.
+// Not detecting, or pipeline.enabled false: link 0, class none and zero vectors.
 #include <array>
 
 #include "model/lwr_parameters.h"
 #include "model/rigid_body_model.h"
+#include "strategies/contact_classifier.h"
 #include "strategies/contact_fit.h"
 #include "strategies/pipeline_config.h"
 
@@ -37,6 +41,7 @@ struct PipelineEstimate {
   Vec3 force_N = Vec3::Zero();   // F̂, world frame, on the robot
   Vec3 point_m = Vec3::Zero();   // p̂, world frame
   double fit_error = 0.0;        // the chosen fit's ‖W (r − J_cᵀ F)‖, threshold units
+  ContactClass contact_class = ContactClass::None;  // step 4
 };
 
 enum class ForcePoint { Fit, Midpoint };
@@ -53,8 +58,10 @@ Vec3 identifyForce(const Data& terms, int link, const Vec3& p, const Vec7& r, do
 
 class CollisionPipeline {
  public:
-  // Throws std::invalid_argument for a negative damping or margin, an unknown force_point.
-  CollisionPipeline(const PipelineConfig& config, const std::array<CollisionCapsule, kNumJoints>& capsules);
+  // Throws std::invalid_argument for a negative damping or margin, an unknown
+  // force_point, a bad classification setting (ContactClassifier).
+  CollisionPipeline(const PipelineConfig& config, const std::array<CollisionCapsule, kNumJoints>& capsules,
+                    double control_period_s);
   // One tick, after the monitor's update of this tick.
   const PipelineEstimate& update(const Model& model, const Data& terms, const Vec7& r,
                                  const CollisionMonitor& monitor);
@@ -63,6 +70,7 @@ class CollisionPipeline {
  private:
   PipelineConfig config_;
   std::array<CollisionCapsule, kNumJoints> capsules_;
+  ContactClassifier classifier_;
   PipelineEstimate estimate_;
 };
 

@@ -12,7 +12,7 @@ class NullspaceStrategy : public Strategy {
     return controller_.torque(in.terms, nullSpaceTorque(in), TaskSpace::Full, projector_);
   }
   Mode mode(const ControlInput& in) const override {
-    return in.monitor.detecting() ? Mode::Reacting : Mode::Tracking;
+    return in.detecting() ? Mode::Reacting : Mode::Tracking;
   }
 };
 

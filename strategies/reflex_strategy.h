@@ -10,7 +10,7 @@ class ReflexStrategy : public Strategy {
  public:
   using Strategy::Strategy;
   Vec7 torque(const ControlInput& in) override {
-    if (in.monitor.detecting()) triggered_ = true;
+    if (in.detecting()) triggered_ = true;
     if (!triggered_)
       return controller_.torque(in.terms, dampingTorque(in), TaskSpace::Full, projector_);
     return in.terms.g + config_.K_R.cwiseProduct(in.r) - config_.K_V_reflex.cwiseProduct(in.qd);  // eq. (9)

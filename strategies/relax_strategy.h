@@ -11,7 +11,7 @@ class RelaxStrategy : public Strategy {
  public:
   using Strategy::Strategy;
   Vec7 torque(const ControlInput& in) override {
-    switch (in.monitor.mode()) {
+    switch (in.monitorMode()) {
       case Mode::Aborted:
         return config_.K_R.cwiseProduct(in.r) - config_.K_V.cwiseProduct(in.qd) + in.terms.g;
       case Mode::Relaxed:

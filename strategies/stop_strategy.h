@@ -9,7 +9,7 @@ class StopStrategy : public Strategy {
  public:
   using Strategy::Strategy;
   Vec7 torque(const ControlInput& in) override {
-    if (in.monitor.detecting()) stopped_ = true;
+    if (in.detecting()) stopped_ = true;
     if (!stopped_)
       return controller_.torque(in.terms, dampingTorque(in), TaskSpace::Full, projector_);
     return in.terms.g - config_.K_V.cwiseProduct(in.qd);

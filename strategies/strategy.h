@@ -8,6 +8,10 @@
 //   nullspace  eq. (20) with τ0 of eq. (24), projected by I − Jᵀ H_M
 //   relax      eq. (26): full task, position-only task above r_relax, K_R r − K_V q̇ + g above r_abort
 //   stop       on detection brake with joint damping K_V and hold gravity
+//   retract    on detection move the estimated contact point along the estimated
+//              force (away from the obstacle), an admittance through J_c; then brake
+// strategy.react_to accidental: a contact the pipeline classifies intentional
+// is no detection to the strategy (ControlInput::detecting, docs/pipeline.md).
 #include <cmath>
 #include <memory>
 #include <string>
@@ -15,6 +19,7 @@
 #include "model/rigid_body_model.h"
 #include "strategies/cartesian_controller.h"
 #include "strategies/collision_monitor.h"
+#include "strategies/collision_pipeline.h"
 #include "strategies/control_config.h"
 #include "strategies/null_space.h"
 #include "strategies/strategy_config.h"
@@ -28,6 +33,19 @@ struct ControlInput {
   const Vec7& r;              // momentum residual, eq. (7)
   const CollisionMonitor& monitor;
   const Data& terms;          // M, g, C q̇, Cᵀq̇, J, J̇ q̇ at (q, q̇)
+  const PipelineEstimate* estimate = nullptr;  // the collision pipeline's of this tick; nullptr: none
+  // strategy.react_to accidental and the contact is not classified accidental:
+  // the strategy treats the tick as undetected.
+  bool suppressed = false;
+
+  // The detection the strategy reacts to: the monitor's (after spike rejection), unless suppressed.
+  bool detecting() const { return monitor.detecting() && !suppressed; }
+  // The monitor's mode, reacting shown as tracking when suppressed (relaxed
+  // and aborted are force limits, not verdicts on the contact, and stay).
+  Mode monitorMode() const {
+    const Mode m = monitor.mode();
+    return suppressed && m == Mode::Reacting ? Mode::Tracking : m;
+  }
 };
 
 class Strategy {
@@ -44,7 +62,7 @@ class Strategy {
   // τ_cmd before saturation (N·m).
   virtual Vec7 torque(const ControlInput& in) = 0;
   // The mode to record (docs/schema.md): the monitor's, or the strategy's own latch.
-  virtual Mode mode(const ControlInput& in) const { return in.monitor.mode(); }
+  virtual Mode mode(const ControlInput& in) const { return in.monitorMode(); }
 
  protected:
   // τ0 = −K_V0 q̇ (eq. 24 without collision), plus the optional excitation.
@@ -58,7 +76,7 @@ class Strategy {
   // Eq. (24): τ0 = K_R0 r − K_V0 q̇ while CD > 1, else −K_V0 q̇.
   Vec7 nullSpaceTorque(const ControlInput& in) const {
     Vec7 tau0 = dampingTorque(in);
-    if (in.monitor.detecting()) tau0 += config_.K_R0.cwiseProduct(in.r);
+    if (in.detecting()) tau0 += config_.K_R0.cwiseProduct(in.r);
     return tau0;
   }
   const CartesianInverseDynamics& controller_;
@@ -67,7 +85,7 @@ class Strategy {
   NullProjector projector_;  // of config_.null_projector
 };
 
-// By config.kind: none | reflex | nullspace | relax | stop (std::invalid_argument
+// By config.kind: none | reflex | nullspace | relax | stop | retract (std::invalid_argument
 // otherwise), with the control section's K_V0.
 std::unique_ptr<Strategy> makeStrategy(const StrategyConfig& config, const ControlConfig& control,
                                        const CartesianInverseDynamics& controller);

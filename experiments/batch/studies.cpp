@@ -25,7 +25,7 @@ std::string builtinStudyText(const std::string& name) {
     if (study == name) return text;
   std::string allowed;
   for (const std::string& s : builtinStudies()) allowed += (allowed.empty() ? "" : ", ") + s;
-  allowed += ", claims";  // built in code, not from a grid file (experiments/batch/claims_study.h)
+  allowed += ", claims, pipeline";  // built in code, not from a grid file (claims_study.h, pipeline_study.h)
   throw OptionError("--study: '" + name + "' is not a built-in study; allowed: " + allowed);
 }
 

@@ -19,7 +19,7 @@ struct Owned {
 };
 
 // Every shape- or motion-specific field and who reads it; the others
-// (enabled, shape, center, stiffness, exponent, damping, motion) belong to all.
+// (enabled, shape, center, stiffness, exponent, damping, motion, intentional) belong to all.
 const std::vector<Owned>& shapeFields() {
   static const std::vector<Owned> f = {{"radius", {"sphere", "capsule"}},
                                        {"length", {"capsule"}},

@@ -92,6 +92,17 @@ void checkSpikeFilter(const MonitorConfig& m) {
                       " with monitor.spike_filter median; allowed: an odd number (1, 3, 5, ...)");
 }
 
+// What reads the collision pipeline's estimates needs it on (docs/pipeline.md).
+void checkPipelineUsers(const Scenario& s) {
+  if (s.pipeline.enabled) return;
+  if (s.strategy.kind == "retract")
+    throw OptionError("strategy: retract reads the collision pipeline's estimates, but pipeline.enabled is false; "
+                      "allowed: pipeline.enabled true, or another strategy");
+  if (s.strategy.react_to == "accidental")
+    throw OptionError("strategy.react_to: accidental needs the pipeline's classification, but pipeline.enabled is "
+                      "false; allowed: all, or pipeline.enabled true");
+}
+
 void checkExplicitFilter(const Scenario& s) {
   const double gain = s.observer.K_I.maxCoeff() * s.controlPeriod();
   if (s.observer.filter == "explicit" && gain >= 2.0)
@@ -182,6 +193,7 @@ void validateScenario(Scenario& s) {
   checkThresholdOrder(s.monitor);
   checkSpikeFilter(s.monitor);
   checkExplicitFilter(s);
+  checkPipelineUsers(s);
 }
 
 }  // namespace lwr

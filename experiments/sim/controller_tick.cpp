@@ -83,9 +83,11 @@ void controllerTick(RunContext& c, SimTK::State& s) {
     ctl.monitor.update(t, r, thresholdInputs(ctl.terms, ctl.task, qd, ctl.tau_applied_prev));
   else
     ctl.monitor.update(t, r);
-  // Observation only: the strategies do not read it (docs/pipeline.md).
+  // Read by `retract` and, with strategy.react_to accidental, by every
+  // strategy's detection (docs/pipeline.md); otherwise observation only.
   const PipelineEstimate& estimate = ctl.pipeline.update(ctl.model, ctl.terms, r, ctl.monitor);
-  const ControlInput in{t, q, qd, r, ctl.monitor, ctl.terms};
+  const bool suppressed = ctl.react_accidental_only && estimate.contact_class != ContactClass::Accidental;
+  const ControlInput in{t, q, qd, r, ctl.monitor, ctl.terms, &estimate, suppressed};
   const Vec7 tau_cmd = ctl.strategy->torque(in);
   const Vec7 tau = c.sc.control.saturation ? Vec7(tau_cmd.cwiseMax(-c.tau_max).cwiseMin(c.tau_max)) : tau_cmd;
   ctl.tau_applied_prev = tau;

@@ -53,6 +53,7 @@ RecordRow makeRow(const TickSample& s) {
   row.isolated_link = s.estimate.link;
   row.force_estimate = s.estimate.force_N;
   row.contact_point_estimate = s.estimate.point_m;
+  row.contact_class = static_cast<int>(s.estimate.contact_class);
   return row;
 }
 

@@ -37,6 +37,7 @@ struct Controller {
   FrictionConfig friction_model;  // the observer's f (eq. 7); zero: none
   Sensors sensors;
   bool ideal_sensors;
+  bool react_accidental_only = false;  // strategy.react_to accidental
 };
 
 // Everything one run shares between the controller tick and the event handlers.

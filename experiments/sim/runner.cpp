@@ -89,6 +89,8 @@ RunResult runScenario(const Scenario& given, const StrategyFactory& strategy) {
   ctx.spike_ticks = scenario.monitor.spike_ticks;
   ctx.spike_filter = spikeFilterKind(scenario.monitor.spike_filter);
   ctx.observer_K_I_per_s = scenario.observer.K_I;
+  for (int i = 0; i < static_cast<int>(kMaxObstacles); ++i)
+    ctx.obstacle_intentional[static_cast<std::size_t>(i)] = scenario.obstacleAt(i).intentional;
   run.metrics = computeMetrics(run, ctx);
   run.metrics.emplace_back("integrator_steps", static_cast<double>(stats.steps));
   run.metrics.emplace_back("integrator_realizations", static_cast<double>(stats.realizations));

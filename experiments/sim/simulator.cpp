@@ -32,12 +32,13 @@ Controller makeController(const Scenario& sc, const Model& model, const Mat3& R_
                     MomentumObserver(sc.observer, dt),
                     CollisionMonitor(sc.monitor),
                     nullptr,
-                    CollisionPipeline(sc.pipeline, capsules),
+                    CollisionPipeline(sc.pipeline, capsules, dt),
                     Data(),
                     Vec7::Zero(),
                     scaledFriction(sc.friction, sc.observer.friction_scale),
                     Sensors(sc.sensors, dt),
-                    idealSensors(sc.sensors)};
+                    idealSensors(sc.sensors),
+                    sc.strategy.react_to == "accidental"};
 }
 
 }  // namespace

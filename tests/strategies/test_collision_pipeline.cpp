@@ -297,18 +297,18 @@ TEST(CollisionPipeline, NoEstimateWithoutDetection) {
   CollisionMonitor monitor(mc);
   const Vec7 r = 0.5 * detectionThresholds(mc);  // below every threshold
   monitor.update(0.0, r);
-  CollisionPipeline pipeline(PipelineConfig{}, params.capsules);
+  CollisionPipeline pipeline(PipelineConfig{}, params.capsules, 1e-3);
   EXPECT_EQ(pipeline.update(model, d, r, monitor).link, 0);
   monitor.update(0.001, 3.0 * detectionThresholds(mc));
   EXPECT_GT(pipeline.update(model, d, 3.0 * detectionThresholds(mc), monitor).link, 0);
   PipelineConfig off;
   off.enabled = false;
-  CollisionPipeline disabled(off, params.capsules);
+  CollisionPipeline disabled(off, params.capsules, 1e-3);
   EXPECT_EQ(disabled.update(model, d, 3.0 * detectionThresholds(mc), monitor).link, 0);
   EXPECT_EQ(disabled.estimate().force_N, Vec3::Zero());
   PipelineConfig bad;
   bad.force_point = "elsewhere";
-  EXPECT_THROW(CollisionPipeline(bad, params.capsules), std::invalid_argument);
+  EXPECT_THROW(CollisionPipeline(bad, params.capsules, 1e-3), std::invalid_argument);
 }
 
 }  // namespace

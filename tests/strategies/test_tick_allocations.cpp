@@ -39,7 +39,7 @@ TEST(ControllerTick, MakesNoHeapAllocation) {
     StrategyConfig config;
     config.kind = c.strategy;
     auto strategy = makeStrategy(config, ControlConfig{}, task);
-    CollisionPipeline pipeline(PipelineConfig{}, test::defaultParams().capsules);
+    CollisionPipeline pipeline(PipelineConfig{}, test::defaultParams().capsules, 1e-3);
     Data d;
     std::vector<test::RandomState> states;
     for (int i = 0; i < 64; ++i) states.push_back(sampler.next());
