@@ -95,8 +95,10 @@ MetricList pipelineMetrics(const RunResult& run, const MetricsContext& ctx, cons
                     {"isolated_link_mode", kNaN}};
   if (n == 0 || !hasRows(detect, n) || !hasRows(run.isolated_link, n) || !hasRows(run.force_estimate, n) ||
       !hasRows(run.contact_point_estimate, n) || !hasRows(run.contact_force, n) || !hasRows(run.contact_point, n) ||
-      !hasRows(run.tau_ext, n) || !hasRows(run.contact_class, n) || !hasRows(run.obstacle_force, n))
+      !hasRows(run.tau_ext, n))
     return out;
+  // Files from before the classification have no contact_class: that score alone is NaN.
+  const bool classes = hasRows(run.contact_class, n) && hasRows(run.obstacle_force, n);
   const double K_I = ctx.observer_K_I_per_s.mean();
   const std::vector<LinkVec3> filtered = std::isfinite(K_I) ? filteredForces(run, K_I) : std::vector<LinkVec3>();
   std::size_t scored = 0, right = 0, unobservable = 0, classified = 0;
@@ -112,7 +114,7 @@ MetricList pipelineMetrics(const RunResult& run, const MetricsContext& ctx, cons
     if (!detect[k]) continue;
     ++scored;
     right += run.isolated_link[k] == truth.link;
-    classified += run.contact_class[k] == trueClassAt(run, ctx, k);
+    if (classes) classified += run.contact_class[k] == trueClassAt(run, ctx, k);
     true_links.push_back(truth.link);
     isolated_links.push_back(run.isolated_link[k]);
     if (run.isolated_link[k] == 0) continue;
@@ -131,7 +133,7 @@ MetricList pipelineMetrics(const RunResult& run, const MetricsContext& ctx, cons
   out[5].second = linearQuantile(filtered_err, 0.5);
   out[6].second = linearQuantile(filtered_err, 0.9);
   out[7].second = linearQuantile(point_err, 0.5);
-  out[8].second = scored ? static_cast<double>(classified) / static_cast<double>(scored) : kNaN;
+  out[8].second = scored && classes ? static_cast<double>(classified) / static_cast<double>(scored) : kNaN;
   out[9].second = modeOf(true_links);
   out[10].second = modeOf(isolated_links);
   return out;

@@ -50,7 +50,8 @@ lwr_gtest(test_collision_monitor SOURCES strategies/test_collision_monitor.cpp s
           LIBS lwr_strategies)
 lwr_gtest(test_strategies_simbody SOURCES strategies/test_strategies_simbody.cpp LIBS lwr_strategies lwr_plant)
 lwr_gtest(test_tick_allocations SOURCES strategies/test_tick_allocations.cpp LIBS lwr_strategies)
-lwr_gtest(test_collision_pipeline SOURCES strategies/test_collision_pipeline.cpp LIBS lwr_strategies)
+lwr_gtest(test_collision_pipeline SOURCES strategies/test_collision_pipeline.cpp strategies/test_contact_classifier.cpp
+          LIBS lwr_strategies)
 lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_contact_episodes.cpp analysis/test_geodesic_angle.cpp
           analysis/test_run_warnings.cpp analysis/test_pipeline_metrics.cpp
           LIBS lwr_metrics)
@@ -74,7 +75,8 @@ lwr_gtest(test_runner SOURCES experiments/sim/test_paper_tests.cpp experiments/s
           experiments/sim/test_sensors.cpp experiments/sim/test_saturation.cpp experiments/sim/test_start_checks.cpp
           experiments/sim/test_bounded_work.cpp
           LIBS lwr_runner)
-lwr_gtest(test_obstacle_examples SOURCES experiments/sim/test_obstacle_examples.cpp LIBS lwr_runner)
+lwr_gtest(test_obstacle_examples SOURCES experiments/sim/test_obstacle_examples.cpp
+          experiments/sim/test_contact_classes.cpp LIBS lwr_runner)
 target_compile_definitions(test_obstacle_examples PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lwr_gtest(test_scenes SOURCES experiments/sim/test_scene_placement.cpp experiments/sim/test_scene_generator.cpp
           LIBS lwr_scenes)

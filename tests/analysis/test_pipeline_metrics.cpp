@@ -70,6 +70,44 @@ TEST(PipelineMetrics, ScoresFollowTheirDefinitions) {
   EXPECT_NEAR(test::metric(m, "contact_point_error_m"), 0.005, 1e-15);
 }
 
+// The classification score against the scenario's labels, and the modes of
+// the true and the isolated link, over the same scored ticks as isolation.
+TEST(PipelineMetrics, ClassificationAgainstTheObstacleLabels) {
+  const std::size_t n = 12;
+  RunResult run = test::quietRun(n);
+  run.isolated_link.assign(n, 0);
+  run.force_estimate.assign(n, Vec3::Zero());
+  run.contact_point_estimate.assign(n, Vec3::Zero());
+  run.contact_class.assign(n, 0);
+  ObstacleVec3 none;
+  none.fill(Vec3::Zero());
+  run.obstacle_force.assign(n, none);
+  std::vector<bool> detect(n, false);
+  for (std::size_t k = 2; k <= 10; ++k) {
+    run.contact_force[k][3] = Vec3(0, 0, 5);
+    run.tau_ext[k][1] = 1.0;
+    run.obstacle_force[k][1] = Vec3(0, 0, 5);  // obstacle 2 touches link 4
+    detect[k] = k >= 3;
+    run.isolated_link[k] = k >= 3 ? (k <= 7 ? 4 : 5) : 0;
+    run.contact_class[k] = k >= 3 ? (k <= 8 ? 2 : 1) : 0;
+  }
+  run.obstacle_force[10][0] = Vec3(0, 0, 1);  // tick 10: obstacle 1 (accidental) touches too
+  MetricsContext ctx = test::testContext();
+  ctx.obstacle_intentional[1] = true;
+  const MetricList m = pipelineMetrics(run, ctx, detect);
+  // Scored ticks 3..10 (8): class 2 right on 3..8 (6), 1 wrong on 9, 1 right on 10 (an accidental obstacle touches).
+  EXPECT_DOUBLE_EQ(test::metric(m, "isolation_ticks"), 8.0);
+  EXPECT_DOUBLE_EQ(test::metric(m, "classification_accuracy"), 7.0 / 8.0);
+  EXPECT_DOUBLE_EQ(test::metric(m, "true_link_mode"), 4.0);
+  EXPECT_DOUBLE_EQ(test::metric(m, "isolated_link_mode"), 4.0);  // 4 on 3..7 (5 ticks), 5 on 8..10 (3)
+  ctx.obstacle_intentional[1] = false;  // unlabelled: every scored tick should be class 1
+  EXPECT_DOUBLE_EQ(test::metric(pipelineMetrics(run, ctx, detect), "classification_accuracy"), 2.0 / 8.0);
+  run.contact_class.clear();  // a file from before the classification
+  const MetricList old = pipelineMetrics(run, ctx, detect);
+  EXPECT_TRUE(std::isnan(test::metric(old, "classification_accuracy")));
+  EXPECT_DOUBLE_EQ(test::metric(old, "isolation_accuracy"), 5.0 / 8.0);
+}
+
 TEST(PipelineMetrics, NaNWithoutTheEstimatesOrTheGain) {
   RunResult run = test::quietRun(10);  // no isolated_link rows: a file from before the pipeline
   const MetricList m = pipelineMetrics(run, test::testContext(), std::vector<bool>(10, true));

@@ -21,7 +21,9 @@ section), and for detection studies (/summary column monitor.r_low_scale) an
 ROC-style figure (detection_roc.csv), and for the claims study (a /study/claims
 group) the distributions of its test 2 / test 1 ratios with the paper's marked,
 force ratio against position-error ratio by stiffness and link, and the shares
-by group (claims_groups.csv). Per-run figures are drawn for at most
+by group (claims_groups.csv), and for the pipeline study (a /study/pipeline
+group) the isolation's confusion matrix per noise level and the distributions
+of the per-case scores by link (pipeline_groups.csv). Per-run figures are drawn for at most
 20 runs unless --run-figures all (or --runs). What a batch varies is read
 from the file's root attributes varied_options, sampled_options,
 parameter_columns and parameter_units (and the options' roles from
@@ -51,7 +53,8 @@ import argparse
 import os
 import sys
 
-from . import animation, batch_figures, claims_figures, detection_figures, integrator_figures, sweep_figures, viewer
+from . import (animation, batch_figures, claims_figures, detection_figures, integrator_figures, pipeline_figures,
+               sweep_figures, viewer)
 from .io import BatchData, ReportInputError, RunView, check_run, is_batch, open_file, run_names, write_summary_csv
 from .kinematics import DEFAULT_MODEL, Arm
 from .output import ReportWriteError, Staging
@@ -143,8 +146,9 @@ class AnalysisPlan:
     def draw(self, f, args, out, formats):
         data = self.data
         written = batch_figures.tradeoff_figure(data, out, formats)
-        claims = claims_figures.is_claims_study(f)
-        # A claims file's parameters are the scene and the test: its own figures replace the default heat maps.
+        claims = claims_figures.is_claims_study(f) or pipeline_figures.is_pipeline_study(f)
+        # A claims (pipeline) file's parameters are the scene and the test (the link, contact and noise level):
+        # its own figures replace the default heat maps.
         for metric, px, py in (self.heatmaps or ([] if claims else batch_figures.default_heatmaps(data))):
             written += batch_figures.heatmap_figure(data, metric, px, py, out, formats)
         if args.histograms == "on" or (args.histograms == "auto" and batch_figures.histograms_wanted(data)):
@@ -153,8 +157,10 @@ class AnalysisPlan:
         written += detection_figures.roc_figure(data, out, formats, args.roc_x)
         if integrator_figures.is_integrator_study(f):
             written += integrator_figures.integrator_figure(f, out, formats)
-        if claims:
+        if claims_figures.is_claims_study(f):
             written += claims_figures.claims_figures(f, out, formats)
+        if pipeline_figures.is_pipeline_study(f):
+            written += pipeline_figures.pipeline_figures(f, out, formats)
         return written
 
 
