@@ -156,6 +156,9 @@ lwr_pytest(apps.lwr_batch_shards apps/test_lwr_batch_shards.py $<TARGET_FILE:lwr
 # lwr-batch --study claims --quick: --jobs 1 = 2, /study/claims recomputed from /summary by numpy, the figures.
 lwr_pytest(apps.claims_study apps/test_claims_study.py $<TARGET_FILE:lwr-batch> $<TARGET_FILE:lwr-scene-search>
            ${CMAKE_BINARY_DIR}/bin/lwr-report ${PROJECT_SOURCE_DIR})
+# lwr-batch --study pipeline --quick: --jobs 1 = 2, /study/pipeline recomputed from /summary by numpy, the figures.
+lwr_pytest(apps.pipeline_study apps/test_pipeline_study.py $<TARGET_FILE:lwr-batch> ${CMAKE_BINARY_DIR}/bin/lwr-report
+           ${PROJECT_SOURCE_DIR})
 # lwr-batch on a full disk (a small tmpfs): exit 1 with the file and the reason, no output, --resume
 # finishes once there is space. Exit 77, reported as skipped with the reason, without root.
 lwr_pytest(apps.lwr_batch_full_disk apps/test_lwr_batch_full_disk.py $<TARGET_FILE:lwr-batch>)
