@@ -90,19 +90,21 @@ void printWarnings(const std::vector<lwr::RunResult>& runs) {
 
 // The collision pipeline's scores against the ground truth (docs/pipeline.md).
 void printPipeline(const std::vector<lwr::RunResult>& runs) {
-  std::printf("\n%-8s %9s %7s %9s %9s %9s %9s %9s %7s  %s\n", "run", "isolated", "ticks", "F_err50", "F_err90",
-              "Ff_err50", "Ff_err90", "p_err/mm", "unseen", "(collision pipeline, docs/pipeline.md)");
+  std::printf("\n%-8s %9s %7s %9s %9s %9s %9s %9s %7s %8s  %s\n", "run", "isolated", "ticks", "F_err50", "F_err90",
+              "Ff_err50", "Ff_err90", "p_err/mm", "unseen", "class", "(collision pipeline, docs/pipeline.md)");
   for (const lwr::RunResult& r : runs)
-    std::printf("%-8s %9s %7s %9s %9s %9s %9s %9s %7s\n", r.name.c_str(),
+    std::printf("%-8s %9s %7s %9s %9s %9s %9s %9s %7s %8s\n", r.name.c_str(),
                 cell(100.0 * metric(r, "isolation_accuracy"), 1).c_str(), cell(metric(r, "isolation_ticks"), 0).c_str(),
                 cell(metric(r, "identification_error_median"), 3).c_str(),
                 cell(metric(r, "identification_error_p90"), 3).c_str(),
                 cell(metric(r, "identification_error_filtered_median"), 3).c_str(),
                 cell(metric(r, "identification_error_filtered_p90"), 3).c_str(),
                 cell(1e3 * metric(r, "contact_point_error_m"), 1).c_str(),
-                cell(metric(r, "unobservable_contact_ticks"), 0).c_str());
+                cell(metric(r, "unobservable_contact_ticks"), 0).c_str(),
+                cell(100.0 * metric(r, "classification_accuracy"), 1).c_str());
   std::printf("(isolated: %% of the detected contact ticks with the true link; F_err: |F_hat - F|/|F| median, 90th "
-              "percentile; Ff: against F through the observer's filter; unseen: contact ticks no residual can see)\n");
+              "percentile; Ff: against F through the observer's filter; unseen: contact ticks no residual can see; "
+              "class: %% of the detected contact ticks classified as labelled, accidental or intentional)\n");
 }
 
 // The paper's figures for its three tests (sec. VI), as text ("-" where the

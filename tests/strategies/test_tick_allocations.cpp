@@ -1,6 +1,7 @@
 // The controller tick makes no heap allocation (docs/simulation.md, "Detection
 // and reaction"): model terms, task update, observer (eq. 7), monitor (eqs. 23,
-// 25), the collision pipeline (docs/pipeline.md) and each strategy's torque, over states in and out of collision. The
+// 25), the collision pipeline (docs/pipeline.md) and each strategy's torque (with
+// the pipeline's estimate, suppressed or not), over states in and out of collision. The
 // benchmark reports the same count; this test fails if it is ever nonzero.
 #include <gtest/gtest.h>
 
@@ -25,7 +26,7 @@ TEST(ControllerTick, MakesNoHeapAllocation) {
     int spike_ticks = 1;
   };
   for (const Case& c : {Case{"none", 0, 0}, Case{"nullspace", 0, 0}, Case{"relax", 3.0, 0}, Case{"relax", 3.0, 4.0},
-                        Case{"reflex", 0, 0}, Case{"stop", 0, 0}, Case{"nullspace", 0, 0, "median", 5},
+                        Case{"reflex", 0, 0}, Case{"stop", 0, 0}, Case{"retract", 0, 0}, Case{"nullspace", 0, 0, "median", 5},
                         Case{"nullspace", 0, 0, "consecutive", 3}}) {
     CartesianInverseDynamics task(model, Mat3::Identity(), 170.0, 20.0);
     MomentumObserver observer(Vec7::Constant(100.0), 1e-3);
@@ -52,8 +53,9 @@ TEST(ControllerTick, MakesNoHeapAllocation) {
       // Every other tick "in collision", with a residual growing past r_relax and r_abort.
       const Vec7 r = observer.update(d.M, d.CTqd, d.g, s.qd, tau) + ((i & 1) ? Vec7(0.2 * i * s.x) : Vec7::Zero());
       monitor.update(0.0, r);
-      pipeline.update(model, d, r, monitor);  // isolation, localisation, identification while detecting
-      tau = strategy->torque({0.0, s.q, s.qd, r, monitor, d});
+      // Isolation, localisation, identification while detecting; classification every tick.
+      const PipelineEstimate& estimate = pipeline.update(model, d, r, monitor);
+      tau = strategy->torque({0.0, s.q, s.qd, r, monitor, d, &estimate, (i % 4) == 1});
     }
     EXPECT_EQ(g_allocations.load() - before, 0) << c.strategy << " " << c.r_relax << " " << c.r_abort << " "
                                                 << c.spike_filter << " " << c.spike_ticks;
