@@ -136,7 +136,7 @@ void bindHelpers(py::class_<Tick>& c) {
            "The null-space projector N (7x7) of eqs. (17)-(19) ('dynamic': I - J^T H_M) or I - J# J ('pinv').")
       .def("strategy_torque", [](Tick& t, const std::string& name) { return t.owner->builtin(name, t.input()); },
            py::arg("name"),
-           "The torque the built-in strategy none, reflex, nullspace, relax or stop would command now (reflex and "
+           "The torque the built-in strategy none, reflex, nullspace, relax, stop or retract would command now (reflex and "
            "stop latch from the first tick they are asked).");
 }
 
