@@ -6,7 +6,7 @@
   noise_level; sensors.tau_noise and sensors.q_noise the level's values in the run attributes);
 - the confusion matrices and the per-group medians of /study/pipeline are recomputed here from
   the raw /summary columns with numpy, independently of the project's code, and must be equal;
-- with ideal sensors (level 0) the forearm contacts (link 4) are isolated as link 4;
+- with ideal sensors (level 0) contacts on links 2 and 3 are isolated as link 2 (one line on this arm);
 - lwr-report draws the pipeline figures; every attribute and field is named in docs/schema.md;
 - bad input: --shard with it (exit 2, nothing written).
 Usage: test_pipeline_study.py LWR_BATCH LWR_REPORT SOURCE_DIR"""
@@ -31,7 +31,8 @@ SCORES = [("isolation_accuracy_median", "isolation_accuracy"),
 
 
 def same(a, b):
-    return (np.isnan(a) and np.isnan(b)) or a == b
+    """Equal up to rounding: numpy interpolates a median from the upper value, the program from the lower."""
+    return (np.isnan(a) and np.isnan(b)) or abs(a - b) <= 1e-14 * max(abs(a), abs(b))
 
 
 def median(values):
@@ -88,9 +89,12 @@ with temp_dir() as tmp:
             a = run_attrs(f, name)
             lv = int(s["noise_level"][i])
             check(a["sensors.tau_noise"] == TAU[lv] and a["sensors.q_noise"] == QN[lv], f"{name}: noise of level {lv}")
-    # Ideal sensors, link 4: the forearm is where every joint sees the force (docs/pipeline.md).
-    four = [c for c in confusion if c["noise_level"] == 0 and c["true_link"] == 4][0]
-    check(four["cases"][4] >= 1 and four["cases"][4] == np.sum(four["cases"][:8]), f"link 4 row: {four['cases']}")
+    # Ideal sensors: links 2 and 3 are one line on this arm, reported as link 2 (docs/pipeline.md);
+    # every scored case is in the matrix once.
+    for c in confusion:
+        if c["noise_level"] == 0 and c["true_link"] in (2, 3):
+            check(c["cases"][2] == np.sum(c["cases"][:8]), f"link {c['true_link']} row: {c['cases']}")
+    check(sum(np.sum(c["cases"]) for c in confusion) == len(s), "every case counted once")
 
     with open(os.path.join(src, "docs", "schema.md"), encoding="utf-8") as fh:
         documented = set(re.findall(r"`([^`]+)`", fh.read()))
