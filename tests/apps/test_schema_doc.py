@@ -9,7 +9,8 @@ docs/schema.md (run parameters: a row of docs/options.md); lwr-batch files
 keep their runs' values in the tables only. The per-tick table's shapes, dtypes and units are compared
 with the datasets' own, and with the field list of analysis/run_record.h
 (names, order, shapes, dtypes, units; the datasets' `unit` and `description`
-are the list's text); the `names` of `mode` are those of model/mode.h.
+are the list's text); the `names` of `mode` are those of model/mode.h, those of
+`contact_class` analysis/run_record.h's kContactClassNames.
 
 Usage: test_schema_doc.py LWR-SIM LWR-BATCH SOURCE-DIR"""
 import hashlib
@@ -66,6 +67,10 @@ check(list(record_by_name) == list(tick_table),
 with open(os.path.join(src, "model", "mode.h"), encoding="utf-8") as fh:
     mode_names = re.findall(r'"(\w+)"', re.search(r"kModeNames = \{([^}]*)\}", fh.read()).group(1))
 check(len(mode_names) == 5, f"model/mode.h kModeNames parsed ({mode_names})")
+with open(os.path.join(src, "analysis", "run_record.h"), encoding="utf-8") as fh:
+    class_names = re.findall(r'"(\w+)"', re.search(r"kContactClassNames = \{([^}]*)\}", fh.read()).group(1))
+check(class_names == ["none", "accidental", "intentional"], f"kContactClassNames parsed ({class_names})")
+VALUE_NAMES = {"kModeNames": mode_names, "kContactClassNames": class_names}
 
 
 def norm_unit(u):
@@ -81,7 +86,7 @@ for name, ctype, unit, _, presence, value_names in record:
           f"{name}: run_record.h type {ctype}, schema.md says [{shape}] {is_int or ''}")
     check(norm_unit(unit) == norm_unit(doc_unit), f"{name}: run_record.h unit '{unit}', schema.md says '{doc_unit}'")
     check(presence in ("Always", "WithSensors"), f"{name}: presence {presence}")
-    check(value_names in ("kNoValueNames", "kModeNames"), f"{name}: value names {value_names}")
+    check(value_names == "kNoValueNames" or value_names in VALUE_NAMES, f"{name}: value names {value_names}")
 
 
 def is_vlen_utf8_list(obj, name):
@@ -208,7 +213,7 @@ def walk(path):
                 if field:
                     check(ds.attrs["unit"] == field[2] and ds.attrs["description"] == field[3],
                           f"{where} {run}/{ds_name}: unit/description are not those of run_record.h")
-                    want_names = mode_names if field[5] == "kModeNames" else None
+                    want_names = VALUE_NAMES.get(field[5])
                     check(("names" in ds.attrs) == (want_names is not None), f"{where} {run}/{ds_name}: `names`")
                     if want_names is not None and "names" in ds.attrs:
                         check(is_vlen_utf8_list(ds, "names"), f"{where} {run}/{ds_name}: names is a vlen UTF-8 list")
