@@ -50,7 +50,8 @@ lwr_gtest(test_collision_monitor SOURCES strategies/test_collision_monitor.cpp s
           LIBS lwr_strategies)
 lwr_gtest(test_strategies_simbody SOURCES strategies/test_strategies_simbody.cpp LIBS lwr_strategies lwr_plant)
 lwr_gtest(test_tick_allocations SOURCES strategies/test_tick_allocations.cpp LIBS lwr_strategies)
-lwr_gtest(test_collision_pipeline SOURCES strategies/test_collision_pipeline.cpp LIBS lwr_strategies)
+lwr_gtest(test_collision_pipeline SOURCES strategies/test_collision_pipeline.cpp strategies/test_contact_classifier.cpp
+          LIBS lwr_strategies)
 lwr_gtest(test_metrics SOURCES analysis/test_metrics.cpp analysis/test_contact_episodes.cpp analysis/test_geodesic_angle.cpp
           analysis/test_run_warnings.cpp analysis/test_pipeline_metrics.cpp analysis/test_iso15066_verdict.cpp
           LIBS lwr_metrics)
@@ -75,7 +76,7 @@ lwr_gtest(test_runner SOURCES experiments/sim/test_paper_tests.cpp experiments/s
           experiments/sim/test_bounded_work.cpp
           LIBS lwr_runner)
 lwr_gtest(test_obstacle_examples SOURCES experiments/sim/test_obstacle_examples.cpp
-          experiments/sim/test_hand_region_example.cpp LIBS lwr_runner)
+          experiments/sim/test_hand_region_example.cpp experiments/sim/test_contact_classes.cpp LIBS lwr_runner)
 target_compile_definitions(test_obstacle_examples PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lwr_gtest(test_paths SOURCES experiments/sim/test_paths_run.cpp LIBS lwr_runner)
 target_compile_definitions(test_paths PRIVATE LWR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -171,6 +172,9 @@ lwr_pytest(apps.lwr_batch_shards apps/test_lwr_batch_shards.py $<TARGET_FILE:lwr
 # lwr-batch --study claims --quick: --jobs 1 = 2, /study/claims recomputed from /summary by numpy, the figures.
 lwr_pytest(apps.claims_study apps/test_claims_study.py $<TARGET_FILE:lwr-batch> $<TARGET_FILE:lwr-scene-search>
            ${CMAKE_BINARY_DIR}/bin/lwr-report ${PROJECT_SOURCE_DIR})
+# lwr-batch --study pipeline --quick: --jobs 1 = 2, /study/pipeline recomputed from /summary by numpy, the figures.
+lwr_pytest(apps.pipeline_study apps/test_pipeline_study.py $<TARGET_FILE:lwr-batch> ${CMAKE_BINARY_DIR}/bin/lwr-report
+           ${PROJECT_SOURCE_DIR})
 # lwr-batch on a full disk (a small tmpfs): exit 1 with the file and the reason, no output, --resume
 # finishes once there is space. Exit 77, reported as skipped with the reason, without root.
 lwr_pytest(apps.lwr_batch_full_disk apps/test_lwr_batch_full_disk.py $<TARGET_FILE:lwr-batch>)
