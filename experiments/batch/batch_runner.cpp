@@ -182,10 +182,14 @@ class BatchRun {
     progress.finish(report_.failed);
     timed([&] {
       commit(journal);
-      journal.sync();  // every case durable before OUT appears
+      // The journal's last groups are synced while the tables are written;
+      // every case is durable in the journal before OUT appears.
       out.finish({{"wall_time_s", secondsSince(t0_)},
                   {"description_cases", std::string("/timing/cases: one row per case")}},
-                 [] { batch::killPoint("rename"); });
+                 [&] {
+                   journal.sync();
+                   batch::killPoint("rename");
+                 });
     });
     batch::killPoint("renamed");
     report_.wall_s = secondsSince(t0_);

@@ -180,7 +180,12 @@ void RunFileWriter::finish(const AttributeList& timing_attributes, const std::fu
     else h5::removeTemporary(tmp_);
     fail(e, first);
   }
-  if (before_rename) before_rename();
+  try {
+    if (before_rename) before_rename();
+  } catch (...) {
+    h5::removeTemporary(tmp_);  // no half-finished output when the caller's last step fails
+    throw;
+  }
   try {
     std::filesystem::rename(tmp_, path_);
     syncPath(std::filesystem::absolute(path_).parent_path().string(), true);

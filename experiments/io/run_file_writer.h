@@ -60,8 +60,9 @@ class RunFileWriter {
 
   // Appends `timing_attributes` to /timing, writes /summary, /parameters and
   // /timing/cases, closes and syncs
-  // PATH.tmp, calls `before_rename` (a test's kill point) and renames it onto
-  // PATH (then syncs the directory).
+  // PATH.tmp, calls `before_rename` (the batch waits there for its journal;
+  // a test's kill point) and renames it onto PATH (then syncs the directory).
+  // If `before_rename` throws, PATH.tmp is removed and the exception passes on.
   void finish(const AttributeList& timing_attributes, const std::function<void()>& before_rename = {});
 
   std::size_t runs() const;

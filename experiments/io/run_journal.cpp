@@ -154,27 +154,24 @@ JournalWriter::~JournalWriter() {
   fs::remove(tmpPath(), ec);
 }
 
-// fsync, close, rename, fsync(dir) of each closed group, in order. After a
-// failure the later groups are dropped (their .tmp stays for resume to remove).
+// fsync, close and rename of every closed group waiting, in order, then one
+// fsync of the folder for all of them: when the disk is slow (another
+// process writing) the groups queue up, and one folder sync instead of one
+// per group keeps the queue short. After a failure the later groups are
+// dropped (their .tmp stays for resume to remove).
 void JournalWriter::syncLoop() {
   while (true) {
-    Closed c;
+    std::deque<Closed> batch;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       changed_.wait(lock, [&] { return stop_ || !closed_.empty(); });
       if (closed_.empty()) return;
-      c = std::move(closed_.front());
-      closed_.pop_front();
+      batch.swap(closed_);
       busy_ = true;
     }
     std::exception_ptr error;
     try {
-      const int rc = ::fsync(c.fd);
-      const int err = errno;
-      ::close(c.fd);
-      if (rc != 0) throw std::system_error(err, std::generic_category(), "cannot sync the journal '" + c.tmp + "'");
-      if (before_rename_) before_rename_(c.number);
-      fs::rename(c.tmp, c.final);
+      for (std::size_t k = 0; k < batch.size(); ++k) syncGroup(batch[k], batch, k);
       syncPath(dir_, true);
     } catch (...) {
       error = std::current_exception();
@@ -186,6 +183,21 @@ void JournalWriter::syncLoop() {
       for (const Closed& rest : closed_) ::close(rest.fd);
     if (error_) closed_.clear();
     changed_.notify_all();
+  }
+}
+
+// Group k of `batch`: on a failure the groups after it are closed unsynced.
+void JournalWriter::syncGroup(const Closed& c, const std::deque<Closed>& batch, std::size_t k) {
+  const int rc = ::fsync(c.fd);
+  const int err = errno;
+  ::close(c.fd);
+  try {
+    if (rc != 0) throw std::system_error(err, std::generic_category(), "cannot sync the journal '" + c.tmp + "'");
+    if (before_rename_) before_rename_(c.number);
+    fs::rename(c.tmp, c.final);
+  } catch (...) {
+    for (std::size_t j = k + 1; j < batch.size(); ++j) ::close(batch[j].fd);
+    throw;
   }
 }
 

@@ -96,6 +96,7 @@ class JournalWriter {
   void open();
   void writeAll(const std::string& bytes);
   void syncLoop();
+  void syncGroup(const Closed& c, const std::deque<Closed>& batch, std::size_t k);
   void rethrow();
   std::string tmpPath() const;
   std::string finalPath() const;
