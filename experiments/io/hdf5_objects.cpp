@@ -26,11 +26,16 @@ Handle simpleSpace(const std::vector<hsize_t>& shape) {
 
 Handle scalarSpace() { return Handle(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate failed"); }
 
-Handle datasetCreation(const std::vector<hsize_t>& shape) {
+// A table's rows are kilobytes wide (/parameters: about 6.5 kB), so its
+// chunks hold at most kTableChunkBytes: 4096 such rows would be a 27 MB chunk,
+// far over the 1 MiB chunk cache, filtered in one piece at the end of a batch.
+constexpr std::size_t kTableChunkBytes = std::size_t{1} << 20;
+
+Handle datasetCreation(const std::vector<hsize_t>& shape, hsize_t chunk_rows = kChunkRows) {
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "H5Pcreate failed");
   if (shape[0] == 0) return dcpl;
   std::vector<hsize_t> chunk = shape;
-  chunk[0] = std::min(shape[0], kChunkRows);
+  chunk[0] = std::min(shape[0], chunk_rows);
   check(H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data()), "H5Pset_chunk failed");
   check(H5Pset_shuffle(dcpl.id()), "H5Pset_shuffle failed");  // before deflate: byte planes compress better
   check(H5Pset_deflate(dcpl.id(), kDeflateLevel), "H5Pset_deflate failed");
@@ -166,10 +171,21 @@ void Table::write(hid_t loc, const std::string& name, const std::string& descrip
           "cannot add field '" + c.name + "'");
     offset += c.width;
   }
-  const std::vector<unsigned char> buffer = pack(row_size);
-  const Handle ds = createDataset(loc, name, file_type.id(), {rows_});
-  if (rows_ > 0) {
-    check(H5Dwrite(ds.id(), memory_type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()),
+  // Packed and written one chunk of rows at a time: the memory of one chunk,
+  // not of the whole table, on top of the columns.
+  const hsize_t chunk_rows = std::clamp<hsize_t>(kTableChunkBytes / std::max<std::size_t>(row_size, 1), 1, kChunkRows);
+  const Handle space = simpleSpace({rows_});
+  const Handle dcpl = datasetCreation({rows_}, chunk_rows);
+  const Handle ds(H5Dcreate2(loc, name.c_str(), file_type.id(), space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
+                  flushAndCloseDataset, "cannot create dataset '" + name + "'");
+  std::vector<unsigned char> buffer;
+  for (hsize_t first = 0; first < rows_; first += chunk_rows) {
+    const hsize_t count = std::min<hsize_t>(chunk_rows, rows_ - first);
+    pack(first, count, row_size, buffer);
+    const Handle memory_space = simpleSpace({count});
+    check(H5Sselect_hyperslab(space.id(), H5S_SELECT_SET, &first, nullptr, &count, nullptr),
+          "H5Sselect_hyperslab failed");
+    check(H5Dwrite(ds.id(), memory_type.id(), memory_space.id(), space.id(), H5P_DEFAULT, buffer.data()),
           "cannot write dataset '" + name + "'");
   }
   writeStringAttribute(ds.id(), "description", description);
@@ -189,13 +205,15 @@ Handle Table::memberType(const Column& c, bool in_file) {
   return stringType(c.width);
 }
 
-// Rows back to back; string fields NUL-padded to their width.
-std::vector<unsigned char> Table::pack(std::size_t row_size) const {
-  std::vector<unsigned char> buffer(rows_ * row_size, 0);
+// Rows first .. first + count - 1 back to back into `buffer`; string fields
+// NUL-padded to their width.
+void Table::pack(std::size_t first, std::size_t count, std::size_t row_size, std::vector<unsigned char>& buffer) const {
+  buffer.assign(count * row_size, 0);
   std::size_t offset = 0;
   for (const Column& c : columns_) {
-    for (std::size_t r = 0; r < rows_; ++r) {
-      unsigned char* dst = buffer.data() + r * row_size + offset;
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t r = first + k;
+      unsigned char* dst = buffer.data() + k * row_size + offset;
       switch (c.kind) {
         case Kind::kDouble: std::memcpy(dst, &c.doubles[r], sizeof(double)); break;
         case Kind::kInt: std::memcpy(dst, &c.ints[r], sizeof(int)); break;
@@ -205,7 +223,6 @@ std::vector<unsigned char> Table::pack(std::size_t row_size) const {
     }
     offset += c.width;
   }
-  return buffer;
 }
 
 }  // namespace lwr::h5

@@ -84,7 +84,7 @@ class Table {
   };
 
   static Handle memberType(const Column& c, bool in_file);
-  std::vector<unsigned char> pack(std::size_t row_size) const;
+  void pack(std::size_t first, std::size_t count, std::size_t row_size, std::vector<unsigned char>& buffer) const;
 
   std::size_t rows_;
   std::vector<Column> columns_;
