@@ -9,10 +9,12 @@ tests/experiments/sim/test_obstacle_examples.cpp, not here):
   moving_sphere.ini   docs/figures/moving_sphere_residuals.png      contact onset, detection delay, impacts
   table.ini           docs/figures/table_contact_force.png          the table's normal force at rest
   two_obstacles.ini   docs/figures/two_obstacles_contact_force.png  ticks on which both obstacles push
+  hand_region.ini     docs/figures/hand_region_contact_force.png    the hand's peak force and ISO/TS 15066 verdict
+  waypoints.ini       docs/figures/waypoints_scene.png              the flange at each waypoint, tracking errors
 
 Usage (from the source tree, after the build):
   scripts/make_scene_figures.py [--build build] [--out docs/figures]
-About 30 s of CPU (three runs of 1.3-2.4 s simulated and their figures).
+About 45 s of CPU (five runs of 1.3-2.4 s simulated and their figures).
 """
 import argparse
 import os
@@ -25,7 +27,8 @@ import h5py
 import numpy as np
 
 SOURCE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-EXAMPLES = (("moving_sphere", "residuals"), ("table", "contact_force"), ("two_obstacles", "contact_force"))
+EXAMPLES = (("moving_sphere", "residuals"), ("table", "contact_force"), ("two_obstacles", "contact_force"),
+            ("hand_region", "contact_force"), ("waypoints", "scene"))
 
 
 def events(g, kind, link=None):
@@ -73,7 +76,25 @@ def two_obstacles_numbers(g):
             % (len(both), t[both[0]], t[both[-1]], hand[k], g["obstacle_link"][k, 1], t[k], table[k], table[-1]))
 
 
-NUMBERS = {"moving_sphere": moving_sphere_numbers, "table": table_numbers, "two_obstacles": two_obstacles_numbers}
+def hand_region_numbers(g):
+    a = g.attrs
+    onset = events(g, "contact_onset")[0]
+    return ("first contact on link %d at %.3f s, normal speed %.2f m/s; peak %.1f N; ISO/TS 15066 %s (%s): force %.2f, "
+            "pressure %.2f, energy %.2f, speed %.2f (%.2f with the arm's effective mass)"
+            % (onset["index"], onset["t"], a["impact_speed_normal_m_per_s"], a["iso15066_peak_force_N"],
+               a["iso15066_verdict"], a["iso15066_region"], a["iso15066_force_ratio"], a["iso15066_pressure_ratio"],
+               a["iso15066_energy_ratio"], a["iso15066_speed_ratio"], a["iso15066_speed_ratio_effective_mass"]))
+
+
+def waypoints_numbers(g):
+    e_pos, e_ori = np.linalg.norm(g["e_pos"][()], axis=1), np.linalg.norm(g["e_ori"][()], axis=1)
+    return ("worst tracking error %.3f mm and %.3f deg over the run; top reference speed %.2f m/s"
+            % (1e3 * e_pos.max(), np.degrees(e_ori.max()),
+               np.linalg.norm(np.diff(g["x_d"][:, :3], axis=0), axis=1).max() / np.diff(g["t"][()]).min()))
+
+
+NUMBERS = {"moving_sphere": moving_sphere_numbers, "table": table_numbers, "two_obstacles": two_obstacles_numbers,
+           "hand_region": hand_region_numbers, "waypoints": waypoints_numbers}
 
 
 def run(*args):
