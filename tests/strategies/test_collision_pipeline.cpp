@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <vector>
 
 #include <Eigen/QR>
@@ -261,6 +262,53 @@ TEST(CollisionPipeline, TwoContactsGiveTheMoreDistalLink) {
     }
   }
   EXPECT_GE(distal, 80);
+}
+
+// Identification and localisation with a second, weaker contact: a force on
+// link 7 and one of ε times its magnitude on link 4. At ε = 0 the estimate
+// is link 7's force and point (one exact fit); the estimator is smooth near
+// that fit, so its error grows in proportion to the second force (first
+// order in ε): ten times the force, about ten times the error.
+TEST(CollisionPipeline, ASecondWeakerContactMovesTheEstimateInProportion) {
+  const LwrParameters& params = test::defaultParams();
+  const Model model = buildModel(params);
+  test::StateSampler rng(params, 53u);
+  PipelineConfig config;
+  config.damping = 0.0;  // the plain pseudo-inverse: exact at ε = 0, no damping bias to hide the growth
+  Data d;
+  const double eps[] = {0.0, 0.003, 0.03};
+  std::vector<double> force_err[3], point_err[3];
+  int n = 0;
+  while (n < 60) {
+    forwardKinematics(model, d, rng.next().q);
+    const WorldCapsules caps = placeCapsules(model, d, params.capsules);
+    TruthContact a, b;
+    const double f = rng.uniform(20, 60);
+    if (!drawContact(rng, caps, 3, f, a) || !drawContact(rng, caps, 6, f, b)) continue;
+    if (!(residualOf(d, {b}).cwiseAbs().array() > kRLow.array()).any()) continue;
+    const PipelineEstimate alone = estimateContact(config, model, d, params.capsules, residualOf(d, {b}), kRLow);
+    if (alone.link != 7) continue;  // a documented tie: not this test's subject
+    ++n;
+    for (int k = 0; k < 3; ++k) {
+      TruthContact weak = a;
+      weak.F *= eps[k];
+      const PipelineEstimate est = estimateContact(config, model, d, params.capsules, residualOf(d, {b, weak}), kRLow);
+      force_err[k].push_back(est.link == 7 ? (est.force_N - b.F).norm() / b.F.norm() : 1e300);
+      point_err[k].push_back(est.link == 7 ? (est.point_m - b.p).norm() : 1e300);
+    }
+  }
+  EXPECT_LT(quantile(force_err[0], 1.0), 1e-3);  // one contact: within 0.1 % and 0.1 mm (as above)
+  EXPECT_LT(quantile(point_err[0], 1.0), 1e-4);
+  const double force_ratio = quantile(force_err[2], 0.5) / quantile(force_err[1], 0.5);
+  const double point_ratio = quantile(point_err[2], 0.5) / quantile(point_err[1], 0.5);
+  EXPECT_GT(force_ratio, 5.0);  // first order: 10 (medians of 60 draws)
+  EXPECT_LT(force_ratio, 20.0);
+  EXPECT_GT(point_ratio, 5.0);
+  EXPECT_LT(point_ratio, 20.0);
+  EXPECT_GT(quantile(force_err[1], 0.5), quantile(force_err[0], 0.5));
+  std::printf("two contacts, eps 0 / 0.003 / 0.03: median force error %.2e / %.2e / %.2e, point %.2e / %.2e / %.2e m\n",
+              quantile(force_err[0], 0.5), quantile(force_err[1], 0.5), quantile(force_err[2], 0.5),
+              quantile(point_err[0], 0.5), quantile(point_err[1], 0.5), quantile(point_err[2], 0.5));
 }
 
 // The damped pseudo-inverse against its SVD form Σ σ_i/(σ_i² + λ²) u_i v_iᵀ r.
