@@ -1,6 +1,8 @@
 #include "experiments/scenario/option_fields.h"
 
+#include <algorithm>
 #include <cstring>
+#include <map>
 #include <stdexcept>
 #include <string_view>
 #include <unordered_map>
@@ -113,6 +115,23 @@ void setField(Scenario& s, const OptionSpec& spec, const AttributeValue& value) 
     using T = std::remove_reference_t<decltype(field)>;
     FieldTraits<T>::set(field, value);
   });
+}
+
+std::set<std::string> changedOptions(const Scenario& s, std::initializer_list<const char*> prefixes) {
+  // Every row's default, parsed once.
+  static const std::map<std::string, AttributeValue> defaults = [] {
+    std::map<std::string, AttributeValue> m;
+    for (const OptionSpec& spec : optionTable()) m.emplace(spec.name, parseOptionValue(spec, spec.default_text, spec.name));
+    return m;
+  }();
+  std::set<std::string> out;
+  forEachField(s, [&](const OptionSpec& spec, const AttributeValue& value) {
+    const std::string name = spec.name;
+    if (std::none_of(prefixes.begin(), prefixes.end(), [&](const char* p) { return name.rfind(p, 0) == 0; })) return;
+    const auto it = defaults.find(name);
+    if (it != defaults.end() && !(it->second == value)) out.insert(name);
+  });
+  return out;
 }
 
 }  // namespace lwr

@@ -3,6 +3,9 @@
 // through the generated visitors (Scenario::visit and each section's visit),
 // so no table binds names to fields by hand.
 #include <functional>
+#include <initializer_list>
+#include <set>
+#include <string>
 
 #include "experiments/scenario/options.h"
 
@@ -15,6 +18,9 @@ AttributeValue getField(const Scenario& s, const OptionSpec& spec);
 // act(spec, value) for every field, in one pass over the Scenario
 // (validateScenario on each case of a grid: getField per row is quadratic).
 void forEachField(const Scenario& s, const std::function<void(const OptionSpec&, const AttributeValue&)>& act);
+// The options whose names start with one of `prefixes` (e.g. "obstacle.")
+// and whose values differ from their rows' defaults.
+std::set<std::string> changedOptions(const Scenario& s, std::initializer_list<const char*> prefixes);
 // Sets the field of `spec` to a value of parseOptionValue(spec, ...).
 void setField(Scenario& s, const OptionSpec& spec, const AttributeValue& value);
 

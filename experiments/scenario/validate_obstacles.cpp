@@ -94,22 +94,7 @@ void checkRegion(const std::set<std::string>& changed, const ObstacleConfig& o, 
 
 }  // namespace
 
-std::set<std::string> changedObstacleOptions(const Scenario& s) {
-  // The defaults of the obstacle rows, parsed once.
-  static const std::map<std::string, AttributeValue> defaults = [] {
-    std::map<std::string, AttributeValue> m;
-    for (const OptionSpec& spec : optionTable())
-      if (std::string(spec.name).rfind("obstacle.", 0) == 0)
-        m.emplace(spec.name, parseOptionValue(spec, spec.default_text, spec.name));
-    return m;
-  }();
-  std::set<std::string> out;
-  forEachField(s, [&](const OptionSpec& spec, const AttributeValue& value) {
-    const auto it = defaults.find(spec.name);
-    if (it != defaults.end() && !(it->second == value)) out.insert(spec.name);
-  });
-  return out;
-}
+std::set<std::string> changedObstacleOptions(const Scenario& s) { return changedOptions(s, {"obstacle."}); }
 
 void validateObstacles(Scenario& s) {
   const std::set<std::string> changed = changedObstacleOptions(s);

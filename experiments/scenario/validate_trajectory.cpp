@@ -89,21 +89,7 @@ void checkWaypoints(Scenario& s, const std::set<std::string>& changed) {
 }  // namespace
 
 std::set<std::string> changedPathOptions(const Scenario& s) {
-  static const std::map<std::string, AttributeValue> defaults = [] {
-    std::map<std::string, AttributeValue> m;
-    for (const OptionSpec& spec : optionTable()) {
-      const std::string name = spec.name;
-      if (name.rfind("trajectory.", 0) == 0 || name.rfind("waypoint.", 0) == 0)
-        m.emplace(name, parseOptionValue(spec, spec.default_text, spec.name));
-    }
-    return m;
-  }();
-  std::set<std::string> out;
-  forEachField(s, [&](const OptionSpec& spec, const AttributeValue& value) {
-    const auto it = defaults.find(spec.name);
-    if (it != defaults.end() && !(it->second == value)) out.insert(spec.name);
-  });
-  return out;
+  return changedOptions(s, {"trajectory.", "waypoint."});
 }
 
 void validateTrajectory(Scenario& s) {

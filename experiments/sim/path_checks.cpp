@@ -92,12 +92,7 @@ void checkWaypointReach(const Scenario& sc, const PathReach& r, const WaypointPa
                       " s of the motion " + missReason(r, plant) + allowed);
   }
   if (std::isnan(r.s_branch_m)) return;
-  std::string need = "inside the joint limits";
-  if (r.branch_joint != 0) {
-    const int j = r.branch_joint - 1;
-    need = "joint " + std::to_string(r.branch_joint) + " would need " + text("%.4g", r.branch_q_rad) +
-           " rad, beyond its limits [" + text("%.6g, %.6g", plant.q_min_rad[j], plant.q_max_rad[j]) + "] rad";
-  }
+  const std::string need = branchNeed(r, plant);
   (void)sc;
   throw OptionError("trajectory.q_initial: the path cannot be followed from it inside the joint limits: at t = " +
                     text("%.3f", r.s_branch_m) + " s of the motion " + need +

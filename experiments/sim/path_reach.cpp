@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 
 #include "model/jacobian.h"
@@ -183,5 +184,14 @@ PathReach walkPoses(const std::vector<PoseTarget>& targets, const LwrParameters&
   return r;
 }
 
+
+std::string branchNeed(const PathReach& r, const LwrParameters& plant) {
+  if (r.branch_joint == 0) return "inside the joint limits";
+  const int j = r.branch_joint - 1;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "joint %d would need %.4g rad, beyond its limits [%.6g, %.6g] rad", r.branch_joint,
+                r.branch_q_rad, plant.q_min_rad[j], plant.q_max_rad[j]);
+  return buf;
+}
 
 }  // namespace lwr

@@ -8,6 +8,7 @@
 // the verdict into its messages; experiments/sim/path_checks.h those of the
 // other paths.
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "model/lwr_parameters.h"
@@ -42,5 +43,10 @@ struct PathReach {
 };
 // The walk from q_initial through the targets (the plant's kinematics and limits).
 PathReach walkPoses(const std::vector<PoseTarget>& targets, const LwrParameters& plant, const Vec7& q_initial);
+// What the walk would need where it leaves the limits (r.s_branch_m):
+// "joint j would need q rad, beyond its limits [lo, hi] rad", or "inside the
+// joint limits" when no single joint is to blame; the core of the start
+// checks' branch messages for the line and for the other paths.
+std::string branchNeed(const PathReach& r, const LwrParameters& plant);
 
 }  // namespace lwr

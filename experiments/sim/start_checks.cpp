@@ -35,12 +35,7 @@ std::string text(const char* fmt, double a, double b = 0.0, double c = 0.0) {
 // Refused like an unreachable line (docs/design.md sec. 12).
 void checkBranch(const PathReach& r, const LwrParameters& plant) {
   if (std::isnan(r.s_branch_m)) return;
-  std::string need = "inside the joint limits";
-  if (r.branch_joint != 0) {
-    const int j = r.branch_joint - 1;
-    need = "joint " + std::to_string(r.branch_joint) + " would need " + text("%.4g", r.branch_q_rad) +
-           " rad, beyond its limits [" + text("%.6g, %.6g", plant.q_min_rad[j], plant.q_max_rad[j]) + "] rad";
-  }
+  const std::string need = branchNeed(r, plant);
   throw OptionError("trajectory.q_initial: the line cannot be followed from it inside the joint limits: at s = " +
                     text("%.3f", r.s_branch_m) + " m " + need +
                     "; its poses are reachable only on another branch (a wrist flip, or a joint a full turn away), "
