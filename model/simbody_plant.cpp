@@ -117,17 +117,20 @@ class PlantForces : public SimTK::Force::Custom::Implementation {
   // The same with more mobilities than joints (point masses after the
   // links): q̈ = (M + B̃)⁻¹ Q over all n mobilities, B̃ = diag(B, 0, ..., 0).
   // The 7-joint case above keeps its fixed-size solve, bit for bit.
+  // Its matrices are workspace members: sized on the first call, reused by
+  // every later force evaluation of the integrator.
   void addArmatureBeyondJoints(const SimTK::Matrix& Ms, const SimTK::Vector& Q, SimTK::Vector& mobilityForces) const {
     const int n = Ms.nrow();
-    Eigen::MatrixXd A(n, n);
-    Eigen::VectorXd q(n);
+    A_.resize(n, n);
+    Q_.resize(n);
     for (int i = 0; i < n; ++i) {
-      q[i] = Q[i];
-      for (int j = 0; j < n; ++j) A(i, j) = Ms(i, j);
+      Q_[i] = Q[i];
+      for (int j = 0; j < n; ++j) A_(i, j) = Ms(i, j);
     }
-    A.diagonal().head<kNumJoints>() += B_;
-    const Eigen::VectorXd qdd = A.llt().solve(q);
-    for (int i = 0; i < kNumJoints; ++i) mobilityForces[i] -= B_[i] * qdd[i];
+    A_.diagonal().head<kNumJoints>() += B_;
+    llt_.compute(A_);
+    qdd_ = llt_.solve(Q_);
+    for (int i = 0; i < kNumJoints; ++i) mobilityForces[i] -= B_[i] * qdd_[i];
   }
 
   SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
@@ -142,6 +145,9 @@ class PlantForces : public SimTK::Force::Custom::Implementation {
   const SimTK::Force::DiscreteForces& actuation_;
   const std::vector<const BodyForceSource*>& sources_;
   Vec7 B_;
+  mutable Eigen::MatrixXd A_;  // addArmatureBeyondJoints' workspace
+  mutable Eigen::VectorXd Q_, qdd_;
+  mutable Eigen::LLT<Eigen::MatrixXd> llt_;
   bool implicit_;
 };
 

@@ -62,6 +62,17 @@ class StateSampler {
 
 constexpr int kNumRandomStates = 200;
 
+// The message of the E that f throws ("" if it throws none).
+template <class E, class F>
+std::string thrownMessage(F f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  }
+  return "";
+}
+
 // ‖a − b‖∞ ≤ tol · max(1, ‖b‖∞).
 template <class A, class B>
 ::testing::AssertionResult nearNormwise(const A& a, const B& b, double tol) {

@@ -12,20 +12,11 @@ import sys
 import h5py
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from testlib import check, finish, run, temp_dir, write  # noqa: E402
+from testlib import check, finish, ini_refused, run, temp_dir  # noqa: E402
 
 sim, report, root = sys.argv[1:4]
 examples = os.path.join(root, "experiments", "examples")
 HAND = open(os.path.join(examples, "hand_region.ini"), encoding="utf-8").read()
-
-
-def refused(tmp, text, option, label):
-    path = write(os.path.join(tmp, "bad.ini"), text)
-    out = os.path.join(tmp, "bad.h5")
-    r = run(sim, "--scenario", path, "-o", out)
-    check(r.returncode == 2, f"{label}: exit 2 (got {r.returncode}: {r.stderr.strip()[-200:]})")
-    check(option in r.stderr, f"{label}: the message names {option} ({r.stderr.strip()[-200:]})")
-    check(not os.path.exists(out), f"{label}: no output file")
 
 
 with temp_dir() as tmp:
@@ -55,14 +46,14 @@ with temp_dir() as tmp:
     check(r.returncode == 0, f"lwr-report draws hand.h5 ({r.stderr.strip()[-300:]})")
     check(os.path.isdir(figures) and any(n.endswith(".png") for n in os.listdir(figures)), "with figures")
 
-    refused(tmp, HAND.replace("region = hand\n", ""), "obstacle.region_support", "anchored without a region")
-    refused(tmp, HAND + "stiffness = 2e4\n", "obstacle.stiffness", "a contact law beside the region's spring")
-    refused(tmp, HAND.replace("region_support = anchored", "region_support = clamped"),
+    ini_refused(sim, tmp, HAND.replace("region = hand\n", ""), "obstacle.region_support", "anchored without a region")
+    ini_refused(sim, tmp, HAND + "stiffness = 2e4\n", "obstacle.stiffness", "a contact law beside the region's spring")
+    ini_refused(sim, tmp, HAND.replace("region_support = anchored", "region_support = clamped"),
             "obstacle.region_anchor_stiffness", "the anchor's stiffness on a clamped region")
-    refused(tmp, HAND.replace("region_support = anchored", "region_support = free")
+    ini_refused(sim, tmp, HAND.replace("region_support = anchored", "region_support = free")
             .replace("region_anchor_stiffness = 500     # N/m\n", "").replace("region_anchor_damping = 35        # N*s/m\n", ""),
             "obstacle.region_support", "a free region on waypoints")
-    refused(tmp, HAND.replace("region = hand", "region = elbow"), "obstacle.region", "an unknown region")
+    ini_refused(sim, tmp, HAND.replace("region = hand", "region = elbow"), "obstacle.region", "an unknown region")
     r = run(sim, "--test", "1", "-o", os.path.join(tmp, "t1.h5"))
     check(r.returncode == 0 and "ISO/TS 15066" not in r.stdout, "no verdict line without a region")
     with h5py.File(os.path.join(tmp, "t1.h5"), "r") as f:

@@ -11,21 +11,12 @@ import sys
 import h5py
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from testlib import check, finish, run, temp_dir, write  # noqa: E402
+from testlib import check, finish, ini_refused, run, temp_dir, write  # noqa: E402
 
 sim, batch, report, root = sys.argv[1:5]
 examples = os.path.join(root, "experiments", "examples")
 
 TWO = open(os.path.join(examples, "two_obstacles.ini"), encoding="utf-8").read()
-
-
-def refused(tmp, text, option, label):
-    path = write(os.path.join(tmp, "bad.ini"), text)
-    out = os.path.join(tmp, "bad.h5")
-    r = run(sim, "--scenario", path, "-o", out)
-    check(r.returncode == 2, f"{label}: exit 2 (got {r.returncode}: {r.stderr.strip()[-200:]})")
-    check(option in r.stderr, f"{label}: the message names {option} ({r.stderr.strip()[-200:]})")
-    check(not os.path.exists(out), f"{label}: no output file")
 
 
 with temp_dir() as tmp:
@@ -45,12 +36,12 @@ with temp_dir() as tmp:
     check(r.returncode == 0, f"lwr-report draws two_obstacles.h5 ({r.stderr.strip()[-300:]})")
     check(os.path.isdir(figures) and any(n.endswith(".png") for n in os.listdir(figures)), "with figures")
 
-    refused(tmp, TWO.replace("shape = sphere\n", "shape = plane\n").replace("radius = 0.04\n", "radius = 0.05\n"),
+    ini_refused(sim, tmp, TWO.replace("shape = sphere\n", "shape = plane\n").replace("radius = 0.04\n", "radius = 0.05\n"),
             "obstacle.2.radius", "a sphere's radius on a plane")
-    refused(tmp, TWO + "\n[obstacle]\nvelocity = 0, 0.1, 0\n", "obstacle.velocity", "a velocity without motion velocity")
-    refused(tmp, TWO.replace("waypoint_times = 0.8, 1.0, 1.3", "waypoint_times = 0.8, 1.0, 0.9"),
+    ini_refused(sim, tmp, TWO + "\n[obstacle]\nvelocity = 0, 0.1, 0\n", "obstacle.velocity", "a velocity without motion velocity")
+    ini_refused(sim, tmp, TWO.replace("waypoint_times = 0.8, 1.0, 1.3", "waypoint_times = 0.8, 1.0, 0.9"),
             "obstacle.2.waypoint_times", "waypoint times out of order")
-    refused(tmp, TWO.replace("center = 0.4886, -0.1553, 0.3439", "center = 0.4884, -0.3439, 0.3384"),
+    ini_refused(sim, tmp, TWO.replace("center = 0.4886, -0.1553, 0.3439", "center = 0.4884, -0.3439, 0.3384"),
             "obstacle.2.center", "a start inside obstacle 2")
     r = run(sim, "--scenario", os.path.join(examples, "table.ini"), "--obstacle.3.shape", "cube", "-o",
             os.path.join(tmp, "x.h5"))

@@ -13,19 +13,11 @@ import h5py
 import numpy as np
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
-from testlib import check, finish, run, temp_dir, write  # noqa: E402
+from testlib import check, finish, run, sim_refused, temp_dir, write  # noqa: E402
 
 sim, batch, report, root = sys.argv[1:5]
 example = os.path.join(root, "experiments", "examples", "waypoints.ini")
 TEXT = open(example, encoding="utf-8").read()
-
-
-def refused(tmp, args, option, label):
-    out = os.path.join(tmp, "bad.h5")
-    r = run(sim, *args, "-o", out)
-    check(r.returncode == 2, f"{label}: exit 2 (got {r.returncode}: {r.stderr.strip()[-200:]})")
-    check(option in r.stderr, f"{label}: the message names {option} ({r.stderr.strip()[-200:]})")
-    check(not os.path.exists(out), f"{label}: no output file")
 
 
 with temp_dir() as tmp:
@@ -62,12 +54,12 @@ with temp_dir() as tmp:
               "the scene marks the three waypoints where the reference passes")
 
     bad = write(os.path.join(tmp, "bad.ini"), TEXT.replace("time = 1.8", "time = 0.5"))
-    refused(tmp, ["--scenario", bad], "waypoint.2.time", "waypoint times out of order")
-    refused(tmp, ["--scenario", example, "--trajectory.length", "0.5"], "trajectory.length", "a line option on a path")
-    refused(tmp, ["--scenario", example, "--waypoint.2.position", "0.1,1.5,0"], "waypoint.2.position",
+    sim_refused(sim, tmp, ["--scenario", bad], "waypoint.2.time", "waypoint times out of order")
+    sim_refused(sim, tmp, ["--scenario", example, "--trajectory.length", "0.5"], "trajectory.length", "a line option on a path")
+    sim_refused(sim, tmp, ["--scenario", example, "--waypoint.2.position", "0.1,1.5,0"], "waypoint.2.position",
             "a waypoint out of reach")
-    refused(tmp, ["--waypoint.position", "0.5,0,0.5"], "waypoint.position", "a waypoint on the line")
-    refused(tmp, ["--trajectory.type", "joint", "--trajectory.q_final", "0,0,0,2.5,0,0,0"], "trajectory.q_final",
+    sim_refused(sim, tmp, ["--waypoint.position", "0.5,0,0.5"], "waypoint.position", "a waypoint on the line")
+    sim_refused(sim, tmp, ["--trajectory.type", "joint", "--trajectory.q_final", "0,0,0,2.5,0,0,0"], "trajectory.q_final",
             "q_final beyond joint 4's limit")
 
     out = os.path.join(tmp, "joint.h5")

@@ -72,6 +72,21 @@ def write(path, text):
     return path
 
 
+def sim_refused(sim, out_dir, args, option, label):
+    """lwr-sim ARGS -o OUT_DIR/bad.h5 is bad input: exit 2, a message naming
+    `option`, and no output file."""
+    out = os.path.join(out_dir, "bad.h5")
+    r = run(sim, *args, "-o", out)
+    check(r.returncode == 2, f"{label}: exit 2 (got {r.returncode}: {r.stderr.strip()[-200:]})")
+    check(option in r.stderr, f"{label}: the message names {option} ({r.stderr.strip()[-200:]})")
+    check(not os.path.exists(out), f"{label}: no output file")
+
+
+def ini_refused(sim, out_dir, text, option, label):
+    """The scenario file `text` is bad input to lwr-sim --scenario (sim_refused)."""
+    sim_refused(sim, out_dir, ["--scenario", write(os.path.join(out_dir, "bad.ini"), text)], option, label)
+
+
 def figure_written(out, name, formats=("png", "pdf"), min_bytes=3000):
     """OUT/NAME.<format> exists for every format and is not a blank stub."""
     paths = [os.path.join(out, f"{name}.{ext}") for ext in formats]

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <vector>
 
 #include <Eigen/QR>
@@ -306,9 +305,6 @@ TEST(CollisionPipeline, ASecondWeakerContactMovesTheEstimateInProportion) {
   EXPECT_GT(point_ratio, 5.0);
   EXPECT_LT(point_ratio, 20.0);
   EXPECT_GT(quantile(force_err[1], 0.5), quantile(force_err[0], 0.5));
-  std::printf("two contacts, eps 0 / 0.003 / 0.03: median force error %.2e / %.2e / %.2e, point %.2e / %.2e / %.2e m\n",
-              quantile(force_err[0], 0.5), quantile(force_err[1], 0.5), quantile(force_err[2], 0.5),
-              quantile(point_err[0], 0.5), quantile(point_err[1], 0.5), quantile(point_err[2], 0.5));
 }
 
 // The damped pseudo-inverse against its SVD form Σ σ_i/(σ_i² + λ²) u_i v_iᵀ r.

@@ -145,12 +145,7 @@ TEST(PathRun, JointMoveEndsAtTheFlangeOfQFinal) {
 // The message of the OptionError that f throws ("" if none).
 template <class F>
 std::string refusal(F f) {
-  try {
-    f();
-  } catch (const OptionError& e) {
-    return e.what();
-  }
-  return "";
+  return test::thrownMessage<OptionError>(f);
 }
 
 std::string startRefusal(const Scenario& sc) {

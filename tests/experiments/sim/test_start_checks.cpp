@@ -24,12 +24,7 @@ const LwrParameters& model() { return test::defaultParams(); }
 // The message of the OptionError that f throws ("" if none).
 template <class F>
 std::string refusal(F f) {
-  try {
-    f();
-  } catch (const OptionError& e) {
-    return e.what();
-  }
-  return "";
+  return test::thrownMessage<OptionError>(f);
 }
 
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
